@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because Debian's PCL config pulls VTK, which pulls MPI::MPI_C.
+project(slam2d VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SLAM2D_WERROR "Treat warnings as errors on slam2d's own targets" OFF)
+option(SLAM2D_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SLAM2D_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Ceres)" ON)
+option(SLAM2D_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Slam2dWarnings)
+
+if(SLAM2D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+
+# Every library by default; a developer may build a subset, e.g. -DSLAM2D_MODULES="core;tools".
+set(SLAM2D_MODULES core frontend backend sim pipeline tools CACHE STRING "Folders to build")
+foreach(module ${SLAM2D_MODULES})
+  add_subdirectory(${module})
+endforeach()
+
+if(SLAM2D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SLAM2D_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

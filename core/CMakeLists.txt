@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+# slam2d_core: poses, scans, the pose graph, dataset I/O, grids, metrics. Eigen (+ zlib) only.
+add_library(slam2d_core STATIC
+  src/alignment.cpp
+  src/atomic_file.cpp
+  src/carmen.cpp
+  src/error.cpp
+  src/error_statistics.cpp
+  src/graph_io.cpp
+  src/laser_scan.cpp
+  src/line_reader.cpp
+  src/map_image.cpp
+  src/map_png.cpp
+  src/metrics.cpp
+  src/plot_png.cpp
+  src/pose2.cpp
+  src/pose_graph.cpp
+  src/pose_lookup.cpp
+  src/relations.cpp
+  src/trajectory.cpp
+  src/trajectory_errors.cpp
+)
+add_library(slam2d::core ALIAS slam2d_core)
+target_include_directories(slam2d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB)
+find_package(PNG REQUIRED)
+target_link_libraries(slam2d_core PRIVATE PNG::PNG)
+slam2d_warnings(slam2d_core)

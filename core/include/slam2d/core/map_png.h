@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// PNG pictures of maps for people to look at (and reading grey PNG map images).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "slam2d/core/map_image.h"
+
+namespace slam2d {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+/// A world-frame line segment (m), e.g. a loop-closure edge between two node positions.
+using Segment2d = std::pair<Eigen::Vector2d, Eigen::Vector2d>;
+
+struct MapPngOptions {
+  int scale = 1;                        ///< output pixels per map cell (1..16)
+  Rgb trajectory_color{20, 90, 230};    ///< blue
+  Rgb loop_closure_color{230, 30, 30};  ///< red
+  Rgb unknown_color{205, 205, 205};     ///< cells never observed
+};
+
+/// Writes an RGB PNG (atomically) of `map`: known cells grey from white (free, 0) to black
+/// (occupied, 100), unknown cells `unknown_color`, then the loop-closure segments and the
+/// trajectory polyline (world coordinates, m) drawn over it. Geometry outside the map is
+/// clipped. Throws slam2d::Error on an inconsistent map or a PNG encoding failure.
+void WriteMapPng(const std::string& path, const MapImage& map,
+                 const std::vector<Eigen::Vector2d>& trajectory,
+                 const std::vector<Segment2d>& loop_closures = {}, const MapPngOptions& options = {});
+
+/// 8-bit grey image, top row first.
+struct PngGray {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> pixels;  ///< width * height
+};
+
+/// Reads any PNG converted to 8-bit grey (colour is converted, alpha composited on white);
+/// throws ParseError (line 0) on a missing or corrupt file.
+PngGray ReadPngGray(const std::string& path);
+
+}  // namespace slam2d

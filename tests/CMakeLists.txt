@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the tests find ../shared/data; the SLAM2D_SHARED_DATA environment variable overrides it.
+set(SLAM2D_DEFAULT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_library(slam2d_test_common INTERFACE)
+target_include_directories(slam2d_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(slam2d_test_common INTERFACE
+  SLAM2D_DEFAULT_SHARED_DATA="${SLAM2D_DEFAULT_SHARED_DATA}"
+  SLAM2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SLAM2D_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(slam2d_test_common INTERFACE GTest::gtest GTest::gtest_main)
+
+# One test executable per library.
+function(slam2d_add_tests name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE slam2d_test_common)
+  slam2d_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir core frontend backend sim pipeline tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST SLAM2D_MODULES)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

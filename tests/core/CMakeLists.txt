@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+slam2d_add_tests(slam2d_core_tests
+  test_bad_input.cpp
+  test_io_roundtrip.cpp
+  test_pose2.cpp
+  test_shared_datasets.cpp
+)
+target_link_libraries(slam2d_core_tests PRIVATE slam2d_core)

@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# The slam2d command: main.cpp dispatches to one cmd_<name>.cpp per subcommand.
+set(SLAM2D_COMMANDS info optimize simulate eval map run)
+add_executable(slam2d main.cpp)
+foreach(cmd ${SLAM2D_COMMANDS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
+    target_sources(slam2d PRIVATE cmd_${cmd}.cpp)
+    string(TOUPPER ${cmd} CMD)
+    target_compile_definitions(slam2d PRIVATE SLAM2D_HAVE_CMD_${CMD}=1)
+  endif()
+endforeach()
+target_link_libraries(slam2d PRIVATE slam2d_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(lib slam2d_frontend slam2d_backend slam2d_sim slam2d_pipeline)
+  if(TARGET ${lib})
+    target_link_libraries(slam2d PRIVATE ${lib})
+  endif()
+endforeach()
+slam2d_warnings(slam2d)

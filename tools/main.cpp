@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+// slam2d: graph-based 2-D lidar SLAM from the command line.
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+#include "slam2d/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"slam2d: graph-based 2-D lidar SLAM (ICP front end, sparse SE(2) back end)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "slam2d 0.1.0");
+  using namespace slam2d::tools;
+#ifdef SLAM2D_HAVE_CMD_RUN
+  RegisterRunCommand(app);
+#endif
+#ifdef SLAM2D_HAVE_CMD_OPTIMIZE
+  RegisterOptimizeCommand(app);
+#endif
+#ifdef SLAM2D_HAVE_CMD_MAP
+  RegisterMapCommand(app);
+#endif
+#ifdef SLAM2D_HAVE_CMD_EVAL
+  RegisterEvalCommand(app);
+#endif
+#ifdef SLAM2D_HAVE_CMD_SIMULATE
+  RegisterSimulateCommand(app);
+#endif
+  RegisterInfoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command that already reported its failure
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  } catch (const slam2d::Error& e) {
+    std::cerr << "slam2d: error: " << e.what() << "\n";
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "slam2d: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return 0;
+}
