@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Installs the Debian 12 packages slam2d needs (with sudo when not root).
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libsuitesparse-dev libnanoflann-dev libpcl-dev
+  libgtest-dev libbenchmark-dev libceres-dev
+  libcli11-dev libyaml-cpp-dev libpng-dev nlohmann-json3-dev zlib1g-dev
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "slam2d: all Debian packages present"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "slam2d: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
