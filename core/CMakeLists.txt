@@ -11,8 +11,10 @@ add_library(slam2d_core STATIC
   src/line_reader.cpp
   src/map_image.cpp
   src/map_png.cpp
+  src/map_quality.cpp
   src/metrics.cpp
   src/plot_png.cpp
+  src/occupancy_grid.cpp
   src/pose2.cpp
   src/pose_graph.cpp
   src/pose_lookup.cpp

@@ -1,1 +1,26 @@
 # SPDX-License-Identifier: MIT
+# slam2d_frontend: scan preprocessing, KD-tree, point-to-point ICP, correlative matcher.
+# Depends on slam2d_core only; nanoflann and (optionally) PCL stay inside .cpp files.
+find_package(nanoflann REQUIRED)
+find_package(PCL 1.10 QUIET COMPONENTS common filters)
+
+add_library(slam2d_frontend STATIC
+  src/correlative_matcher.cpp
+  src/icp.cpp
+  src/icp_information.cpp
+  src/kd_tree.cpp
+  src/point_cloud.cpp
+  src/preprocess.cpp
+)
+add_library(slam2d::frontend ALIAS slam2d_frontend)
+target_include_directories(slam2d_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slam2d_frontend PUBLIC slam2d_core PRIVATE nanoflann::nanoflann)
+slam2d_warnings(slam2d_frontend)
+
+# PCL's VoxelGrid behind the same interface as the hand-written 2-D voxel filter (comparison).
+if(PCL_FOUND)
+  target_sources(slam2d_frontend PRIVATE src/pcl_voxel_filter.cpp)
+  target_compile_definitions(slam2d_frontend PRIVATE SLAM2D_HAVE_PCL=1)
+  target_include_directories(slam2d_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(slam2d_frontend PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+endif()

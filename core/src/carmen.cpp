@@ -126,6 +126,10 @@ LaserScan CarmenReader::ParseFrontLaser(const Fields& f, bool rear) {
   scan.angle_min = -kPi / 2.0;
   scan.angle_increment = (n % 2 == 1 && n > 1) ? kPi / static_cast<double>(n - 1)
                                                : (n > 0 ? kPi / static_cast<double>(n) : 0.0);
+  if (options_.flaser_angle_increment > 0.0) {
+    scan.angle_increment = options_.flaser_angle_increment;
+    scan.angle_min = -0.5 * options_.flaser_angle_increment * static_cast<double>(n > 0 ? n - 1 : 0);
+  }
   scan.max_range = options_.flaser_max_range;
   const std::size_t p = 2 + n;
   scan.pose = Pose2(ParseDouble(f[p], "x", lines_), ParseDouble(f[p + 1], "y", lines_),

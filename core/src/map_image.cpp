@@ -23,10 +23,16 @@ constexpr unsigned char kPgmOccupied = 0;
 constexpr unsigned char kPgmFree = 254;
 constexpr unsigned char kPgmUnknown = 205;
 
-/// Shortest text that reads back as the same double.
+/// 12 significant digits when that reads back within 1e-12 relative (hides the binary noise
+/// of origin = cells * resolution, e.g. -19.950000000000003), else the shortest exact text.
 std::string FormatDouble(double v) {
   char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  auto res = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::general, 12);
+  double back = 0.0;
+  std::from_chars(buf, res.ptr, back);
+  if (std::abs(back - v) > 1e-12 * std::max(1.0, std::abs(v))) {
+    res = std::to_chars(buf, buf + sizeof(buf), v);
+  }
   std::string s(buf, res.ptr);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;

@@ -57,8 +57,8 @@ RelationsMetric ComputeRelationsMetric(const Trajectory& estimate,
   return m;
 }
 
-std::vector<Relation> RelationsFromTrajectory(const Trajectory& trajectory,
-                                              const std::vector<std::pair<double, double>>& stamp_pairs) {
+std::vector<Relation> RelationsFromTrajectory(
+    const Trajectory& trajectory, const std::vector<std::pair<double, double>>& stamp_pairs) {
   const PoseLookup lookup(trajectory);
   std::vector<Relation> relations;
   for (const auto& [t1, t2] : stamp_pairs) {

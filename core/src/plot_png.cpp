@@ -45,7 +45,8 @@ void PlotImage::DrawLine(double x0, double y0, double x1, double y1, PlotColor c
   const double lim = 4.0 * std::max(width_, height_);
   auto clamp = [lim](double v) { return std::clamp(v, -lim, lim); };
   int ax = static_cast<int>(std::lround(clamp(x0))), ay = static_cast<int>(std::lround(clamp(y0)));
-  const int bx = static_cast<int>(std::lround(clamp(x1))), by = static_cast<int>(std::lround(clamp(y1)));
+  const int bx = static_cast<int>(std::lround(clamp(x1))),
+            by = static_cast<int>(std::lround(clamp(y1)));
   const int dx = std::abs(bx - ax), sx = ax < bx ? 1 : -1;
   const int dy = -std::abs(by - ay), sy = ay < by ? 1 : -1;
   const int lo = -(thickness - 1) / 2, hi = thickness / 2;
@@ -76,7 +77,8 @@ void AppendChunk(std::string& png, const char* type, const std::string& data) {
   AppendU32(png, static_cast<std::uint32_t>(data.size()));
   const std::string body = std::string(type, 4) + data;
   png += body;
-  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()));
+  const uLong crc =
+      crc32(0L, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()));
   AppendU32(png, static_cast<std::uint32_t>(crc));
 }
 
@@ -94,7 +96,8 @@ std::string EncodePlotPng(const PlotImage& image) {
   uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
   std::string packed(packed_size, '\0');
   if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
-                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()), 6) != Z_OK) {
+                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
+                6) != Z_OK) {
     throw Error("PNG encoding: zlib compression failed");
   }
   packed.resize(packed_size);
@@ -110,7 +113,8 @@ std::string EncodePlotPng(const PlotImage& image) {
   return png;
 }
 
-void WritePlotPng(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& o) {
+void WritePlotPng(const std::string& path, const std::vector<PlotSeries>& series,
+                  const PlotOptions& o) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const PlotSeries& s : series) {
     for (const Eigen::Vector2d& p : s.points) {
@@ -127,7 +131,8 @@ void WritePlotPng(const std::string& path, const std::vector<PlotSeries>& series
     y_hi = std::max(y_hi, 0.0);
   }
   PlotImage image(o.width, o.height);
-  const double inner_w = std::max(1, o.width - 2 * o.margin), inner_h = std::max(1, o.height - 2 * o.margin);
+  const double inner_w = std::max(1, o.width - 2 * o.margin),
+               inner_h = std::max(1, o.height - 2 * o.margin);
   const double span_x = std::max(x_hi - x_lo, 1e-9), span_y = std::max(y_hi - y_lo, 1e-9);
   double sx = inner_w / span_x, sy = inner_h / span_y;
   if (o.equal_aspect) sx = sy = std::min(sx, sy);
@@ -135,10 +140,12 @@ void WritePlotPng(const std::string& path, const std::vector<PlotSeries>& series
   const double off_x = o.margin + 0.5 * (inner_w - sx * span_x);
   const double off_y = o.margin + 0.5 * (inner_h - sy * span_y);
   auto px = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(off_x + (p.x() - x_lo) * sx, o.height - 1 - (off_y + (p.y() - y_lo) * sy));
+    return Eigen::Vector2d(off_x + (p.x() - x_lo) * sx,
+                           o.height - 1 - (off_y + (p.y() - y_lo) * sy));
   };
   const PlotColor grey{160, 160, 160};
-  const double l = o.margin / 2.0, r = o.width - 1 - o.margin / 2.0, t = o.margin / 2.0, b = o.height - 1 - o.margin / 2.0;
+  const double l = o.margin / 2.0, r = o.width - 1 - o.margin / 2.0, t = o.margin / 2.0,
+               b = o.height - 1 - o.margin / 2.0;
   image.DrawLine(l, t, r, t, grey);
   image.DrawLine(r, t, r, b, grey);
   image.DrawLine(r, b, l, b, grey);
@@ -151,7 +158,8 @@ void WritePlotPng(const std::string& path, const std::vector<PlotSeries>& series
     for (std::size_t i = 0; i < s.points.size(); ++i) {
       const Eigen::Vector2d a = px(s.points[i]);
       if (s.markers || i == 0) {
-        image.DrawLine(a.x(), a.y(), a.x(), a.y(), s.color, s.markers ? s.thickness + 2 : s.thickness);
+        image.DrawLine(a.x(), a.y(), a.x(), a.y(), s.color,
+                       s.markers ? s.thickness + 2 : s.thickness);
         continue;
       }
       const Eigen::Vector2d c = px(s.points[i - 1]);

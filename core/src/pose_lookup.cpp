@@ -14,8 +14,9 @@ PoseLookup::PoseLookup(const Trajectory& trajectory) : sorted_(trajectory) {
     if (!exact_.emplace(Key(p.timestamp), p.pose).second) ++duplicates_;
   }
   // Stable, so repeated stamps keep file order and interpolation sees the first one.
-  std::stable_sort(sorted_.begin(), sorted_.end(),
-                   [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
+  std::stable_sort(sorted_.begin(), sorted_.end(), [](const StampedPose& a, const StampedPose& b) {
+    return a.timestamp < b.timestamp;
+  });
 }
 
 std::optional<Pose2> PoseLookup::At(double t, double max_gap_s) const {

@@ -17,16 +17,17 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 std::string StampRange(const Trajectory& t) {
   if (t.empty()) return "no poses";
-  auto [lo, hi] = std::minmax_element(t.begin(), t.end(), [](const StampedPose& a, const StampedPose& b) {
-    return a.timestamp < b.timestamp;
-  });
+  auto [lo, hi] = std::minmax_element(
+      t.begin(), t.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
   std::ostringstream os;
   os.precision(17);
   os << t.size() << " poses, stamps [" << lo->timestamp << ", " << hi->timestamp << "]";
   return os.str();
 }
 
-std::vector<PoseAssociation> AssociateOrThrow(const Trajectory& est, const Trajectory& gt, double max_dt_s) {
+std::vector<PoseAssociation> AssociateOrThrow(const Trajectory& est, const Trajectory& gt,
+                                              double max_dt_s) {
   auto pairs = AssociateByTimestamp(est, gt, max_dt_s);
   if (pairs.size() < 2) {
     std::ostringstream os;
@@ -70,13 +71,15 @@ std::vector<PoseAssociation> AssociateByTimestamp(const Trajectory& estimate,
     const std::size_t j = order[best];
     pairs.push_back(est_shorter ? PoseAssociation{i, j} : PoseAssociation{j, i});
   }
-  std::stable_sort(pairs.begin(), pairs.end(), [](const PoseAssociation& a, const PoseAssociation& b) {
-    return a.ground_truth < b.ground_truth;
-  });
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const PoseAssociation& a, const PoseAssociation& b) {
+                     return a.ground_truth < b.ground_truth;
+                   });
   return pairs;
 }
 
-AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth, const AteOptions& options) {
+AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
+                     const AteOptions& options) {
   AteResult r;
   r.estimate_poses = estimate.size();
   r.ground_truth_poses = ground_truth.size();
@@ -100,7 +103,8 @@ AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
   return r;
 }
 
-RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth, const RpeOptions& options) {
+RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth,
+                     const RpeOptions& options) {
   if (!(options.delta > 0.0) || !std::isfinite(options.delta)) {
     throw Error("RPE delta must be positive and finite");
   }
@@ -123,17 +127,22 @@ RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth,
     }
   } else {
     std::vector<double> path(n, 0.0);  // ground-truth path length up to each index
-    for (std::size_t k = 1; k < n; ++k) path[k] = path[k - 1] + (Q(k).translation() - Q(k - 1).translation()).norm();
+    for (std::size_t k = 1; k < n; ++k)
+      path[k] = path[k - 1] + (Q(k).translation() - Q(k - 1).translation()).norm();
     if (options.all_pairs) {
       for (std::size_t i = 0; i + 1 < n; ++i) {
         // path is non-decreasing: the closest is next to the first j with path >= target.
         const double target = path[i] + options.delta;
-        const auto it = std::lower_bound(path.begin() + static_cast<std::ptrdiff_t>(i) + 1, path.end(), target);
+        const auto it =
+            std::lower_bound(path.begin() + static_cast<std::ptrdiff_t>(i) + 1, path.end(), target);
         std::size_t best = it == path.end() ? n - 1 : static_cast<std::size_t>(it - path.begin());
-        if (best > i + 1 && std::abs(path[best - 1] - target) <= std::abs(path[best] - target)) --best;
+        if (best > i + 1 && std::abs(path[best - 1] - target) <= std::abs(path[best] - target))
+          --best;
         // Equal path lengths (standing still): evo's argmin takes the first of them.
         while (best > i + 1 && path[best - 1] == path[best]) --best;
-        if (std::abs(path[best] - path[i] - options.delta) <= options.delta_tolerance) r.index_pairs.emplace_back(i, best);
+        if (std::abs(path[best] - path[i] - options.delta) <=
+            options.relative_delta_tolerance * options.delta)
+          r.index_pairs.emplace_back(i, best);
       }
     } else {
       std::vector<std::size_t> ids;
@@ -145,7 +154,8 @@ RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth,
           since = 0.0;
         }
       }
-      for (std::size_t k = 0; k + 1 < ids.size(); ++k) r.index_pairs.emplace_back(ids[k], ids[k + 1]);
+      for (std::size_t k = 0; k + 1 < ids.size(); ++k)
+        r.index_pairs.emplace_back(ids[k], ids[k + 1]);
     }
   }
   for (const auto& [i, j] : r.index_pairs) {

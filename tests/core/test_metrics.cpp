@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: MIT
 // Relations metric (Kümmerle et al. 2009, Cartographer's definition), statistics, pose lookup.
-#include "slam2d/core/metrics.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +7,7 @@
 #include <random>
 
 #include "slam2d/core/error_statistics.h"
+#include "slam2d/core/metrics.h"
 #include "slam2d/core/pose_lookup.h"
 
 namespace slam2d {
@@ -74,9 +73,10 @@ TEST(PoseLookup, ExactMatchOnUnsortedStampsAndInterpolation) {
 TEST(RelationsMetric, HandComputedThreeRelations) {
   const Trajectory est{{0.0, Pose2(0, 0, 0)}, {1.0, Pose2(1, 0, 0)}, {2.0, Pose2(1, 1, kPi / 2)}};
   const std::vector<Relation> rel{
-      {0.0, 1.0, Pose2(1.0, 0.0, 0.0)},          // matches exactly: E = identity
-      {1.0, 2.0, Pose2(0.0, 1.5, kPi / 2)},      // estimate (0, 1, pi/2): E = (0, -0.5, 0)
-      {0.0, 2.0, Pose2(1.0, 1.0, kPi / 2 + 0.2)} // estimate (1, 1, pi/2): E = (1,1) - R(-0.2)(1,1), -0.2
+      {0.0, 1.0, Pose2(1.0, 0.0, 0.0)},      // matches exactly: E = identity
+      {1.0, 2.0, Pose2(0.0, 1.5, kPi / 2)},  // estimate (0, 1, pi/2): E = (0, -0.5, 0)
+      {0.0, 2.0,
+       Pose2(1.0, 1.0, kPi / 2 + 0.2)}  // estimate (1, 1, pi/2): E = (1,1) - R(-0.2)(1,1), -0.2
   };
   const RelationsMetric m = ComputeRelationsMetric(est, rel);
   ASSERT_EQ(m.count, 3u);
@@ -92,14 +92,16 @@ TEST(RelationsMetric, HandComputedThreeRelations) {
     EXPECT_NEAR(m.errors[i].rotation_rad * kDeg, r[i], 1e-10) << i;
   }
   const double t_mean = (0.5 + chord) / 3.0;
-  const double t_std = std::sqrt((t_mean * t_mean + (0.5 - t_mean) * (0.5 - t_mean) +
-                                  (chord - t_mean) * (chord - t_mean)) / 2.0);
+  const double t_std = std::sqrt(
+      (t_mean * t_mean + (0.5 - t_mean) * (0.5 - t_mean) + (chord - t_mean) * (chord - t_mean)) /
+      2.0);
   EXPECT_NEAR(m.translation_abs_m.mean, t_mean, 1e-12);
   EXPECT_NEAR(m.translation_abs_m.std, t_std, 1e-12);
   EXPECT_NEAR(m.translation_sq_m2.mean, (0.25 + chord * chord) / 3.0, 1e-12);
   const double r_mean = 0.2 * kDeg / 3.0;
   EXPECT_NEAR(m.rotation_abs_deg.mean, r_mean, 1e-10);
-  EXPECT_NEAR(m.rotation_abs_deg.std, std::sqrt((2 * r_mean * r_mean + 4 * r_mean * r_mean) / 2.0), 1e-10);
+  EXPECT_NEAR(m.rotation_abs_deg.std, std::sqrt((2 * r_mean * r_mean + 4 * r_mean * r_mean) / 2.0),
+              1e-10);
   EXPECT_NEAR(m.rotation_sq_deg2.mean, std::pow(0.2 * kDeg, 2) / 3.0, 1e-9);
 }
 
@@ -139,7 +141,8 @@ TEST(RelationsMetric, RelationsOutsideTheTrajectoryAreCountedAndSkipped) {
   EXPECT_EQ(m.outside_indices, (std::vector<std::size_t>{2, 3}));
   EXPECT_LT(m.translation_abs_m.mean, 1e-12);
   // A gap limit smaller than the 0.1 s spacing turns interpolated stamps into "outside".
-  const RelationsMetric g = ComputeRelationsMetric(t, {{1000.05, 1001.0, Pose2()}}, {.max_gap_s = 0.05});
+  const RelationsMetric g =
+      ComputeRelationsMetric(t, {{1000.05, 1001.0, Pose2()}}, {.max_gap_s = 0.05});
   EXPECT_EQ(g.outside, 1u);
 }
 

@@ -36,16 +36,16 @@ struct RelationsMetricOptions {
 
 /// The relations metric over a whole relations file.
 struct RelationsMetric {
-  std::size_t count = 0;        ///< relations in the file
-  std::size_t scored = 0;       ///< relations whose two poses were found (= errors.size())
-  std::size_t outside = 0;      ///< relations skipped: a stamp outside the trajectory (or gap)
-  std::size_t interpolated = 0; ///< scored relations with at least one interpolated endpoint
-  std::vector<RelationError> errors;   ///< per scored relation, in file order
+  std::size_t count = 0;         ///< relations in the file
+  std::size_t scored = 0;        ///< relations whose two poses were found (= errors.size())
+  std::size_t outside = 0;       ///< relations skipped: a stamp outside the trajectory (or gap)
+  std::size_t interpolated = 0;  ///< scored relations with at least one interpolated endpoint
+  std::vector<RelationError> errors;         ///< per scored relation, in file order
   std::vector<std::size_t> outside_indices;  ///< indices into the relations of the skipped ones
-  MeanStd translation_abs_m;     ///< |t(E)|, m
-  MeanStd translation_sq_m2;     ///< |t(E)|^2, m^2
-  MeanStd rotation_abs_deg;      ///< |angle(E)|, degrees
-  MeanStd rotation_sq_deg2;      ///< angle(E)^2, degrees^2
+  MeanStd translation_abs_m;                 ///< |t(E)|, m
+  MeanStd translation_sq_m2;                 ///< |t(E)|^2, m^2
+  MeanStd rotation_abs_deg;                  ///< |angle(E)|, degrees
+  MeanStd rotation_sq_deg2;                  ///< angle(E)^2, degrees^2
 };
 
 /// Scores `estimate` (T_world_robot per stamp, any stamp order) against ground-truth
@@ -60,7 +60,7 @@ RelationsMetric ComputeRelationsMetric(const Trajectory& estimate,
 /// The relations a trajectory itself implies between the given stamp pairs (exact matches or
 /// interpolation); pairs outside the trajectory are left out. Scoring a trajectory against
 /// relations generated from it gives zero error.
-std::vector<Relation> RelationsFromTrajectory(const Trajectory& trajectory,
-                                              const std::vector<std::pair<double, double>>& stamp_pairs);
+std::vector<Relation> RelationsFromTrajectory(
+    const Trajectory& trajectory, const std::vector<std::pair<double, double>>& stamp_pairs);
 
 }  // namespace slam2d

@@ -45,9 +45,9 @@ struct PlotSeries {
 };
 
 struct PlotOptions {
-  int width = 1000;      ///< px
-  int height = 800;      ///< px
-  int margin = 30;       ///< px around the data
+  int width = 1000;          ///< px
+  int height = 800;          ///< px
+  int margin = 30;           ///< px around the data
   bool equal_aspect = true;  ///< same scale on both axes (trajectories); false for x = time
   bool zero_line = false;    ///< draw the y = 0 line (grey)
 };

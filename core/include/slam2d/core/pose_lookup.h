@@ -23,7 +23,8 @@ class PoseLookup {
 
   /// The pose at `t` (s): exact match, else interpolation when `t` lies within
   /// [first stamp, last stamp] and the neighbours are at most `max_gap_s` apart; else nullopt.
-  std::optional<Pose2> At(double t, double max_gap_s = std::numeric_limits<double>::infinity()) const;
+  std::optional<Pose2> At(double t,
+                          double max_gap_s = std::numeric_limits<double>::infinity()) const;
   /// True when `t` matches a stamp of the trajectory exactly (to the microsecond).
   bool HasExact(double t) const { return exact_.count(Key(t)) != 0; }
 

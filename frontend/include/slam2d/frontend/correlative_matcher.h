@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// Coarse-to-fine correlative scan matching for loop-closure verification under large drift:
+// Olson 2009, "Real-time correlative scan matching" (multi-resolution lookup tables), with
+// the branch-and-bound search of Hess et al. 2016 (Cartographer), Sec. V.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "slam2d/core/pose2.h"
+#include "slam2d/frontend/point_cloud.h"
+
+namespace slam2d {
+
+struct LikelihoodGridOptions {
+  double resolution = 0.05;    ///< m, edge of a fine cell
+  double sigma = 0.1;          ///< m, std of the Gaussian around each target point
+  double cutoff_sigmas = 3.0;  ///< likelihood is 0 farther than this many sigma from any point
+  /// Number of resolution levels; level h stores, per fine cell, the maximum over the
+  /// 2^h x 2^h fine cells starting there, an upper bound of any finer placement.
+  int levels = 6;
+  double max_extent = 200.0;  ///< m; a larger target bounding box is an Error (bounded memory)
+};
+
+/// Likelihood field of a target point set (target frame) at several resolutions. Value of
+/// fine cell c: round(255 * exp(-d^2 / (2 sigma^2))), d = distance from the cell centre to the
+/// nearest target point. Built once per target and shared by any number of matches.
+struct LikelihoodGrid {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< m, lower corner of cell (0, 0)
+  double resolution = 0.05;
+  double sigma = 0.1;
+  int width = 0, height = 0;
+  std::vector<std::vector<std::uint8_t>> levels;  ///< levels[h][y * width + x]
+
+  bool empty() const { return levels.empty(); }
+  /// Value at level h of cell (x, y); 0 outside the grid.
+  std::uint8_t At(int h, int x, int y) const {
+    if (x < 0 || y < 0 || x >= width || y >= height) return 0;
+    return levels[static_cast<std::size_t>(h)]
+                 [static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                  static_cast<std::size_t>(x)];
+  }
+};
+
+/// Builds the grid (throws Error on non-finite points, bad options or a too large extent).
+/// An empty target gives an empty grid.
+LikelihoodGrid BuildLikelihoodGrid(const PointCloud2& target,
+                                   const LikelihoodGridOptions& options = {});
+
+struct CorrelativeOptions {
+  double linear_window = 2.0;  ///< m; x and y are searched within guess +- this
+  double angular_window = 30.0 * std::numbers::pi / 180.0;  ///< rad, heading within guess +- this
+  /// rad; 0 = the step that moves the farthest source point by one cell (Cartographer's rule).
+  double angular_step = 0.0;
+  double min_score = 0.1;     ///< best score below this: found = false
+  double hit_distance = 0.1;  ///< m; a source point within this of a target point is a hit
+};
+
+struct CorrelativeResult {
+  bool found = false;
+  std::string message;  ///< why nothing was found
+  /// Best pose on the search lattice (resolution, angular step); refine with ICP.
+  Pose2 T_target_source;
+  double score = 0.0;         ///< mean likelihood of the source points, in [0, 1]
+  double hit_fraction = 0.0;  ///< fraction of source points within hit_distance of the target
+  std::size_t evaluated = 0;  ///< candidate placements scored (all levels)
+};
+
+/// Exhaustive-equivalent search of the window around `guess` (T_target_source) by branch and
+/// bound over the grid's levels: returns the lattice pose with the highest score.
+CorrelativeResult MatchCorrelative(const PointCloud2& source, const LikelihoodGrid& grid,
+                                   const Pose2& guess, const CorrelativeOptions& options = {});
+
+}  // namespace slam2d

@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+#include "slam2d/frontend/icp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+namespace slam2d {
+
+const char* ToString(IcpStatus status) {
+  switch (status) {
+    case IcpStatus::kConverged:
+      return "converged";
+    case IcpStatus::kMaxIterations:
+      return "max_iterations";
+    case IcpStatus::kLowOverlap:
+      return "low_overlap";
+    case IcpStatus::kTooFewPoints:
+      return "too_few_points";
+    case IcpStatus::kTooFewCorrespondences:
+      return "too_few_correspondences";
+    case IcpStatus::kInvalidGuess:
+      return "invalid_guess";
+  }
+  return "unknown";
+}
+
+std::ostream& operator<<(std::ostream& os, const IcpResult& r) {
+  os << "IcpResult{" << ToString(r.status) << " T_target_source=" << r.T_target_source
+     << " iterations=" << r.iterations << " inliers=" << r.inliers << " ratio=" << r.inlier_ratio
+     << " rmse=" << r.rmse;
+  if (!r.message.empty()) os << " message=\"" << r.message << '"';
+  return os << '}';
+}
+
+std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const KdTree2& target,
+                                                const Pose2& T_target_source, double max_distance) {
+  const Eigen::Matrix2d R = T_target_source.rotation();
+  const Eigen::Vector2d t = T_target_source.translation();
+  std::vector<Correspondence> pairs;
+  pairs.reserve(source.size());
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    if (const auto hit = target.Nearest(R * source[i] + t, max_distance)) {
+      pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(hit->index),
+                       hit->distance_sq});
+    }
+  }
+  return pairs;
+}
+
+std::vector<Correspondence> TrimCorrespondences(std::vector<Correspondence> pairs,
+                                                double fraction) {
+  if (fraction >= 1.0 || pairs.empty()) return pairs;
+  const auto keep = static_cast<std::size_t>(
+      std::ceil(std::max(0.0, fraction) * static_cast<double>(pairs.size())));
+  if (keep == 0) return {};
+  std::nth_element(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(keep - 1),
+                   pairs.end(), [](const Correspondence& a, const Correspondence& b) {
+                     return a.distance_sq < b.distance_sq;
+                   });
+  pairs.resize(keep);
+  return pairs;
+}
+
+double KernelWeight(IcpKernel kernel, double scale, double r) {
+  switch (kernel) {
+    case IcpKernel::kNone:
+      return 1.0;
+    case IcpKernel::kHuber:
+      return r <= scale ? 1.0 : scale / r;
+    case IcpKernel::kCauchy:
+      return 1.0 / (1.0 + (r / scale) * (r / scale));
+  }
+  return 1.0;
+}
+
+PairMoments AccumulatePairs(const PointCloud2& source, const PointCloud2& target,
+                            const Pose2& T_target_source, const std::vector<Correspondence>& pairs,
+                            IcpKernel kernel, double kernel_scale) {
+  const Eigen::Matrix2d R = T_target_source.rotation();
+  const Eigen::Vector2d t = T_target_source.translation();
+  PairMoments m;
+  Eigen::Vector2d sum_q = Eigen::Vector2d::Zero(), sum_y = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d sum_qy = Eigen::Matrix2d::Zero();
+  for (const Correspondence& c : pairs) {
+    const Eigen::Vector2d q = R * source[c.source] + t;
+    const Eigen::Vector2d& y = target[c.target];
+    const double w = KernelWeight(kernel, kernel_scale, std::sqrt(c.distance_sq));
+    m.weight += w;
+    sum_q += w * q;
+    sum_y += w * y;
+    sum_qy += w * q * y.transpose();
+  }
+  if (m.weight <= 0.0) return m;
+  m.mean_source = sum_q / m.weight;
+  m.mean_target = sum_y / m.weight;
+  // sum w (q - mq)(y - my)^T = sum w q y^T - W mq my^T
+  m.cross = sum_qy - m.weight * m.mean_source * m.mean_target.transpose();
+  return m;
+}
+
+Pose2 SolveRigid(const PairMoments& m) {
+  if (m.weight <= 0.0) return Pose2::Identity();
+  const Eigen::Matrix2d& C = m.cross;
+  const double theta = std::atan2(C(0, 1) - C(1, 0), C(0, 0) + C(1, 1));
+  const Pose2 rotation(0.0, 0.0, theta);
+  return {m.mean_target - rotation.rotation() * m.mean_source, theta};
+}
+
+namespace {
+
+bool ValidOptions(const IcpOptions& o) {
+  return o.max_iterations > 0 && o.max_correspondence_distance > 0.0 &&
+         std::isfinite(o.max_correspondence_distance) && o.min_correspondence_distance > 0.0 &&
+         o.trim_fraction > 0.0 && (o.kernel == IcpKernel::kNone || o.kernel_scale > 0.0);
+}
+
+IcpResult Fail(IcpResult r, IcpStatus status, std::string message) {
+  r.status = status;
+  r.converged = false;
+  r.message = std::move(message);
+  return r;
+}
+
+}  // namespace
+
+IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
+                const IcpOptions& options) {
+  IcpResult result;
+  result.T_target_source = guess;
+  if (!guess.vector().allFinite()) {
+    return Fail(result, IcpStatus::kInvalidGuess, "initial guess is not finite");
+  }
+  if (!ValidOptions(options)) {
+    return Fail(result, IcpStatus::kInvalidGuess,
+                "invalid ICP options (non-positive gate, iterations or kernel scale)");
+  }
+  const std::size_t min_points = std::max<std::size_t>(options.min_points, 3);
+  if (source.size() < min_points || target.size() < min_points) {
+    return Fail(result, IcpStatus::kTooFewPoints,
+                "too few points: source " + std::to_string(source.size()) + ", target " +
+                    std::to_string(target.size()) + " (need " + std::to_string(min_points) + ")");
+  }
+  for (const Eigen::Vector2d& p : source) {
+    if (!p.allFinite())
+      return Fail(result, IcpStatus::kTooFewPoints, "source has a non-finite point");
+  }
+
+  Pose2 T = guess;
+  double gate = options.max_correspondence_distance;
+  double previous_mse = -1.0;
+  std::vector<Correspondence> pairs;
+  const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    result.iterations = iteration;
+    pairs =
+        TrimCorrespondences(FindCorrespondences(source, target, T, gate), options.trim_fraction);
+    if (pairs.size() < min_pairs) {
+      result.T_target_source = T;
+      return Fail(result, IcpStatus::kTooFewCorrespondences,
+                  std::to_string(pairs.size()) + " correspondences within " + std::to_string(gate) +
+                      " m at iteration " + std::to_string(iteration) + " (need " +
+                      std::to_string(min_pairs) + ")");
+    }
+    double sum_sq = 0.0;
+    for (const Correspondence& c : pairs) sum_sq += c.distance_sq;
+    const double mse = sum_sq / static_cast<double>(pairs.size());
+
+    const Pose2 step = SolveRigid(
+        AccumulatePairs(source, target.points(), T, pairs, options.kernel, options.kernel_scale));
+    T = step * T;
+    result.final_gate = gate;
+
+    const bool small_step = step.translation().norm() < options.translation_epsilon &&
+                            std::abs(step.theta()) < options.rotation_epsilon;
+    const bool small_change =
+        previous_mse >= 0.0 &&
+        std::abs(previous_mse - mse) <= options.relative_error_epsilon * previous_mse;
+    const double new_gate = std::clamp(options.gate_rmse_factor * std::sqrt(mse),
+                                       options.min_correspondence_distance, gate);
+    if (small_step || small_change) {
+      result.converged = true;
+      break;
+    }
+    // A shrinking gate drops the worst pairs and so lowers the error: it can delay the
+    // relative-change test but never fake it.
+    previous_mse = mse;
+    gate = new_gate;
+  }
+
+  result.T_target_source = T;
+  result.inliers = pairs.size();
+  result.inlier_ratio = static_cast<double>(pairs.size()) / static_cast<double>(source.size());
+  {
+    const Eigen::Matrix2d R = T.rotation();
+    const Eigen::Vector2d t = T.translation();
+    double sum_sq = 0.0;
+    for (const Correspondence& c : pairs)
+      sum_sq += (R * source[c.source] + t - target.points()[c.target]).squaredNorm();
+    result.rmse = std::sqrt(sum_sq / static_cast<double>(pairs.size()));
+  }
+  result.information = PointToLineInformation(source, target, T, pairs, options);
+  result.degeneracy = AnalyzeDegeneracy(result.information, options.degeneracy_ratio);
+
+  if (!result.converged) {
+    result.status = IcpStatus::kMaxIterations;
+    result.message =
+        "not converged after " + std::to_string(options.max_iterations) + " iterations";
+  } else if (result.inlier_ratio < options.min_inlier_ratio) {
+    result.converged = false;
+    result.status = IcpStatus::kLowOverlap;
+    result.message = "inlier ratio " + std::to_string(result.inlier_ratio) + " below " +
+                     std::to_string(options.min_inlier_ratio);
+  } else {
+    result.status = IcpStatus::kConverged;
+  }
+  return result;
+}
+
+}  // namespace slam2d

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// Every parameter of the SLAM pipeline, with its default. The YAML reader lives in tools/.
+#pragma once
+
+#include "slam2d/backend/optimizer.h"
+#include "slam2d/backend/robust_kernel.h"
+#include "slam2d/frontend/correlative_matcher.h"
+#include "slam2d/frontend/icp.h"
+#include "slam2d/frontend/preprocess.h"
+
+namespace slam2d {
+
+/// When a scan becomes a keyframe (a pose-graph node).
+struct KeyframeOptions {
+  double min_translation = 0.25;  ///< m moved since the last keyframe
+  double min_rotation = 0.25;     ///< rad turned since the last keyframe
+};
+
+/// The local map each scan is tracked against: the points of the last keyframes.
+struct LocalMapOptions {
+  int keyframes = 12;        ///< how many recent keyframes form the local map
+  double voxel_size = 0.05;  ///< m, voxel filter of the merged local map
+};
+
+/// Noise of the wheel odometry between two poses, used where ICP is degenerate or fails:
+/// sigma_xy = translation_noise * distance + floor, sigma_theta = rotation_noise * |angle| +
+/// translation_rotation_noise * distance + floor.
+struct OdometryNoise {
+  double translation_noise = 0.1;            ///< m per m
+  double rotation_noise = 0.1;               ///< rad per rad
+  double translation_rotation_noise = 0.05;  ///< rad per m
+  double translation_floor = 0.01;           ///< m
+  double rotation_floor = 0.005;             ///< rad
+};
+
+/// Model error added to every scan-match covariance: ICP's Hessian covariance ignores
+/// correlated and systematic errors and is far too confident on its own.
+struct MatchNoiseFloor {
+  double translation = 0.01;  ///< m (one sigma)
+  double rotation = 0.003;    ///< rad (one sigma)
+};
+
+/// Loop-closure candidate search and verification.
+struct LoopClosureOptions {
+  bool enabled = true;
+  /// Candidates lie within base_radius + sigma_scale * sigma of the current pose, where sigma
+  /// is the largest standard deviation of the current pose's marginal position covariance.
+  double base_radius = 1.5;        ///< m
+  double sigma_scale = 3.0;
+  double max_radius = 8.0;         ///< m
+  /// Keyframes closer than this along the travelled path are the recent chain, not loops.
+  double min_path_distance = 4.0;  ///< m
+  int max_candidates = 3;          ///< verified per keyframe: the nearest of each earlier traversal
+  /// A traversal tied by a closure within this many keyframes is not verified again.
+  int skip_after_closure = 4;
+  /// A candidate's submap: its keyframe and this many neighbours on each side.
+  int submap_half_width = 3;
+  double submap_radius = 12.0;     ///< m; submap points farther from the candidate are dropped
+  /// Acceptance: ICP converged with at least this inlier ratio and at most this RMSE...
+  double min_inlier_ratio = 0.6;
+  double max_rmse = 0.06;          ///< m
+  /// ...and the closure is consistent with the graph: Mahalanobis^2 of the residual against
+  /// the current estimate below this (chi2, 3 dof; 16.27 = 99.9%).
+  double chi2_gate = 16.27;
+  /// Below these uncertainties ICP from the estimate verifies a candidate directly; above,
+  /// a correlative search over +-window_sigmas sigma (clamped) finds ICP's starting point.
+  double icp_only_sigma = 0.1;         ///< m
+  double icp_only_sigma_theta = 0.03;  ///< rad
+  double window_sigmas = 3.0;
+  double min_linear_window = 0.3;      ///< m
+  double max_linear_window = 3.0;      ///< m
+  double min_angular_window = 0.1;     ///< rad
+  double max_angular_window = 0.5;     ///< rad
+  double min_correlative_score = 0.3;  ///< mean likelihood of the source points in [0, 1]
+  LikelihoodGridOptions grid;          ///< the candidate submap's likelihood field
+  /// Robust kernel on loop-closure edges in the back end (second line of defence).
+  RobustKernel kernel{RobustKernelType::kDcs, 1.0};
+};
+
+struct PipelineConfig {
+  PreprocessOptions preprocess;
+  KeyframeOptions keyframes;
+  LocalMapOptions local_map;
+  IcpOptions tracking_icp;
+  IcpOptions loop_icp;
+  OdometryNoise odometry_noise;
+  MatchNoiseFloor match_noise;
+  LoopClosureOptions loop_closure;
+  OptimizerOptions optimizer;  ///< used on each loop closure and at the end
+  int final_iterations = 30;   ///< iterations of the final optimisation
+};
+
+/// The defaults, tuned on Intel, ACES and the simulated datasets together.
+PipelineConfig DefaultPipelineConfig();
+
+}  // namespace slam2d

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+// What a pipeline run did: counts, per-stage times, degraded conditions.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace slam2d {
+
+struct PipelineStats {
+  std::size_t scans = 0;
+  std::size_t keyframes = 0;
+  std::size_t tracking_icp_failures = 0;    ///< scans placed by odometry alone
+  std::size_t degenerate_matches = 0;       ///< scans where ICP was degenerate (leaned on odometry)
+  std::size_t empty_scans = 0;              ///< scans with too few valid points
+  std::size_t timestamps_backwards = 0;     ///< scans stamped earlier than the one before
+  std::size_t beam_count_changes = 0;       ///< scans whose beam count differs from the previous
+  std::size_t loop_candidates = 0;          ///< candidates verified
+  std::size_t loop_closures = 0;            ///< accepted
+  std::size_t loop_rejected_icp = 0;        ///< ICP did not converge / low overlap / high RMSE
+  std::size_t loop_rejected_gate = 0;       ///< inconsistent with the graph (chi2 gate)
+  std::size_t optimizations = 0;            ///< re-optimisations on loop closure
+  std::vector<double> optimization_ms;      ///< latency of each re-optimisation
+  double preprocess_s = 0.0, tracking_s = 0.0, loop_search_s = 0.0, optimize_s = 0.0;
+  double final_optimize_s = 0.0;
+  double first_timestamp = 0.0, last_timestamp = 0.0;
+  std::vector<std::string> warnings;        ///< degraded conditions, said once each
+};
+
+}  // namespace slam2d

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// The SLAM pipeline: wires the front end (ICP tracking, loop closure) to the back end.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "slam2d/core/laser_scan.h"
+#include "slam2d/core/pose_graph.h"
+#include "slam2d/core/trajectory.h"
+#include "slam2d/pipeline/pipeline_config.h"
+#include "slam2d/pipeline/pipeline_stats.h"
+
+namespace slam2d {
+
+/// An accepted loop closure, for reports and drawing.
+struct LoopClosure {
+  NodeId from, to;
+  double inlier_ratio = 0.0;
+  double rmse = 0.0;
+  double chi2 = 0.0;  ///< Mahalanobis^2 against the estimate before it was added
+};
+
+/// Graph-based SLAM over a stream of laser scans (Grisetti et al. 2010): each scan is tracked
+/// by ICP against a local map of recent keyframes, with odometry as the initial guess; every
+/// keyframe becomes a node with a scan-match edge to the previous one; past keyframes near
+/// the current pose are verified as loop closures and each accepted closure re-optimises the
+/// graph incrementally. Scans are given in log order; every scan gets a pose, placed relative
+/// to its keyframe so it follows the keyframe's optimised pose.
+class SlamPipeline {
+ public:
+  explicit SlamPipeline(PipelineConfig config = DefaultPipelineConfig());
+  ~SlamPipeline();
+  SlamPipeline(const SlamPipeline&) = delete;
+  SlamPipeline& operator=(const SlamPipeline&) = delete;
+
+  /// Processes the next scan of the log.
+  void AddScan(const LaserScan& scan);
+  /// Runs the final optimisation. Call once after the last scan.
+  void Finish();
+
+  /// One pose per scan given, in the order given, stamped with the scan's timestamp.
+  Trajectory trajectory() const;
+  /// Keyframe nodes (stamped) and all edges.
+  const PoseGraph& graph() const;
+  const std::vector<LoopClosure>& loop_closures() const;
+  const PipelineStats& stats() const;
+  /// Keyframe scans' points in their robot frame, by node index (for maps of keyframes only).
+  std::size_t keyframe_scan_index(std::size_t node_index) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slam2d

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// Covariances of odometry and scan matches, and their fusion (internal to the pipeline).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "slam2d/core/pose2.h"
+#include "slam2d/pipeline/pipeline_config.h"
+
+namespace slam2d::pipeline {
+
+/// Covariance of an odometry increment T_prev_curr, in the frame of curr ([x, y, theta]).
+Eigen::Matrix3d OdometryCovariance(const Pose2& delta, const OdometryNoise& noise);
+
+/// Covariance of a scan match from its ICP information plus the model-error floor; a
+/// singular information (degenerate direction) gives a very large variance there.
+Eigen::Matrix3d MatchCovariance(const Eigen::Matrix3d& icp_information, const MatchNoiseFloor& floor);
+
+/// Inverse of a symmetric positive semi-definite 3x3 matrix, regularised so it is definite.
+Eigen::Matrix3d SafeInverse(const Eigen::Matrix3d& m);
+
+/// Fuses an ICP pose with the odometry prediction `guess`, both T_world_robot, as one
+/// Gauss-Newton step of the two-factor problem in guess's tangent space: the odometry holds
+/// the directions ICP cannot observe (a corridor's axis) and ICP holds the rest.
+Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_information,
+                       const Pose2& guess, const Eigen::Matrix3d& odometry_information);
+
+/// Propagates the covariance of T_world_a to T_world_b = T_world_a * T_a_b, where the
+/// increment has covariance `increment_cov` in frame b (first-order, world-frame Jacobians).
+Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
+                                    const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov);
+
+}  // namespace slam2d::pipeline

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+slam2d_add_tests(slam2d_backend_tests
+  test_se2_error.cpp
+  test_normal_equations.cpp
+  test_optimizer.cpp
+  test_incremental_optimizer.cpp
+  test_robust_kernel.cpp
+  test_posegraph_datasets.cpp
+)
+target_link_libraries(slam2d_backend_tests PRIVATE slam2d_backend slam2d_core)

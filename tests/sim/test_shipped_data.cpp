@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// The datasets in data/ are exactly what the simulator makes from their recorded seeds.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "shared_data.h"
+#include "slam2d/core/line_reader.h"
+#include "slam2d/sim/builtin_worlds.h"
+#include "slam2d/sim/simulator.h"
+
+namespace slam2d::sim {
+namespace {
+
+/// One shipped dataset; keep in sync with data/README.md.
+struct Shipped {
+  const char* dir;
+  const char* world;
+  std::uint64_t seed;
+  double rate_hz;
+};
+constexpr Shipped kShipped[] = {
+    {"office", "office", 1, 10.0},
+    {"corridor", "corridor", 2, 10.0},
+    {"building", "building", 3, 5.0},
+};
+
+std::string Bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Decompressed text (LineReader inflates gzip).
+std::string Text(const std::filesystem::path& p) {
+  LineReader lines(p.string());
+  std::string line, out;
+  while (lines.Next(line)) out += line + "\n";
+  return out;
+}
+
+class ShippedData : public ::testing::TestWithParam<Shipped> {};
+
+TEST_P(ShippedData, RegeneratesByteForByte) {
+  const Shipped d = GetParam();
+  const std::filesystem::path shipped = testing::SourcePath(std::string("data/") + d.dir);
+  ASSERT_TRUE(std::filesystem::exists(shipped / "log.clf.gz")) << shipped;
+  // What `slam2d simulate --world W --seed S --rate R --out DIR` does.
+  SimulationOptions o;
+  o.seed = d.seed;
+  o.motion.rate_hz = d.rate_hz;
+  const LidarOptions flaser = FlaserLidar(o.lidar.beams, o.lidar.max_range);
+  o.lidar.angle_min = flaser.angle_min;
+  o.lidar.angle_increment = flaser.angle_increment;
+  const World world = BuiltinWorld(d.world);
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("slam2d_shipped_" + std::to_string(::getpid()) + "_" + d.dir);
+  OutputOptions output;
+  output.header_comment = DescribeSimulation(world.name, o);
+  WriteSimulation(out.string(), world, Simulate(world, o), o, output);
+  for (const char* f : {"groundtruth.tum", "relations", "groundtruth_map.pgm", "groundtruth_map.yaml", "world.txt"}) {
+    EXPECT_TRUE(Bytes(out / f) == Bytes(shipped / f)) << d.dir << "/" << f << " differs from a fresh simulation";
+  }
+  // The log is compared decompressed: other zlib versions may compress the same text differently.
+  EXPECT_TRUE(Text(out / "log.clf.gz") == Text(shipped / "log.clf.gz")) << d.dir << "/log.clf.gz differs";
+  std::filesystem::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, ShippedData, ::testing::ValuesIn(kShipped),
+                         [](const ::testing::TestParamInfo<Shipped>& i) { return std::string(i.param.dir); });
+
+}  // namespace
+}  // namespace slam2d::sim

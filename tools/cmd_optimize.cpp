@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// `slam2d optimize IN -o OUT`: sparse pose-graph optimisation of a g2o / TORO / iSAM file.
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "slam2d/backend/optimizer.h"
+#include "slam2d/backend/spanning_tree.h"
+#include "slam2d/core/error.h"
+#include "slam2d/core/graph_io.h"
+
+namespace slam2d::tools {
+namespace {
+
+struct OptimizeArgs {
+  std::string input;
+  std::string output;
+  std::string solver = "lm";
+  int max_iterations = 100;
+  std::string robust = "none";
+  std::string robust_loops;
+  std::string init = "auto";
+  std::string factor = "auto";
+  double tolerance = 1e-10;
+  bool anchor_components = false;
+  bool quiet = false;
+};
+
+void Run(const OptimizeArgs& a) {
+  OptimizerOptions opt;
+  if (a.solver == "gn") {
+    opt.solver = Solver::kGaussNewton;
+  } else if (a.solver == "lm") {
+    opt.solver = Solver::kLevenbergMarquardt;
+  } else {
+    throw Error("--solver must be gn or lm, not '" + a.solver + "'");
+  }
+  if (a.max_iterations < 0) throw Error("--max-iterations must be >= 0");
+  opt.max_iterations = a.max_iterations;
+  opt.relative_chi2_tolerance = a.tolerance;
+  opt.SetAllKernels(ParseRobustKernel(a.robust));
+  if (!a.robust_loops.empty()) {
+    opt.SetKernel(EdgeKind::kLoopClosure, ParseRobustKernel(a.robust_loops));
+  }
+  if (a.factor == "simplicial") {
+    opt.factor_method = FactorMethod::kSimplicial;
+  } else if (a.factor == "supernodal") {
+    opt.factor_method = FactorMethod::kSupernodal;
+  } else if (a.factor != "auto") {
+    throw Error("--factor must be auto, simplicial or supernodal");
+  }
+  opt.anchor_components = a.anchor_components;
+  if (a.init != "auto" && a.init != "file" && a.init != "spanning-tree") {
+    throw Error("--init must be file or spanning-tree, not '" + a.init + "'");
+  }
+
+  GraphReadResult read = ReadGraph(a.input);
+  PoseGraph& graph = read.graph;
+  const bool tree = a.init == "spanning-tree" || (a.init == "auto" && !read.has_vertices);
+  if (a.init == "file" && !read.has_vertices) {
+    throw Error(a.input + " holds edges only; use --init spanning-tree (the default)");
+  }
+  if (tree) InitializeSpanningTree(graph);
+  std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s\n", a.input.c_str(),
+              ToString(read.format), graph.numNodes(), graph.numEdges(),
+              tree ? "spanning tree" : "file");
+  if (!a.quiet) {
+    std::printf("%4s %16s %12s %6s %11s %9s\n", "iter", "chi2", "lambda", "step", "max|dx|",
+                "time_ms");
+    opt.callback = [](const IterationStats& st) {
+      std::printf("%4d %16.6f %12.4g %6s %11.4g %9.3f\n", st.iteration, st.chi2, st.lambda,
+                  st.accepted ? "ok" : "reject", st.step_norm, st.total_s * 1e3);
+      std::fflush(stdout);
+    };
+  }
+  const OptimizationSummary s = Optimize(graph, opt);
+  WriteG2o(a.output, graph);
+  std::printf(
+      "final chi2 %.6f (initial %.6f), robust cost %.6f, %d iterations, %s, %s; total %.3f ms "
+      "(analysis %.3f, linearise %.3f, assemble %.3f, factor %.3f, solve %.3f); %d unknowns, "
+      "nnz(L) %ld, %s\n",
+      s.final_chi2, s.initial_chi2, s.final_cost, s.iterations,
+      s.converged ? "converged" : "not converged", ToString(s.stop_reason), s.total_s * 1e3,
+      s.analysis_s * 1e3, s.linearize_s * 1e3, s.assemble_s * 1e3, s.factor_s * 1e3,
+      s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.supernodal ? "supernodal" : "simplicial");
+}
+
+}  // namespace
+
+void RegisterOptimizeCommand(CLI::App& app) {
+  auto args = std::make_shared<OptimizeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "optimize", "Optimise a pose graph (g2o, TORO or iSAM; format auto-detected), write g2o");
+  cmd->add_option("input", args->input, "pose-graph file (.g2o, .graph, .txt, optionally .gz)")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "output g2o file (written atomically)")
+      ->required();
+  cmd->add_option("--solver", args->solver, "gn (Gauss-Newton) or lm (Levenberg-Marquardt)")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", args->max_iterations, "iteration cap")
+      ->capture_default_str();
+  cmd->add_option("--robust", args->robust,
+                  "robust kernel for all edges: none, huber, cauchy, dcs, optionally :param")
+      ->capture_default_str();
+  cmd->add_option("--robust-loops", args->robust_loops,
+                  "robust kernel for loop-closure edges only (overrides --robust for them)");
+  cmd->add_option("--init", args->init,
+                  "initial guess: file or spanning-tree (default: file when the file has "
+                  "vertices, else spanning-tree)");
+  cmd->add_option("--factor", args->factor, "CHOLMOD factorisation: auto, simplicial, supernodal")
+      ->capture_default_str();
+  cmd->add_option("--tolerance", args->tolerance, "stop on a relative chi2 decrease below this")
+      ->capture_default_str();
+  cmd->add_flag("--anchor-components", args->anchor_components,
+                "fix the first node of each disconnected component instead of failing");
+  cmd->add_flag("-q,--quiet", args->quiet, "no per-iteration lines");
+  cmd->callback([args]() { Run(*args); });
+}
+
+}  // namespace slam2d::tools

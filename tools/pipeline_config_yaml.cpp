@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+#include "pipeline_config_yaml.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <ostream>
+#include <sstream>
+#include <variant>
+#include <vector>
+
+#include "slam2d/core/error.h"
+
+namespace slam2d::tools {
+namespace {
+
+using Value = std::variant<double*, int*, bool*, std::size_t*, RobustKernel*, Solver*>;
+
+struct Entry {
+  std::string section;
+  std::string key;
+  Value value;
+  std::string meaning;
+  double min = -INFINITY;  // inclusive bounds for numbers
+  double max = INFINITY;
+};
+
+std::vector<Entry> Entries(PipelineConfig& c) {
+  auto& p = c.preprocess;
+  auto& kf = c.keyframes;
+  auto& lm = c.local_map;
+  auto& t = c.tracking_icp;
+  auto& l = c.loop_icp;
+  auto& on = c.odometry_noise;
+  auto& mn = c.match_noise;
+  auto& lc = c.loop_closure;
+  auto& o = c.optimizer;
+  return {
+      {"preprocess", "min_range", &p.min_range, "m; shorter readings are dropped", 0, 1e3},
+      {"preprocess", "max_range", &p.max_range, "m; longer and 'no return' readings are dropped", 0, 1e3},
+      {"preprocess", "voxel_size", &p.voxel_size, "m; voxel filter edge (0 = off)", 0, 10},
+      {"preprocess", "isolated_min_neighbors", &p.isolated_min_neighbors, "drop points with fewer neighbours (0 = off)", 0, 1e3},
+      {"preprocess", "isolated_radius", &p.isolated_radius, "m; neighbourhood of the isolated-point filter", 0, 10},
+      {"keyframes", "min_translation", &kf.min_translation, "m moved since the last keyframe for a new one", 0, 100},
+      {"keyframes", "min_rotation", &kf.min_rotation, "rad turned since the last keyframe for a new one", 0, 7},
+      {"local_map", "keyframes", &lm.keyframes, "recent keyframes merged into the tracking map", 1, 1000},
+      {"local_map", "voxel_size", &lm.voxel_size, "m; voxel filter of the merged local map (0 = off)", 0, 10},
+      {"tracking_icp", "max_iterations", &t.max_iterations, "ICP iteration cap", 1, 1000},
+      {"tracking_icp", "max_correspondence_distance", &t.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},
+      {"tracking_icp", "min_correspondence_distance", &t.min_correspondence_distance, "m; the gate never shrinks below this", 0.001, 100},
+      {"tracking_icp", "trim_fraction", &t.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
+      {"tracking_icp", "kernel_scale", &t.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
+      {"tracking_icp", "min_inlier_ratio", &t.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
+      {"tracking_icp", "min_residual_std", &t.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
+      {"loop_icp", "max_iterations", &l.max_iterations, "ICP iteration cap for loop closures", 1, 1000},
+      {"loop_icp", "max_correspondence_distance", &l.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},
+      {"loop_icp", "min_correspondence_distance", &l.min_correspondence_distance, "m; the gate never shrinks below this", 0.001, 100},
+      {"loop_icp", "trim_fraction", &l.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
+      {"loop_icp", "kernel_scale", &l.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
+      {"loop_icp", "min_inlier_ratio", &l.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
+      {"loop_icp", "min_residual_std", &l.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
+      {"odometry_noise", "translation_noise", &on.translation_noise, "m of std per m travelled", 0, 10},
+      {"odometry_noise", "rotation_noise", &on.rotation_noise, "rad of std per rad turned", 0, 10},
+      {"odometry_noise", "translation_rotation_noise", &on.translation_rotation_noise, "rad of std per m travelled", 0, 10},
+      {"odometry_noise", "translation_floor", &on.translation_floor, "m; std added to every increment", 1e-6, 10},
+      {"odometry_noise", "rotation_floor", &on.rotation_floor, "rad; std added to every increment", 1e-6, 10},
+      {"match_noise", "translation", &mn.translation, "m; model-error std added to every scan match", 0, 10},
+      {"match_noise", "rotation", &mn.rotation, "rad; model-error std added to every scan match", 0, 10},
+      {"loop_closure", "enabled", &lc.enabled, "search for loop closures at all"},
+      {"loop_closure", "base_radius", &lc.base_radius, "m; search radius with no uncertainty", 0, 1e3},
+      {"loop_closure", "sigma_scale", &lc.sigma_scale, "radius grows by this many position sigmas", 0, 100},
+      {"loop_closure", "max_radius", &lc.max_radius, "m; upper bound of the search radius", 0, 1e3},
+      {"loop_closure", "min_path_distance", &lc.min_path_distance, "m along the path: closer keyframes are the recent chain", 0, 1e4},
+      {"loop_closure", "max_candidates", &lc.max_candidates, "candidates verified per keyframe", 0, 1000},
+      {"loop_closure", "submap_radius", &lc.submap_radius, "m; candidate submap points within this of the candidate", 0.5, 1e3},
+      {"loop_closure", "skip_after_closure", &lc.skip_after_closure, "keyframes before a closed traversal is verified again", 0, 1000},
+      {"loop_closure", "submap_half_width", &lc.submap_half_width, "keyframes each side of a candidate in its submap", 0, 100},
+      {"loop_closure", "min_inlier_ratio", &lc.min_inlier_ratio, "accept only above this ICP overlap", 0, 1},
+      {"loop_closure", "max_rmse", &lc.max_rmse, "m; accept only below this ICP RMSE", 0, 10},
+      {"loop_closure", "chi2_gate", &lc.chi2_gate, "Mahalanobis^2 gate against the graph (3 dof)", 0, 1e9},
+      {"loop_closure", "icp_only_sigma", &lc.icp_only_sigma, "m; below this position sigma ICP alone verifies", 0, 100},
+      {"loop_closure", "icp_only_sigma_theta", &lc.icp_only_sigma_theta, "rad; below this heading sigma ICP alone verifies", 0, 7},
+      {"loop_closure", "window_sigmas", &lc.window_sigmas, "correlative search window in sigmas", 0, 100},
+      {"loop_closure", "min_linear_window", &lc.min_linear_window, "m; smallest correlative window (half width)", 0, 100},
+      {"loop_closure", "max_linear_window", &lc.max_linear_window, "m; largest correlative window (half width)", 0, 100},
+      {"loop_closure", "min_angular_window", &lc.min_angular_window, "rad; smallest heading window (half width)", 0, 3.2},
+      {"loop_closure", "max_angular_window", &lc.max_angular_window, "rad; largest heading window (half width)", 0, 3.2},
+      {"loop_closure", "min_correlative_score", &lc.min_correlative_score, "accept a correlative match above this score", 0, 1},
+      {"loop_closure", "grid_resolution", &lc.grid.resolution, "m; likelihood field cell of the correlative search", 0.005, 1},
+      {"loop_closure", "grid_sigma", &lc.grid.sigma, "m; likelihood field blur", 0.005, 1},
+      {"loop_closure", "kernel", &lc.kernel, "robust kernel on loop closures: none|huber|cauchy|dcs[:param]"},
+      {"optimizer", "solver", &o.solver, "gn|lm, used on each loop closure"},
+      {"optimizer", "max_iterations", &o.max_iterations, "iterations per re-optimisation", 1, 1000},
+      {"optimizer", "relative_chi2_tolerance", &o.relative_chi2_tolerance, "stop on this relative decrease", 0, 1},
+      {"optimizer", "step_tolerance", &o.step_tolerance, "stop on a step below this", 0, 1},
+      {"optimizer", "final_iterations", &c.final_iterations, "LM iterations of the final optimisation", 0, 1000},
+  };
+}
+
+std::string Format(const Value& v) {
+  std::ostringstream os;
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          os << (*p ? "true" : "false");
+        } else if constexpr (std::is_same_v<T, RobustKernel>) {
+          os << ToString(*p);
+        } else if constexpr (std::is_same_v<T, Solver>) {
+          os << (*p == Solver::kGaussNewton ? "gn" : "lm");
+        } else {
+          os << *p;
+        }
+      },
+      v);
+  return os.str();
+}
+
+void Assign(const Entry& e, const YAML::Node& node, const std::string& path) {
+  const std::size_t line = static_cast<std::size_t>(node.Mark().line + 1);
+  const std::string name = e.section + "." + e.key;
+  if (!node.IsScalar()) throw ParseError(path, line, name + ": expected a single value");
+  const std::string text = node.Scalar();
+  auto number = [&]() {
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      throw ParseError(path, line, name + ": '" + text + "' is not a number");
+    }
+    if (!std::isfinite(v) || v < e.min || v > e.max) {
+      std::ostringstream msg;
+      msg << name << ": " << text << " outside [" << e.min << ", " << e.max << "]";
+      throw ParseError(path, line, msg.str());
+    }
+    return v;
+  };
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          try {
+            *p = node.as<bool>();
+          } catch (const YAML::Exception&) {
+            throw ParseError(path, line, name + ": '" + text + "' is not true/false");
+          }
+        } else if constexpr (std::is_same_v<T, RobustKernel>) {
+          try {
+            *p = ParseRobustKernel(text);
+          } catch (const Error& err) {
+            throw ParseError(path, line, name + ": " + err.what());
+          }
+        } else if constexpr (std::is_same_v<T, Solver>) {
+          if (text == "gn") {
+            *p = Solver::kGaussNewton;
+          } else if (text == "lm") {
+            *p = Solver::kLevenbergMarquardt;
+          } else {
+            throw ParseError(path, line, name + ": '" + text + "' is not gn or lm");
+          }
+        } else if constexpr (std::is_same_v<T, double>) {
+          *p = number();
+        } else {
+          const double v = number();
+          if (v != std::floor(v)) throw ParseError(path, line, name + ": '" + text + "' is not an integer");
+          *p = static_cast<T>(v);
+        }
+      },
+      e.value);
+}
+
+}  // namespace
+
+PipelineConfig ReadPipelineConfig(const std::string& path) {
+  PipelineConfig config = DefaultPipelineConfig();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ParseError(path, 0, "cannot open config file");
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, static_cast<std::size_t>(e.mark.line + 1), "YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) return config;  // an empty file keeps every default
+  if (!root.IsMap()) throw ParseError(path, 1, "config must be a map of sections");
+  std::vector<Entry> entries = Entries(config);
+  for (const auto& section : root) {
+    const std::string s = section.first.as<std::string>();
+    const std::size_t sline = static_cast<std::size_t>(section.first.Mark().line + 1);
+    const bool known = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.section == s; });
+    if (!known) throw ParseError(path, sline, "unknown section '" + s + "'");
+    if (!section.second.IsMap()) throw ParseError(path, sline, "section '" + s + "' must be a map");
+    for (const auto& kv : section.second) {
+      const std::string k = kv.first.as<std::string>();
+      const auto it = std::find_if(entries.begin(), entries.end(),
+                                   [&](const Entry& e) { return e.section == s && e.key == k; });
+      if (it == entries.end()) {
+        throw ParseError(path, static_cast<std::size_t>(kv.first.Mark().line + 1),
+                         "unknown key '" + k + "' in section '" + s + "'");
+      }
+      Assign(*it, kv.second, path);
+    }
+  }
+  return config;
+}
+
+void PrintPipelineConfig(std::ostream& os, const PipelineConfig& config) {
+  PipelineConfig copy = config;
+  os << "# slam2d run configuration: every parameter with its default.\n"
+     << "# Pass a file with any subset of these to `slam2d run --config FILE.yaml`.\n";
+  std::string section;
+  for (const Entry& e : Entries(copy)) {
+    if (e.section != section) {
+      section = e.section;
+      os << section << ":\n";
+    }
+    const std::string line = "  " + e.key + ": " + Format(e.value);
+    os << line << std::string(line.size() < 44 ? 44 - line.size() : 1, ' ') << "# " << e.meaning << "\n";
+  }
+}
+
+}  // namespace slam2d::tools
