@@ -1,1 +1,20 @@
 # SPDX-License-Identifier: MIT
+# slam2d_backend: sparse SE(2) pose-graph optimisation (Gauss-Newton / Levenberg-Marquardt on
+# CHOLMOD). CHOLMOD stays inside sparse_cholesky.cpp; links slam2d_core only.
+find_package(CHOLMOD REQUIRED)
+add_library(slam2d_backend STATIC
+  src/graph_check.cpp
+  src/incremental_optimizer.cpp
+  src/normal_equations.cpp
+  src/optimizer.cpp
+  src/optimizer_core.cpp
+  src/robust_kernel.cpp
+  src/spanning_tree.cpp
+  src/sparse_cholesky.cpp
+)
+add_library(slam2d::backend ALIAS slam2d_backend)
+target_include_directories(slam2d_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+get_target_property(_cholmod_inc CHOLMOD::CHOLMOD INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(slam2d_backend SYSTEM PRIVATE ${_cholmod_inc})
+target_link_libraries(slam2d_backend PUBLIC slam2d_core PRIVATE CHOLMOD::CHOLMOD)
+slam2d_warnings(slam2d_backend)

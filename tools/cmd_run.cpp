@@ -149,6 +149,7 @@ void Run(const RunArgs& a) {
   j["keyframes"] = s.keyframes;
   j["loop_closures"] = {{"candidates_verified", s.loop_candidates},
                         {"accepted", s.loop_closures},
+                        {"added_by_refinement", s.refined_closures},
                         {"rejected_by_icp", s.loop_rejected_icp},
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},

@@ -33,8 +33,9 @@ void RunSimulate(const SimulateArgs& a) {
   }
   if (a.world.empty() || a.out.empty()) throw Error("simulate: --world and --out are required");
   if (std::abs(a.fov_deg - 180.0) > 1e-9) {
-    throw Error("simulate: CARMEN FLASER logs hold 180-degree front scans (CarmenReader assumes beam i at "
-                "-90 deg + i * 180/(n-1 or n)); --fov-deg must be 180");
+    throw Error(
+        "simulate: CARMEN FLASER logs hold 180-degree front scans (CarmenReader assumes beam i at "
+        "-90 deg + i * 180/(n-1 or n)); --fov-deg must be 180");
   }
   SimulationOptions o = a.options;
   const LidarOptions flaser = FlaserLidar(o.lidar.beams, o.lidar.max_range);
@@ -49,9 +50,11 @@ void RunSimulate(const SimulateArgs& a) {
   } else if (std::filesystem::exists(a.world)) {
     world = ReadWorld(a.world);
   } else {
-    throw Error("simulate: '" + a.world + "' is neither a built-in world (see --list-worlds) nor a file");
+    throw Error("simulate: '" + a.world +
+                "' is neither a built-in world (see --list-worlds) nor a file");
   }
-  const std::string name = world.name.empty() ? std::filesystem::path(a.world).stem().string() : world.name;
+  const std::string name =
+      world.name.empty() ? std::filesystem::path(a.world).stem().string() : world.name;
 
   const auto t0 = std::chrono::steady_clock::now();
   const SimulationResult result = Simulate(world, o);
@@ -65,11 +68,15 @@ void RunSimulate(const SimulateArgs& a) {
   const SimulationStats s = ComputeStats(result, o.lidar.max_range);
   const double sim_s = std::chrono::duration<double>(t1 - t0).count();
   const double write_s = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("world %s: %zu scans x %zu beams, %.1f s of robot time, %.1f m driven, %.0f deg turned\n",
-              name.c_str(), s.scans, o.lidar.beams, s.duration, s.path_length, s.total_rotation * 57.29577951308232);
+  std::printf(
+      "world %s: %zu scans x %zu beams, %.1f s of robot time, %.1f m driven, %.0f deg turned\n",
+      name.c_str(), s.scans, o.lidar.beams, s.duration, s.path_length,
+      s.total_rotation * 57.29577951308232);
   std::printf("odometry drift at the end: %.2f m (%.2f %% of the path), %.1f deg\n", s.final_drift,
-              s.path_length > 0 ? 100.0 * s.final_drift / s.path_length : 0.0, s.final_heading_drift * 57.29577951308232);
-  std::printf("relations: %zu; no-return readings: %.1f %%\n", result.relations.size(), 100.0 * s.no_return_fraction);
+              s.path_length > 0 ? 100.0 * s.final_drift / s.path_length : 0.0,
+              s.final_heading_drift * 57.29577951308232);
+  std::printf("relations: %zu; no-return readings: %.1f %%\n", result.relations.size(),
+              100.0 * s.no_return_fraction);
   std::printf("simulated in %.3f s, written in %.3f s to %s\n", sim_s, write_s, a.out.c_str());
 }
 
@@ -80,36 +87,55 @@ void RegisterSimulateCommand(CLI::App& app) {
   sim::SimulationOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "Simulate a robot with a 2-D lidar and wheel odometry in a polygonal world; writes OUT/log.clf.gz "
+      "Simulate a robot with a 2-D lidar and wheel odometry in a polygonal world; writes "
+      "OUT/log.clf.gz "
       "(FLASER + ODOM), groundtruth.tum, relations, groundtruth_map.pgm/.yaml and world.txt");
-  cmd->add_option("--world", args->world, "built-in world (office, corridor, hall, building) or a world file");
+  cmd->add_option("--world", args->world,
+                  "built-in world (office, corridor, hall, building) or a world file");
   cmd->add_option("--out", args->out, "output directory");
   cmd->add_flag("--list-worlds", args->list, "print the built-in worlds and exit");
-  cmd->add_option("--seed", o.seed, "random seed (the same seed gives byte-identical output)")->capture_default_str();
-  cmd->add_option("--max-scans", o.max_scans, "stop after this many scans (0 = whole tour)")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "random seed (the same seed gives byte-identical output)")
+      ->capture_default_str();
+  cmd->add_option("--max-scans", o.max_scans, "stop after this many scans (0 = whole tour)")
+      ->capture_default_str();
   cmd->add_flag("--no-gzip", args->no_gzip, "write log.clf instead of log.clf.gz");
   // Robot.
   cmd->add_option("--rate", o.motion.rate_hz, "lidar and odometry rate, Hz")->capture_default_str();
   cmd->add_option("--speed", o.motion.max_speed, "maximum speed, m/s")->capture_default_str();
-  cmd->add_option("--accel", o.motion.max_accel, "maximum acceleration, m/s^2")->capture_default_str();
-  cmd->add_option("--turn-rate", o.motion.max_turn_rate, "maximum turn rate, rad/s")->capture_default_str();
+  cmd->add_option("--accel", o.motion.max_accel, "maximum acceleration, m/s^2")
+      ->capture_default_str();
+  cmd->add_option("--turn-rate", o.motion.max_turn_rate, "maximum turn rate, rad/s")
+      ->capture_default_str();
   // Lidar.
-  cmd->add_option("--beams", o.lidar.beams, "beams per scan (181: 1 deg, 360: 0.5 deg)")->capture_default_str();
-  cmd->add_option("--fov-deg", args->fov_deg, "field of view, deg (FLASER: 180)")->capture_default_str();
-  cmd->add_option("--max-range", o.lidar.max_range, "m; no returns are stored at this value")->capture_default_str();
-  cmd->add_option("--range-sigma", o.lidar.range_sigma, "range noise, m (1 sigma)")->capture_default_str();
-  cmd->add_option("--dropout", o.lidar.dropout_probability, "per-beam probability of no return")->capture_default_str();
-  cmd->add_option("--spurious", o.lidar.spurious_probability, "per-beam probability of a random short return")
+  cmd->add_option("--beams", o.lidar.beams, "beams per scan (181: 1 deg, 360: 0.5 deg)")
       ->capture_default_str();
-  cmd->add_option("--people", o.lidar.people_per_scan, "expected people in view per scan")->capture_default_str();
+  cmd->add_option("--fov-deg", args->fov_deg, "field of view, deg (FLASER: 180)")
+      ->capture_default_str();
+  cmd->add_option("--max-range", o.lidar.max_range, "m; no returns are stored at this value")
+      ->capture_default_str();
+  cmd->add_option("--range-sigma", o.lidar.range_sigma, "range noise, m (1 sigma)")
+      ->capture_default_str();
+  cmd->add_option("--dropout", o.lidar.dropout_probability, "per-beam probability of no return")
+      ->capture_default_str();
+  cmd->add_option("--spurious", o.lidar.spurious_probability,
+                  "per-beam probability of a random short return")
+      ->capture_default_str();
+  cmd->add_option("--people", o.lidar.people_per_scan, "expected people in view per scan")
+      ->capture_default_str();
   // Odometry (Thrun et al., Probabilistic Robotics, Table 5.6).
-  cmd->add_option("--alpha1", o.odometry.alpha1, "rotation noise from rotation, rad^2/rad^2")->capture_default_str();
-  cmd->add_option("--alpha2", o.odometry.alpha2, "rotation noise from translation, rad^2/m^2")->capture_default_str();
-  cmd->add_option("--alpha3", o.odometry.alpha3, "translation noise from translation, m^2/m^2")->capture_default_str();
-  cmd->add_option("--alpha4", o.odometry.alpha4, "translation noise from rotation, m^2/rad^2")->capture_default_str();
-  cmd->add_option("--odom-trans-scale", o.odometry.translation_scale, "systematic odometry distance scale")
+  cmd->add_option("--alpha1", o.odometry.alpha1, "rotation noise from rotation, rad^2/rad^2")
       ->capture_default_str();
-  cmd->add_option("--odom-rot-scale", o.odometry.rotation_scale, "systematic odometry rotation scale")
+  cmd->add_option("--alpha2", o.odometry.alpha2, "rotation noise from translation, rad^2/m^2")
+      ->capture_default_str();
+  cmd->add_option("--alpha3", o.odometry.alpha3, "translation noise from translation, m^2/m^2")
+      ->capture_default_str();
+  cmd->add_option("--alpha4", o.odometry.alpha4, "translation noise from rotation, m^2/rad^2")
+      ->capture_default_str();
+  cmd->add_option("--odom-trans-scale", o.odometry.translation_scale,
+                  "systematic odometry distance scale")
+      ->capture_default_str();
+  cmd->add_option("--odom-rot-scale", o.odometry.rotation_scale,
+                  "systematic odometry rotation scale")
       ->capture_default_str();
   cmd->callback([args] { RunSimulate(*args); });
 }

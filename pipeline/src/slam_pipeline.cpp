@@ -8,6 +8,7 @@
 #include <cmath>
 #include <Eigen/Eigenvalues>
 #include <optional>
+#include <unordered_set>
 
 #include "motion_model.h"
 #include "slam2d/backend/incremental_optimizer.h"
@@ -377,6 +378,72 @@ struct SlamPipeline::Impl {
     scans.push_back({scan.timestamp, kf, KeyframePose(kf).between(T_world_last)});
   }
 
+  /// Dense refinement after the online pass: with loops closed the estimate is good enough
+  /// for ICP from it alone, so every keyframe is matched against the earlier traversals that
+  /// now lie within refine_radius, including those whose closure was missed online because
+  /// the drift was too large at the time.
+  std::size_t RefineClosures() {
+    const LoopClosureOptions& lc = config.loop_closure;
+    std::size_t added = 0;
+    std::unordered_set<std::uint64_t> linked;
+    auto key = [](std::size_t a, std::size_t b) {
+      return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+    };
+    for (const Edge& e : optimizer.graph().edges()) {
+      linked.insert(key(static_cast<std::size_t>(e.from.value), static_cast<std::size_t>(e.to.value)));
+    }
+    const std::size_t gap = 2 * static_cast<std::size_t>(lc.submap_half_width) + 1;
+    std::vector<Edge> new_edges;
+    for (std::size_t cur = 1; cur < keyframes.size(); cur += static_cast<std::size_t>(lc.refine_stride)) {
+      const Pose2 T_cur = KeyframePose(cur);
+      std::vector<std::pair<double, std::size_t>> runs;
+      std::size_t last = SIZE_MAX;
+      for (std::size_t k = 0; k < cur; ++k) {
+        if (keyframes[cur].path_distance - keyframes[k].path_distance < lc.min_path_distance) break;
+        const double d = (KeyframePose(k).translation() - T_cur.translation()).norm();
+        if (d > lc.refine_radius) continue;
+        if (last == SIZE_MAX || k - last > gap) {
+          runs.emplace_back(d, k);
+        } else if (d < runs.back().first) {
+          runs.back() = {d, k};
+        }
+        last = k;
+      }
+      std::sort(runs.begin(), runs.end());
+      int tried = 0;
+      for (const auto& [d, c] : runs) {
+        if (tried++ >= lc.max_candidates) break;
+        bool near_linked = false;
+        for (std::size_t o = (c >= gap ? c - gap : 0); o <= c + gap && !near_linked; ++o) {
+          near_linked = linked.count(key(o, cur)) != 0;
+        }
+        if (near_linked) continue;
+        const Pose2 guess = KeyframePose(c).between(T_cur);
+        const KdTree2 target(Submap(c));
+        const IcpResult r = Align(keyframes[cur].points, target, guess, config.loop_icp);
+        if (!UsableMatch(r) || r.inlier_ratio < lc.min_inlier_ratio || r.rmse > lc.max_rmse) continue;
+        const Pose2 correction = guess.between(r.T_target_source);
+        if (correction.translation().norm() > lc.refine_max_correction ||
+            std::abs(correction.theta()) > lc.refine_max_correction_theta) {
+          continue;
+        }
+        Edge e;
+        e.from = keyframes[c].id;
+        e.to = keyframes[cur].id;
+        e.measurement = r.T_target_source;
+        e.information = pipeline::SafeInverse(pipeline::MatchCovariance(r.information, config.match_noise));
+        e.information = 0.5 * (e.information + e.information.transpose());
+        e.kind = EdgeKind::kLoopClosure;
+        new_edges.push_back(e);
+        linked.insert(key(c, cur));
+        closures.push_back({e.from, e.to, r.inlier_ratio, r.rmse, 0.0});
+        ++added;
+      }
+    }
+    for (const Edge& e : new_edges) optimizer.AddEdge(e);
+    return added;
+  }
+
   void Finish() {
     if (!started) throw Error("no scan with enough valid points: nothing to map");
     const auto t0 = Clock::now();
@@ -389,6 +456,10 @@ struct SlamPipeline::Impl {
     o.relative_chi2_tolerance = 1e-9;
     o.step_tolerance = 1e-9;
     optimizer.Optimize(o);
+    if (config.loop_closure.enabled && config.loop_closure.refine_radius > 0.0) {
+      stats.refined_closures = RefineClosures();
+      if (stats.refined_closures > 0) optimizer.Optimize(o);
+    }
     stats.final_optimize_s = Seconds(t0);
   }
 

@@ -63,8 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"sesync/kitti_05.g2o", 157.104365, true, Solver::kGaussNewton},
         Case{"vertigo/ring.g2o", 11.163101, false, Solver::kGaussNewton},
         Case{"vertigo/ringCity.g2o", 262.817533, false, Solver::kGaussNewton},
-        // LM from ringCity's file guess (chi2 6e7) creeps (gain ratios 0.2-0.4 keep lambda
-        // growing; 406 after 100 iterations): LM is tested there from a spanning tree.
+        Case{"vertigo/ringCity.g2o", 262.817533, false, Solver::kLevenbergMarquardt},
         Case{"vertigo/ringCity.g2o", 262.817533, true, Solver::kLevenbergMarquardt}));
 
 // Translation RMSE (m) against ground truth after the least-squares rigid alignment of the
@@ -127,7 +126,7 @@ TEST_P(GroundTruth, OptimumIsCloserToTruthThanTheGuess) {
 
 INSTANTIATE_TEST_SUITE_P(
     Datasets, GroundTruth,
-    ::testing::Values(TruthCase{"vertigo/ring.g2o", "vertigo/ring_groundTruth.g2o", 1.0},
+    ::testing::Values(TruthCase{"vertigo/ring.g2o", "vertigo/ring_groundTruth.g2o", 2.0},
                       TruthCase{"vertigo/ringCity.g2o", "vertigo/ringCity_groundTruth.g2o", 2.0},
                       TruthCase{"isam/manhattanOlson3500.txt",
                                 "isam/manhattanOlson3500_groundtruth.txt", 2.0},

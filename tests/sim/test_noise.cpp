@@ -40,7 +40,8 @@ TEST(Rng, UniformAndNormalHaveTheirMoments) {
   for (int i = 0; i < n; ++i) u[i] = rng.Uniform();
   for (int i = 0; i < n; ++i) g[i] = rng.Normal(2.0, 0.5);
   const Moments mu = Stats(u), mg = Stats(g);
-  // Standard errors: 0.29/sqrt(n) = 6.5e-4 for the uniform mean, 0.5/sqrt(n) = 1.1e-3 for the normal.
+  // Standard errors: 0.29/sqrt(n) = 6.5e-4 for the uniform mean, 0.5/sqrt(n) = 1.1e-3 for the
+  // normal.
   EXPECT_NEAR(mu.mean, 0.5, 0.004);
   EXPECT_NEAR(mu.sd, std::sqrt(1.0 / 12.0), 0.003);
   EXPECT_NEAR(mg.mean, 2.0, 0.006);
@@ -144,7 +145,8 @@ TEST(OdometryModel, StandingStillDoesNotDrift) {
   Trajectory truth;
   for (int k = 0; k < 50; ++k) truth.push_back({0.1 * k, Pose2(3, 4, 1)});
   Rng rng(1);
-  for (const Pose2& p : SimulateOdometry(truth, OdometryNoise{}, rng)) EXPECT_TRUE(p.isApprox(Pose2(), 1e-15));
+  for (const Pose2& p : SimulateOdometry(truth, OdometryNoise{}, rng))
+    EXPECT_TRUE(p.isApprox(Pose2(), 1e-15));
 }
 
 }  // namespace

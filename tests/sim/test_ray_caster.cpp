@@ -15,7 +15,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 World Room(double half) {
   World w;
-  w.polygons.push_back({{{-half, -half}, {half, -half}, {half, half}, {-half, half}}, true, false, 0});
+  w.polygons.push_back(
+      {{{-half, -half}, {half, -half}, {half, half}, {-half, half}}, true, false, 0});
   return w;
 }
 
@@ -36,7 +37,8 @@ TEST(RayCaster, CircleSeenFromOutsideMatchesTheTangentGeometry) {
   EXPECT_NEAR(caster.Cast({0, 0}, 0.0, 30.0), 9.0, 1e-12);
   // Beam at angle a hits at t = 10 cos a - sqrt(1 - 100 sin^2 a).
   const double a = 0.05;
-  EXPECT_NEAR(caster.Cast({0, 0}, a, 30.0), 10 * std::cos(a) - std::sqrt(1 - 100 * std::sin(a) * std::sin(a)), 1e-12);
+  EXPECT_NEAR(caster.Cast({0, 0}, a, 30.0),
+              10 * std::cos(a) - std::sqrt(1 - 100 * std::sin(a) * std::sin(a)), 1e-12);
   EXPECT_EQ(caster.Cast({0, 0}, 0.2, 30.0), 30.0);  // sin(0.2) * 10 > 1: misses
 }
 
@@ -74,7 +76,8 @@ TEST(RayCaster, GridAgreesWithBruteForceOnRandomWalls) {
     const Eigen::Vector2d b = a + Eigen::Vector2d(rng.Uniform(-4, 4), rng.Uniform(-4, 4));
     w.polygons.push_back({{a, b}, false, false, 0});
   }
-  for (int i = 0; i < 20; ++i) w.pillars.push_back({{rng.Uniform(-20, 20), rng.Uniform(-20, 20)}, rng.Uniform(0.1, 1), 0});
+  for (int i = 0; i < 20; ++i)
+    w.pillars.push_back({{rng.Uniform(-20, 20), rng.Uniform(-20, 20)}, rng.Uniform(0.1, 1), 0});
   const RayCaster grid(w, 1.3);
   const std::vector<Segment> segs = w.Segments();
   for (int k = 0; k < 3000; ++k) {
@@ -98,8 +101,10 @@ TEST(RayCaster, GridAgreesWithBruteForceOnRandomWalls) {
       const double b = oc.dot(d), disc = b * b - (oc.squaredNorm() - c.radius * c.radius);
       if (disc < 0) continue;
       const double t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
-      if (t0 >= 0) expect = std::min(expect, t0);
-      else if (t1 >= 0) expect = std::min(expect, t1);
+      if (t0 >= 0)
+        expect = std::min(expect, t0);
+      else if (t1 >= 0)
+        expect = std::min(expect, t1);
     }
     ASSERT_NEAR(grid.Cast(o, a, max_range), expect, 1e-9) << "ray " << k;
   }

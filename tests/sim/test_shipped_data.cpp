@@ -57,21 +57,26 @@ TEST_P(ShippedData, RegeneratesByteForByte) {
   o.lidar.angle_min = flaser.angle_min;
   o.lidar.angle_increment = flaser.angle_increment;
   const World world = BuiltinWorld(d.world);
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("slam2d_shipped_" + std::to_string(::getpid()) + "_" + d.dir);
+  const std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                    ("slam2d_shipped_" + std::to_string(::getpid()) + "_" + d.dir);
   OutputOptions output;
   output.header_comment = DescribeSimulation(world.name, o);
   WriteSimulation(out.string(), world, Simulate(world, o), o, output);
-  for (const char* f : {"groundtruth.tum", "relations", "groundtruth_map.pgm", "groundtruth_map.yaml", "world.txt"}) {
-    EXPECT_TRUE(Bytes(out / f) == Bytes(shipped / f)) << d.dir << "/" << f << " differs from a fresh simulation";
+  for (const char* f : {"groundtruth.tum", "relations", "groundtruth_map.pgm",
+                        "groundtruth_map.yaml", "world.txt"}) {
+    EXPECT_TRUE(Bytes(out / f) == Bytes(shipped / f))
+        << d.dir << "/" << f << " differs from a fresh simulation";
   }
   // The log is compared decompressed: other zlib versions may compress the same text differently.
-  EXPECT_TRUE(Text(out / "log.clf.gz") == Text(shipped / "log.clf.gz")) << d.dir << "/log.clf.gz differs";
+  EXPECT_TRUE(Text(out / "log.clf.gz") == Text(shipped / "log.clf.gz"))
+      << d.dir << "/log.clf.gz differs";
   std::filesystem::remove_all(out);
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, ShippedData, ::testing::ValuesIn(kShipped),
-                         [](const ::testing::TestParamInfo<Shipped>& i) { return std::string(i.param.dir); });
+                         [](const ::testing::TestParamInfo<Shipped>& i) {
+                           return std::string(i.param.dir);
+                         });
 
 }  // namespace
 }  // namespace slam2d::sim

@@ -101,12 +101,21 @@ TEST_F(OfficeRun, RelationsScoreGroundTruthAtZeroAndOdometryClearlyNot) {
   EXPECT_LE(gt.max_translation, 1e-12);
   EXPECT_LE(gt.max_rotation, 1e-12);
   const RelationError od = Score(odom, result_->relations);
-  EXPECT_GT(od.mean_translation, 0.05);  // metres: loop relations span minutes of drift
-  EXPECT_GT(od.mean_rotation, 0.01);
+  EXPECT_GT(od.mean_translation, 0.01);  // m; mostly short local relations
+  EXPECT_GT(od.mean_rotation, 0.003);    // rad
+  std::vector<Relation> loops;
+  for (const Relation& r : result_->relations) {
+    if (r.t2 - r.t1 > 30.0) loops.push_back(r);
+  }
+  ASSERT_FALSE(loops.empty());
+  const RelationError od_loops = Score(odom, loops);
+  EXPECT_GT(od_loops.mean_translation, 0.2);  // loop relations span minutes of drift
+  EXPECT_GT(od_loops.mean_rotation, 0.02);
 
   // Through the files: the precision of the text formats (%.9g, %.10g) is the only error.
   std::map<double, Pose2> truth_file;
-  for (const StampedPose& p : ReadTum((*dir_ / "groundtruth.tum").string())) truth_file[p.timestamp] = p.pose;
+  for (const StampedPose& p : ReadTum((*dir_ / "groundtruth.tum").string()))
+    truth_file[p.timestamp] = p.pose;
   const std::vector<Relation> rel_file = ReadRelations((*dir_ / "relations").string());
   ASSERT_EQ(rel_file.size(), result_->relations.size());
   const RelationError gf = Score(truth_file, rel_file);
@@ -128,7 +137,8 @@ TEST_F(OfficeRun, CarmenReaderReadsTheLogBack) {
       ASSERT_EQ(s->ranges.size(), want.ranges.size());
       EXPECT_NEAR(s->angle_min, want.angle_min, 1e-12);
       EXPECT_NEAR(s->angle_increment, want.angle_increment, 1e-12);
-      for (std::size_t i = 0; i < want.ranges.size(); ++i) ASSERT_NEAR(s->ranges[i], want.ranges[i], 6e-4);
+      for (std::size_t i = 0; i < want.ranges.size(); ++i)
+        ASSERT_NEAR(s->ranges[i], want.ranges[i], 6e-4);
       EXPECT_TRUE(s->odometry.isApprox(want.odometry, 2e-6));
       ++scans;
     } else if (std::holds_alternative<OdometryRecord>(*rec)) {
@@ -146,11 +156,11 @@ TEST_F(OfficeRun, GroundTruthMapMatchesTheWorld) {
     return map.at(static_cast<int>(std::floor((x - map.origin.x()) / map.resolution)),
                   static_cast<int>(std::floor((y - map.origin.y()) / map.resolution)));
   };
-  EXPECT_EQ(cell(1.0, 1.0), 0);      // corridor: free
-  EXPECT_EQ(cell(4.2, 5.5), 0);      // room A1 through its door: free
+  EXPECT_EQ(cell(1.0, 1.0), 0);       // corridor: free
+  EXPECT_EQ(cell(4.2, 5.5), 0);       // room A1 through its door: free
   EXPECT_EQ(cell(12.01, 0.01), 100);  // the outer wall y = 0
-  EXPECT_EQ(cell(-0.5, 5.0), -1);    // outside the building
-  EXPECT_EQ(cell(3.0, 7.2), -1);     // inside the desk (solid)
+  EXPECT_EQ(cell(-0.5, 5.0), -1);     // outside the building
+  EXPECT_EQ(cell(3.0, 7.2), -1);      // inside the desk (solid)
   // Every ground-truth pose is in free space.
   for (const StampedPose& p : result_->ground_truth) ASSERT_EQ(cell(p.pose.x(), p.pose.y()), 0);
 }

@@ -64,11 +64,12 @@ TEST(WorldFormat, FormatParsesBackToTheSameWorld) {
 
 TEST(WorldFormat, SyntaxErrorsNameFileAndLine) {
   EXPECT_STREQ(ErrorOf("polygon 0 0 1 0 1 1\nstart 0.5 0.2 0\nfloor 1 2\n").what(),
-               "w.txt:3: unknown item 'floor' (expected name, wall, polygon, solid, box, pillar, start or waypoint)");
+               "w.txt:3: unknown item 'floor' (expected name, wall, polygon, solid, box, pillar, "
+               "start or waypoint)");
   EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 x\nstart 1 1 0\n").line(), 1u);
-  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10\nstart 1 1 0\n").line(), 1u);       // odd count
-  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 10\nstart 1 1\n").line(), 2u);      // missing heading
-  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 10\n").line(), 0u);                 // no start
+  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10\nstart 1 1 0\n").line(), 1u);        // odd count
+  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 10\nstart 1 1\n").line(), 2u);       // missing heading
+  EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 10\n").line(), 0u);                  // no start
   EXPECT_EQ(ErrorOf("wall 0 0 5 5\nstart 1 0 0\nbox 3 3 2 4\n").line(), 3u);  // inverted box
   EXPECT_EQ(ErrorOf("wall 0 0 5 0\nstart 1 1 0\npillar 3 3 -1\n").line(), 3u);
 }
@@ -76,19 +77,22 @@ TEST(WorldFormat, SyntaxErrorsNameFileAndLine) {
 TEST(WorldFormat, SelfIntersectingPolygonIsRejected) {
   const ParseError e = ErrorOf("# bow tie\n\npolygon 0 0 10 10 10 0 0 10\nstart 5 1 0\n");
   EXPECT_EQ(e.line(), 3u);
-  EXPECT_NE(std::string(e.what()).find("w.txt:3: self-intersecting polygon"), std::string::npos) << e.what();
-  EXPECT_EQ(ErrorOf("wall 0 0 4 0 4 4 2 -1\nstart 1 1 0\n").line(), 1u);  // polyline crossing itself
-  EXPECT_EQ(ErrorOf("wall 0 0 4 0 2 0\nstart 1 1 0\n").line(), 1u);       // folding back
+  EXPECT_NE(std::string(e.what()).find("w.txt:3: self-intersecting polygon"), std::string::npos)
+      << e.what();
+  EXPECT_EQ(ErrorOf("wall 0 0 4 0 4 4 2 -1\nstart 1 1 0\n").line(),
+            1u);                                                     // polyline crossing itself
+  EXPECT_EQ(ErrorOf("wall 0 0 4 0 2 0\nstart 1 1 0\n").line(), 1u);  // folding back
 }
 
 TEST(WorldFormat, WaypointInsideAWallIsRejected) {
   const std::string room = "polygon 0 0 10 0 10 6 0 6\nbox 4 2 6 4\nstart 1 1 0\n";
   ParseError e = ErrorOf(room + "waypoint 1 5\nwaypoint 5 3\n");  // inside the box
   EXPECT_EQ(e.line(), 5u);
-  EXPECT_NE(std::string(e.what()).find("w.txt:5: waypoint (5.000, 3.000) is inside a wall"), std::string::npos)
+  EXPECT_NE(std::string(e.what()).find("w.txt:5: waypoint (5.000, 3.000) is inside a wall"),
+            std::string::npos)
       << e.what();
-  EXPECT_EQ(ErrorOf(room + "waypoint 9.9 5\n").line(), 4u);          // closer than the robot radius
-  EXPECT_EQ(ErrorOf(room + "waypoint 12 3\n").line(), 4u);           // through the outer wall
+  EXPECT_EQ(ErrorOf(room + "waypoint 9.9 5\n").line(), 4u);  // closer than the robot radius
+  EXPECT_EQ(ErrorOf(room + "waypoint 12 3\n").line(), 4u);   // through the outer wall
   EXPECT_EQ(ErrorOf(room + "waypoint 1 5\nwaypoint 9 3\n").line(), 5u);  // leg crosses the box
   EXPECT_EQ(ErrorOf("polygon 0 0 10 0 10 6 0 6\nstart 0.1 1 0\n").line(), 2u);  // start in the wall
 }

@@ -37,7 +37,7 @@ struct OdometryNoise {
 /// correlated and systematic errors and is far too confident on its own.
 struct MatchNoiseFloor {
   double translation = 0.01;  ///< m (one sigma)
-  double rotation = 0.003;    ///< rad (one sigma)
+  double rotation = 0.0005;   ///< rad (one sigma)
 };
 
 /// Loop-closure candidate search and verification.
@@ -50,7 +50,7 @@ struct LoopClosureOptions {
   double max_radius = 8.0;         ///< m
   /// Keyframes closer than this along the travelled path are the recent chain, not loops.
   double min_path_distance = 4.0;  ///< m
-  int max_candidates = 3;          ///< verified per keyframe: the nearest of each earlier traversal
+  int max_candidates = 5;          ///< verified per keyframe: the nearest of each earlier traversal
   /// A traversal tied by a closure within this many keyframes is not verified again.
   int skip_after_closure = 4;
   /// A candidate's submap: its keyframe and this many neighbours on each side.
@@ -73,6 +73,13 @@ struct LoopClosureOptions {
   double max_angular_window = 0.5;     ///< rad
   double min_correlative_score = 0.3;  ///< mean likelihood of the source points in [0, 1]
   LikelihoodGridOptions grid;          ///< the candidate submap's likelihood field
+  /// Dense refinement after the online pass: ICP-only closures between keyframes within
+  /// refine_radius of each other in the closed-loop estimate (0 = off), every refine_stride-th
+  /// keyframe, accepted when the correction is below the bounds.
+  double refine_radius = 1.0;              ///< m
+  int refine_stride = 2;
+  double refine_max_correction = 0.3;      ///< m
+  double refine_max_correction_theta = 0.1;  ///< rad
   /// Robust kernel on loop-closure edges in the back end (second line of defence).
   RobustKernel kernel{RobustKernelType::kDcs, 1.0};
 };

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// Sparse pose-graph optimisation: Gauss-Newton and Levenberg-Marquardt on CHOLMOD.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "slam2d/backend/normal_equations.h"
+#include "slam2d/backend/robust_kernel.h"
+#include "slam2d/backend/sparse_cholesky.h"
+#include "slam2d/core/pose_graph.h"
+
+namespace slam2d {
+
+enum class Solver { kGaussNewton, kLevenbergMarquardt };
+
+enum class StopReason {
+  kRelativeDecrease,  ///< relative decrease of the cost below relative_chi2_tolerance
+  kSmallStep,         ///< max |dx| below step_tolerance
+  kMaxIterations,
+  kNoProgress,        ///< LM: lambda grew past its limit without an accepted step
+  kNothingToDo,       ///< no free node or no edge
+};
+const char* ToString(StopReason reason);
+
+/// One iteration (one factorisation). Times in seconds.
+struct IterationStats {
+  int iteration = 0;
+  double chi2 = 0.0;         ///< g2o chi2 (sum e^T Omega e) after the iteration
+  double robust_cost = 0.0;  ///< sum rho(e^T Omega e) after the iteration
+  double lambda = 0.0;       ///< LM damping used (0 for GN)
+  bool accepted = true;      ///< LM: step accepted
+  double step_norm = 0.0;    ///< max |dx| of the step
+  double linearize_s = 0.0, assemble_s = 0.0, factor_s = 0.0, solve_s = 0.0, total_s = 0.0;
+};
+
+struct OptimizerOptions {
+  Solver solver = Solver::kLevenbergMarquardt;
+  int max_iterations = 100;
+  /// Stop when (F_prev - F) / F < this after an accepted step (F: robust cost).
+  double relative_chi2_tolerance = 1e-10;
+  /// Stop when the largest component of an accepted step is below this (m / rad).
+  double step_tolerance = 1e-9;
+  /// LM damping (H + lambda D) dx = -b. With `lm_scale_by_diagonal` D = diag(H) (Marquardt's
+  /// scaling, as Ceres does) and the initial lambda is tau; otherwise D = I and the initial
+  /// lambda is tau * max diag(H) (Madsen et al. 2004, sec. 3.2). lambda then follows Nielsen's
+  /// rule: accepted step (gain ratio rho > 0): lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2;
+  /// rejected: lambda *= nu, nu *= 2.
+  bool lm_scale_by_diagonal = true;
+  double lm_tau = 1e-5;
+  /// LM: give up after this many rejected steps in a row.
+  int lm_max_rejections = 12;
+  /// Robust kernel per EdgeKind (index static_cast<int>(kind)); kNone by default.
+  KernelSet kernels{};
+  FactorMethod factor_method = FactorMethod::kAuto;
+  /// See ChooseFixedNodes: fix the first node of every component that has no fixed node
+  /// instead of failing.
+  bool anchor_components = false;
+  /// Called after every iteration.
+  std::function<void(const IterationStats&)> callback;
+
+  void SetKernel(EdgeKind kind, RobustKernel kernel) { kernels[static_cast<int>(kind)] = kernel; }
+  void SetAllKernels(RobustKernel kernel) { kernels.fill(kernel); }
+};
+
+struct OptimizationSummary {
+  double initial_chi2 = 0.0, final_chi2 = 0.0;
+  double initial_cost = 0.0, final_cost = 0.0;  ///< robust costs (= chi2 without kernels)
+  int iterations = 0;
+  int factorizations = 0;
+  bool converged = false;
+  StopReason stop_reason = StopReason::kMaxIterations;
+  int dimension = 0;               ///< number of unknowns
+  long factor_nonzeros = 0;        ///< nnz(L)
+  bool supernodal = false;
+  bool reused_analysis = false;    ///< the symbolic factorisation was reused from before
+  double analysis_s = 0.0, linearize_s = 0.0, assemble_s = 0.0, factor_s = 0.0, solve_s = 0.0;
+  double total_s = 0.0;
+  std::vector<IterationStats> history;
+};
+
+/// Minimises F(x) = sum rho(e_ij^T Omega_ij e_ij) over the free nodes of `graph` (Grisetti
+/// et al. 2010), updating the poses in place (x <- x + dx, angles wrapped). Validates the
+/// graph first (ValidateGraph) and fixes the gauge with ChooseFixedNodes; throws
+/// slam2d::Error on bad graphs. GN: x += dx with H dx = -b. LM: (H + lambda I) dx = -b, lambda
+/// adapted on the gain ratio with Nielsen's rule.
+OptimizationSummary Optimize(PoseGraph& graph, const OptimizerOptions& options = {});
+
+}  // namespace slam2d

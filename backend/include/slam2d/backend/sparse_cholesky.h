@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// Sparse Cholesky factorisation of a symmetric positive-definite matrix, on CHOLMOD.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+
+namespace slam2d {
+
+/// Which CHOLMOD factorisation to use. Debian's supernodal CHOLMOD opens a hard-coded
+/// 4-thread OpenMP region per supernode, which costs more than it gains on small 2-D graphs
+/// (see bench/RESULTS.md), so kAuto picks simplicial LDL^T below `kSupernodalMinDimension`.
+enum class FactorMethod { kAuto, kSimplicial, kSupernodal };
+
+/// Dimension from which kAuto chooses the supernodal factorisation.
+inline constexpr int kSupernodalMinDimension = 1 << 30;
+
+/// A CHOLMOD factorisation of an n x n symmetric matrix given by its upper triangle in
+/// compressed-column form. The fill-reducing ordering and symbolic analysis run once per
+/// pattern (on the first Factorize after SetPattern) and are reused for every refactorisation
+/// with new values. The ordering is AMD on the graph of `block`-sized blocks (so each node's
+/// unknowns stay together), expanded to the scalar unknowns. CHOLMOD types stay in the .cpp.
+class SparseCholesky {
+ public:
+  explicit SparseCholesky(FactorMethod method = FactorMethod::kAuto);
+  ~SparseCholesky();
+  SparseCholesky(SparseCholesky&&) noexcept;
+  SparseCholesky& operator=(SparseCholesky&&) noexcept;
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  /// Sets the pattern (row indices sorted within each column, upper triangle incl. the
+  /// diagonal); drops any previous analysis and factor. `block` must divide n.
+  void SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                  int block = 1);
+  /// The value array matching the pattern; write new values here before Factorize().
+  std::span<double> values();
+  /// Numeric factorisation (analysis first when the pattern is new). Returns false when the
+  /// matrix is not positive definite (the factor is then unusable).
+  bool Factorize();
+  /// Solves A x = rhs with the current factor (reuses its workspace).
+  void Solve(std::span<const double> rhs, std::span<double> x);
+  /// Solves A X = RHS for several right-hand sides.
+  Eigen::MatrixXd Solve(const Eigen::MatrixXd& rhs);
+
+  int dimension() const;
+  /// Number of symbolic analyses (ordering + symbolic factorisation) run so far.
+  int analyses() const;
+  /// Number of nonzeros in the factor L (0 before the first analysis).
+  long factor_nonzeros() const;
+  bool supernodal() const;
+  /// Seconds spent in the last analysis.
+  double analysis_seconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slam2d

@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+#include "optimizer_core.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "slam2d/backend/graph_check.h"
+#include "slam2d/backend/se2_error.h"
+#include "slam2d/core/error.h"
+
+namespace slam2d::detail {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct Cost {
+  double chi2 = 0.0;
+  double robust = 0.0;
+};
+
+Cost Evaluate(const PoseGraph& graph, const KernelSet& kernels,
+              const std::vector<Node>& nodes, const std::vector<int>& ends) {
+  Cost c;
+  const auto& edges = graph.edges();
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const Edge& edge = edges[e];
+    const Eigen::Vector3d err =
+        EdgeError(nodes[ends[2 * e]].pose, nodes[ends[2 * e + 1]].pose, edge.measurement);
+    const double s = err.dot(edge.information * err);
+    c.chi2 += s;
+    c.robust += EvaluateKernel(kernels[static_cast<int>(edge.kind)], s).cost;
+  }
+  return c;
+}
+
+}  // namespace
+
+OptimizerCore::OptimizerCore(const PoseGraph& graph, const OptimizerOptions& options)
+    : eq_(graph, ChooseFixedNodes(graph, options.anchor_components)),
+      chol_(options.factor_method),
+      method_(options.factor_method) {
+  chol_.SetPattern(eq_.dimension(), eq_.col_ptr(), eq_.row_idx(), 3);
+  dx_ = Eigen::VectorXd::Zero(eq_.dimension());
+  rhs_ = Eigen::VectorXd::Zero(eq_.dimension());
+}
+
+bool OptimizerCore::FactorWithLambda(double lambda) {
+  const std::span<double> v = chol_.values();
+  std::copy(eq_.values().begin(), eq_.values().end(), v.begin());
+  if (lambda != 0.0) {
+    for (std::size_t k = 0; k < eq_.diagonal().size(); ++k) v[eq_.diagonal()[k]] += lambda * damping_[k];
+  }
+  return chol_.Factorize();
+}
+
+void OptimizerCore::UpdateDamping(bool scale_by_diagonal) {
+  damping_.resize(eq_.diagonal().size());
+  for (std::size_t k = 0; k < damping_.size(); ++k) {
+    damping_[k] = scale_by_diagonal ? std::max(eq_.values()[eq_.diagonal()[k]], 1e-6) : 1.0;
+  }
+}
+
+void OptimizerCore::ApplyStep(PoseGraph& graph, const Eigen::VectorXd& dx, double scale) {
+  auto& nodes = graph.nodes();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const int o = eq_.OffsetOf(i);
+    if (o < 0) continue;
+    const Pose2& p = nodes[i].pose;
+    nodes[i].pose =
+        Pose2(p.x() + scale * dx[o], p.y() + scale * dx[o + 1], p.theta() + scale * dx[o + 2]);
+  }
+}
+
+OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions& options) {
+  const auto t_start = Clock::now();
+  OptimizationSummary sum;
+  sum.dimension = eq_.dimension();
+  sum.reused_analysis = chol_.analyses() > 0;
+  const bool lm = options.solver == Solver::kLevenbergMarquardt;
+  const KernelSet& kernels = options.kernels;
+
+  std::vector<int> ends(2 * graph.numEdges());
+  for (std::size_t e = 0; e < graph.numEdges(); ++e) {
+    ends[2 * e] = static_cast<int>(graph.IndexOf(graph.edges()[e].from));
+    ends[2 * e + 1] = static_cast<int>(graph.IndexOf(graph.edges()[e].to));
+  }
+
+  NormalEquations::FillStats fill = eq_.Fill(graph, kernels);
+  sum.linearize_s += fill.linearize_s;
+  sum.assemble_s += fill.assemble_s;
+  sum.initial_chi2 = sum.final_chi2 = fill.chi2;
+  sum.initial_cost = sum.final_cost = fill.robust_cost;
+  exact_factor_ = false;
+  if (eq_.dimension() == 0 || graph.numEdges() == 0) {
+    sum.converged = true;
+    sum.stop_reason = StopReason::kNothingToDo;
+    sum.total_s = Since(t_start);
+    return sum;
+  }
+
+  Cost cost{fill.chi2, fill.robust_cost};
+  double lambda = 0.0, nu = 2.0;
+  UpdateDamping(lm && options.lm_scale_by_diagonal);
+  if (lm) {
+    double max_diag = 0.0;
+    for (int d : eq_.diagonal()) max_diag = std::max(max_diag, eq_.values()[d]);
+    lambda = options.lm_scale_by_diagonal ? options.lm_tau : options.lm_tau * max_diag;
+  }
+  bool need_fill = false;
+  int rejections = 0;
+  sum.stop_reason = StopReason::kMaxIterations;
+  IterationStats st;
+  st.linearize_s = fill.linearize_s;
+  st.assemble_s = fill.assemble_s;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    const auto t_iter = Clock::now();
+    st.iteration = it;
+    if (need_fill) {
+      fill = eq_.Fill(graph, kernels);
+      st.linearize_s = fill.linearize_s;
+      st.assemble_s = fill.assemble_s;
+      sum.linearize_s += fill.linearize_s;
+      sum.assemble_s += fill.assemble_s;
+      need_fill = false;
+      UpdateDamping(lm && options.lm_scale_by_diagonal);
+    }
+    auto t = Clock::now();
+    const int analyses_before = chol_.analyses();
+    const bool ok = FactorWithLambda(lm ? lambda : 0.0);
+    st.factor_s = Since(t);
+    if (chol_.analyses() != analyses_before) {
+      sum.analysis_s += chol_.analysis_seconds();
+      st.factor_s -= chol_.analysis_seconds();
+    }
+    sum.factor_s += st.factor_s;
+    ++sum.factorizations;
+    st.lambda = lm ? lambda : 0.0;
+    st.solve_s = 0.0;
+    if (!ok) {
+      if (!lm) {
+        throw Error("Gauss-Newton: H is not positive definite (under-constrained graph or"
+                    " degenerate information); try Levenberg-Marquardt");
+      }
+      lambda *= nu;
+      nu *= 2.0;
+      st.accepted = false;
+      st.chi2 = cost.chi2;
+      st.robust_cost = cost.robust;
+      st.step_norm = 0.0;
+    } else {
+      t = Clock::now();
+      rhs_ = -eq_.b();
+      chol_.Solve({rhs_.data(), static_cast<std::size_t>(rhs_.size())},
+                  {dx_.data(), static_cast<std::size_t>(dx_.size())});
+      st.solve_s = Since(t);
+      sum.solve_s += st.solve_s;
+      st.step_norm = dx_.cwiseAbs().maxCoeff();
+      if (!std::isfinite(st.step_norm)) throw Error("the linear solve produced a non-finite step");
+      saved_.resize(graph.numNodes());
+      for (std::size_t i = 0; i < graph.numNodes(); ++i) saved_[i] = graph.nodes()[i].pose;
+      ApplyStep(graph, dx_, 1.0);
+      const Cost next = Evaluate(graph, kernels, graph.nodes(), ends);
+      bool accept = true;
+      if (lm) {
+        double predicted = -dx_.dot(eq_.b());
+        for (int k = 0; k < dx_.size(); ++k) predicted += lambda * damping_[k] * dx_[k] * dx_[k];
+        const double rho = (cost.robust - next.robust) / predicted;
+        accept = std::isfinite(next.robust) && predicted > 0.0 && rho > 0.0;
+        if (accept) {
+          lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+          nu = 2.0;
+        } else {
+          for (std::size_t i = 0; i < graph.numNodes(); ++i) graph.nodes()[i].pose = saved_[i];
+          lambda *= nu;
+          nu *= 2.0;
+        }
+      }
+      const double rel = (cost.robust - next.robust) / std::max(next.robust, 1e-300);
+      st.accepted = accept;
+      if (accept) {
+        cost = next;
+        need_fill = true;
+        rejections = 0;
+      } else {
+        ++rejections;
+      }
+      st.chi2 = cost.chi2;
+      st.robust_cost = cost.robust;
+      const bool small_step = st.step_norm < options.step_tolerance;
+      const bool flat = rel < options.relative_chi2_tolerance &&
+                        (accept ? rel >= 0.0 : -rel < options.relative_chi2_tolerance);
+      if (small_step || flat) {
+        sum.converged = true;
+        sum.stop_reason = small_step ? StopReason::kSmallStep : StopReason::kRelativeDecrease;
+      }
+    }
+    if (!st.accepted && !sum.converged) {
+      if (!ok) ++rejections;
+      if (rejections >= options.lm_max_rejections) sum.stop_reason = StopReason::kNoProgress;
+    }
+    st.total_s = Since(t_iter) + (it == 1 ? sum.linearize_s + sum.assemble_s : 0.0);
+    sum.iterations = it;
+    sum.history.push_back(st);
+    if (options.callback) options.callback(st);
+    if (sum.converged || sum.stop_reason == StopReason::kNoProgress) break;
+  }
+  sum.final_chi2 = cost.chi2;
+  sum.final_cost = cost.robust;
+  sum.factor_nonzeros = chol_.factor_nonzeros();
+  sum.supernodal = chol_.supernodal();
+  sum.total_s = Since(t_start);
+  return sum;
+}
+
+Eigen::Matrix3d OptimizerCore::Marginal(const PoseGraph& graph, const KernelSet& kernels,
+                                        std::size_t i) {
+  const int o = eq_.OffsetOf(i);
+  if (o < 0) return Eigen::Matrix3d::Zero();
+  if (!exact_factor_) {
+    eq_.Fill(graph, kernels);
+    UpdateDamping(false);
+    if (!FactorWithLambda(0.0)) {
+      throw Error("marginal covariance: H is not positive definite at the current estimate");
+    }
+    exact_factor_ = true;
+  }
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
+  rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
+  const Eigen::MatrixXd cols = chol_.Solve(rhs);
+  const Eigen::Matrix3d block = cols.block<3, 3>(o, 0);
+  return 0.5 * (block + block.transpose());
+}
+
+}  // namespace slam2d::detail

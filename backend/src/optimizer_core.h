@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+// Private: the state the optimiser keeps between runs on one graph structure.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "slam2d/backend/normal_equations.h"
+#include "slam2d/backend/optimizer.h"
+#include "slam2d/backend/sparse_cholesky.h"
+
+namespace slam2d::detail {
+
+/// Pattern, symbolic factorisation and buffers for one graph structure (node/edge set and
+/// fixed set). Rebuilt by the owner when the structure changes; values may change freely.
+class OptimizerCore {
+ public:
+  OptimizerCore(const PoseGraph& graph, const OptimizerOptions& options);
+  OptimizationSummary Run(PoseGraph& graph, const OptimizerOptions& options);
+  /// 3x3 block of H^-1 of node index i at the graph's current poses (zero when fixed).
+  Eigen::Matrix3d Marginal(const PoseGraph& graph, const KernelSet& kernels, std::size_t i);
+  int analyses() const { return chol_.analyses(); }
+  /// Call when poses changed outside Run (invalidates the cached factor for marginals).
+  void PosesChanged() { exact_factor_ = false; }
+
+ private:
+  bool FactorWithLambda(double lambda);
+  void UpdateDamping(bool scale_by_diagonal);
+  void ApplyStep(PoseGraph& graph, const Eigen::VectorXd& dx, double scale);
+
+  NormalEquations eq_;
+  SparseCholesky chol_;
+  FactorMethod method_;
+  Eigen::VectorXd dx_, rhs_;
+  std::vector<Pose2> saved_;
+  std::vector<double> damping_;  // LM: D in (H + lambda D) dx = -b
+  bool exact_factor_ = false;  // the factor is of the undamped H at the current poses
+};
+
+}  // namespace slam2d::detail

@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+// The only file that includes cholmod.h.
+#include "slam2d/backend/sparse_cholesky.h"
+
+#include <amd.h>
+#include <cholmod.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <vector>
+
+#include "slam2d/core/error.h"
+
+namespace slam2d {
+
+struct SparseCholesky::Impl {
+  FactorMethod method;
+  cholmod_common c{};
+  cholmod_sparse* A = nullptr;
+  cholmod_factor* L = nullptr;
+  cholmod_dense* B = nullptr;
+  cholmod_dense* X = nullptr;
+  cholmod_dense* Y = nullptr;
+  cholmod_dense* E = nullptr;
+  std::vector<int> perm;
+  int n = 0;
+  int analyses = 0;
+  double analysis_s = 0.0;
+  bool factor_ok = false;
+
+  explicit Impl(FactorMethod m) : method(m) {
+    cholmod_start(&c);
+    c.print = 0;
+    c.error_handler = nullptr;
+  }
+  ~Impl() {
+    FreeAll();
+    cholmod_finish(&c);
+  }
+  void FreeAll() {
+    if (A) cholmod_free_sparse(&A, &c);
+    if (L) cholmod_free_factor(&L, &c);
+    if (B) cholmod_free_dense(&B, &c);
+    if (X) cholmod_free_dense(&X, &c);
+    if (Y) cholmod_free_dense(&Y, &c);
+    if (E) cholmod_free_dense(&E, &c);
+    factor_ok = false;
+  }
+  bool UseSupernodal() const {
+    switch (method) {
+      case FactorMethod::kSimplicial:
+        return false;
+      case FactorMethod::kSupernodal:
+        return true;
+      case FactorMethod::kAuto:
+        break;
+    }
+    return n >= kSupernodalMinDimension;
+  }
+};
+
+SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
+SparseCholesky::~SparseCholesky() = default;
+SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
+SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
+
+namespace {
+
+// AMD on the block graph, expanded so that block k's unknowns are consecutive.
+std::vector<int> BlockAmdOrdering(int n, std::span<const int> col_ptr,
+                                  std::span<const int> row_idx, int block) {
+  const int nb = n / block;
+  std::vector<int> bp(nb + 1, 0), bi;
+  bi.reserve(col_ptr[n] / (block * block) + nb);
+  for (int cb = 0; cb < nb; ++cb) {
+    const int j = cb * block;  // the first scalar column of the block column
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int rb = row_idx[k] / block;
+      if (bi.size() == static_cast<std::size_t>(bp[cb]) || bi.back() != rb) bi.push_back(rb);
+    }
+    // The diagonal block may start after the first column's last row; add it explicitly.
+    if (bi.size() == static_cast<std::size_t>(bp[cb]) || bi.back() != cb) bi.push_back(cb);
+    bp[cb + 1] = static_cast<int>(bi.size());
+  }
+  std::vector<int> bperm(nb);
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  if (amd_order(nb, bp.data(), bi.data(), bperm.data(), control, info) < AMD_OK) {
+    throw Error("AMD ordering failed");
+  }
+  std::vector<int> perm(n);
+  for (int k = 0; k < nb; ++k) {
+    for (int d = 0; d < block; ++d) perm[k * block + d] = bperm[k] * block + d;
+  }
+  return perm;
+}
+
+}  // namespace
+
+void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
+                                std::span<const int> row_idx, int block) {
+  Impl& m = *impl_;
+  if (n < 0 || block <= 0 || n % block != 0 || col_ptr.size() != static_cast<std::size_t>(n) + 1 ||
+      row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
+    throw Error("SparseCholesky::SetPattern: inconsistent pattern");
+  }
+  m.FreeAll();
+  m.n = n;
+  const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
+  m.A = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
+                                &m.c);
+  if (m.A == nullptr) throw Error("CHOLMOD could not allocate the matrix");
+  std::memcpy(m.A->p, col_ptr.data(), sizeof(int) * (n + 1));
+  std::memcpy(m.A->i, row_idx.data(), sizeof(int) * nnz);
+  std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
+  m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
+  m.perm = n > 0 ? BlockAmdOrdering(n, col_ptr, row_idx, block) : std::vector<int>{};
+}
+
+std::span<double> SparseCholesky::values() {
+  if (impl_->A == nullptr) return {};
+  return {static_cast<double*>(impl_->A->x), impl_->A->nzmax};
+}
+
+bool SparseCholesky::Factorize() {
+  Impl& m = *impl_;
+  if (m.A == nullptr) throw Error("SparseCholesky::Factorize before SetPattern");
+  if (m.L == nullptr) {
+    const auto t0 = std::chrono::steady_clock::now();
+    m.c.nmethods = 1;
+    m.c.method[0].ordering = CHOLMOD_GIVEN;
+    m.c.postorder = 1;
+    m.c.supernodal = m.UseSupernodal() ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    m.c.final_ll = 0;
+    m.L = cholmod_analyze_p(m.A, m.perm.data(), nullptr, 0, &m.c);
+    if (m.L == nullptr) throw Error("CHOLMOD symbolic analysis failed");
+    ++m.analyses;
+    m.analysis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  cholmod_factorize(m.A, m.L, &m.c);
+  m.factor_ok = m.c.status == CHOLMOD_OK && m.L->minor == m.L->n;
+  return m.factor_ok;
+}
+
+void SparseCholesky::Solve(std::span<const double> rhs, std::span<double> x) {
+  Impl& m = *impl_;
+  if (!m.factor_ok) throw Error("SparseCholesky::Solve without a valid factor");
+  if (rhs.size() != static_cast<std::size_t>(m.n) || x.size() != rhs.size()) {
+    throw Error("SparseCholesky::Solve: size mismatch");
+  }
+  std::memcpy(m.B->x, rhs.data(), sizeof(double) * m.n);
+  if (!cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.c)) {
+    throw Error("CHOLMOD solve failed");
+  }
+  std::memcpy(x.data(), m.X->x, sizeof(double) * m.n);
+}
+
+Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
+  Impl& m = *impl_;
+  if (!m.factor_ok) throw Error("SparseCholesky::Solve without a valid factor");
+  if (rhs.rows() != m.n) throw Error("SparseCholesky::Solve: size mismatch");
+  cholmod_dense* b = cholmod_allocate_dense(m.n, rhs.cols(), m.n, CHOLMOD_REAL, &m.c);
+  std::memcpy(b->x, rhs.data(), sizeof(double) * rhs.size());
+  cholmod_dense* x = cholmod_solve(CHOLMOD_A, m.L, b, &m.c);
+  cholmod_free_dense(&b, &m.c);
+  if (x == nullptr) throw Error("CHOLMOD solve failed");
+  Eigen::MatrixXd out(m.n, rhs.cols());
+  std::memcpy(out.data(), x->x, sizeof(double) * out.size());
+  cholmod_free_dense(&x, &m.c);
+  return out;
+}
+
+int SparseCholesky::dimension() const { return impl_->n; }
+int SparseCholesky::analyses() const { return impl_->analyses; }
+long SparseCholesky::factor_nonzeros() const {
+  if (impl_->L == nullptr) return 0;
+  if (impl_->L->is_super) return static_cast<long>(impl_->L->xsize);
+  const int* colcount = static_cast<const int*>(impl_->L->nz);
+  long total = 0;
+  for (std::size_t j = 0; j < impl_->L->n; ++j) total += colcount[j];
+  return total;
+}
+bool SparseCholesky::supernodal() const { return impl_->L != nullptr && impl_->L->is_super; }
+double SparseCholesky::analysis_seconds() const { return impl_->analysis_s; }
+
+}  // namespace slam2d

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// The pipeline's covariance bookkeeping against independent answers.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+
+#include "motion_model.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+TEST(MotionModel, FusionTakesOdometryAlongTheDegenerateAxis) {
+  // ICP knows y and theta well, nothing about x (a corridor along x).
+  const Pose2 guess(1.0, 2.0, 0.0);
+  const Pose2 icp(1.3, 2.05, 0.01);
+  Eigen::Matrix3d icp_info = Eigen::Vector3d(0.0, 1e6, 1e6).asDiagonal();
+  const Eigen::Matrix3d odo_info = Eigen::Vector3d(100.0, 100.0, 100.0).asDiagonal();
+  const Pose2 fused = FuseWithOdometry(icp, icp_info, guess, odo_info);
+  EXPECT_NEAR(fused.x(), guess.x(), 1e-3);  // x from odometry
+  EXPECT_NEAR(fused.y(), icp.y(), 1e-3);    // y and theta from ICP
+  EXPECT_NEAR(fused.theta(), icp.theta(), 1e-4);
+}
+
+TEST(MotionModel, FusionWithEqualInformationIsTheMidpoint) {
+  const Pose2 guess(0.0, 0.0, 0.0), icp(0.2, -0.1, 0.02);
+  const Eigen::Matrix3d info = Eigen::Matrix3d::Identity() * 50.0;
+  const Pose2 fused = FuseWithOdometry(icp, info, guess, info);
+  EXPECT_NEAR(fused.x(), 0.1, 1e-3);
+  EXPECT_NEAR(fused.y(), -0.05, 1e-3);
+  EXPECT_NEAR(fused.theta(), 0.01, 1e-9);
+}
+
+TEST(MotionModel, PropagatedCovarianceMatchesMonteCarlo) {
+  const Pose2 T_world_a(1.0, -2.0, 0.7), T_a_b(2.0, 0.5, 0.3);
+  Eigen::Matrix3d cov_a = Eigen::Vector3d(0.01, 0.02, 0.001).asDiagonal();
+  cov_a(0, 1) = cov_a(1, 0) = 0.005;
+  const Eigen::Matrix3d cov_inc = Eigen::Vector3d(0.004, 0.001, 0.0005).asDiagonal();
+  const Eigen::Matrix3d predicted = PropagateCovariance(cov_a, T_world_a, T_a_b, cov_inc);
+
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Eigen::Matrix3d La = cov_a.llt().matrixL(), Li = cov_inc.llt().matrixL();
+  const Pose2 mean_b = T_world_a * T_a_b;
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d za(n01(rng), n01(rng), n01(rng)), zi(n01(rng), n01(rng), n01(rng));
+    // World-frame additive perturbation of a; the increment's noise in frame b.
+    const Eigen::Vector3d da = La * za;
+    const Pose2 a(T_world_a.x() + da.x(), T_world_a.y() + da.y(), T_world_a.theta() + da.z());
+    const Pose2 b = a * T_a_b * Pose2::FromVector(Li * zi);
+    Eigen::Vector3d d(b.x() - mean_b.x(), b.y() - mean_b.y(), NormalizeAngle(b.theta() - mean_b.theta()));
+    sample += d * d.transpose();
+  }
+  sample /= n;
+  // First-order propagation: agreement within a few percent of the largest variance.
+  EXPECT_LT((sample - predicted).cwiseAbs().maxCoeff(), 0.05 * predicted.diagonal().maxCoeff())
+      << "sample\n" << sample << "\npredicted\n" << predicted;
+}
+
+TEST(MotionModel, MatchCovarianceOfSingularInformationIsLargeInTheNullDirection) {
+  const Eigen::Matrix3d info = Eigen::Vector3d(0.0, 1e4, 1e4).asDiagonal();
+  const Eigen::Matrix3d cov = MatchCovariance(info, MatchNoiseFloor{});
+  EXPECT_GT(cov(0, 0), 100.0);
+  EXPECT_NEAR(cov(1, 1), 1e-4 + 0.01 * 0.01, 1e-6);
+}
+
+TEST(MotionModel, OdometryCovarianceGrowsWithMotion) {
+  const OdometryNoise noise;
+  const Eigen::Matrix3d still = OdometryCovariance(Pose2(), noise);
+  const Eigen::Matrix3d moved = OdometryCovariance(Pose2(1.0, 0.0, 0.5), noise);
+  EXPECT_NEAR(std::sqrt(still(0, 0)), noise.translation_floor, 1e-12);
+  EXPECT_NEAR(std::sqrt(moved(0, 0)), noise.translation_noise + noise.translation_floor, 1e-12);
+  EXPECT_NEAR(std::sqrt(moved(2, 2)),
+              0.5 * noise.rotation_noise + noise.translation_rotation_noise + noise.rotation_floor, 1e-12);
+}
+
+}  // namespace
+}  // namespace slam2d::pipeline
