@@ -15,6 +15,8 @@
 #include "commands.h"
 #include "slam2d/core/alignment.h"
 #include "slam2d/core/error.h"
+#include "slam2d/core/map_image.h"
+#include "slam2d/core/map_quality.h"
 #include "slam2d/core/metrics.h"
 #include "slam2d/core/plot_png.h"
 #include "slam2d/core/pose_lookup.h"
@@ -40,7 +42,9 @@ struct EvalOptions {
   double delta = 1.0;
   std::string delta_unit = "f";
   bool all_pairs = false;
-  // Map-quality mode ("map" engineer): add its options here, e.g. std::string map, map_gt.
+  std::string map;     ///< map_server YAML of the map to score
+  std::string map_gt;  ///< map_server YAML of the ground-truth raster
+  int map_tolerance_cells = 1;
 };
 
 /// What the modes produce: a JSON object for --json and a text table for people.
@@ -214,6 +218,30 @@ AteResult EvalGroundTruth(const EvalOptions& o, const Trajectory& estimate, cons
 // ---- Map-quality mode (`--map MAP.yaml --map-gt GT.yaml`, owned by the "map" engineer) ----
 // Add `void EvalMap(const EvalOptions& o, EvalReport& report)` here, filling report.doc["map"]
 // and report.table, and call it from Run() below where marked.
+void EvalMap(const EvalOptions& o, EvalReport& report) {
+  if (o.map_gt.empty()) throw CLI::ValidationError("slam2d eval", "--map needs --map-gt GT.yaml");
+  const MapImage map = ReadMapYaml(o.map);
+  const MapImage gt = ReadMapYaml(o.map_gt);
+  MapQualityOptions mq;
+  mq.tolerance_cells = o.map_tolerance_cells;
+  const MapQuality q = CompareMaps(map, gt, mq);
+  report.doc["map"] = {{"map", o.map},
+                       {"map_gt", o.map_gt},
+                       {"tolerance_cells", mq.tolerance_cells},
+                       {"precision", q.precision},
+                       {"recall", q.recall},
+                       {"recall_observed", q.recall_observed},
+                       {"free_correct", q.free_correct},
+                       {"map_occupied", q.map_occupied},
+                       {"map_free", q.map_free},
+                       {"gt_occupied", q.gt_occupied},
+                       {"gt_occupied_observed", q.gt_occupied_observed},
+                       {"true_positives", q.true_positives},
+                       {"gt_matched", q.gt_matched},
+                       {"free_matched", q.free_matched}};
+  report.table << "map " << o.map << " vs " << o.map_gt << " (tolerance " << mq.tolerance_cells
+               << " cell): " << q << "\n";
+}
 
 void PlotAte(const std::string& path, const Trajectory& estimate, const Trajectory& gt,
              const AteResult& ate) {
@@ -239,29 +267,32 @@ void PlotRelations(const std::string& path, const RelationsMetric& m) {
 }
 
 void Run(const EvalOptions& o) {
-  if (o.relations.empty() && o.gt.empty()) {
-    throw CLI::ValidationError("slam2d eval", "give --relations FILE or --gt GT.tum");
+  if (o.relations.empty() && o.gt.empty() && o.map.empty()) {
+    throw CLI::ValidationError(
+        "slam2d eval", "give --relations FILE, --gt GT.tum or --map MAP.yaml --map-gt GT.yaml");
   }
-  if (o.estimate.empty()) throw CLI::ValidationError("slam2d eval", "ESTIMATE is required");
   if (!(o.t_max_diff_s >= 0.0)) throw Error("--t-max-diff must be >= 0");
   if (!(o.max_gap_s > 0.0)) throw Error("--max-gap must be > 0");
   EvalReport report;
-  const std::string est_path = ResolveEstimatePath(o.estimate);
-  const Trajectory estimate = ReadTrajectoryOrExplain(est_path, "estimate");
-  report.doc["estimate"] = {{"file", est_path}, {"poses", estimate.size()}};
-  report.table << "estimate " << est_path << ": " << estimate.size() << " poses\n";
+  if (!o.relations.empty() || !o.gt.empty()) {
+    if (o.estimate.empty()) throw CLI::ValidationError("slam2d eval", "ESTIMATE is required");
+    const std::string est_path = ResolveEstimatePath(o.estimate);
+    const Trajectory estimate = ReadTrajectoryOrExplain(est_path, "estimate");
+    report.doc["estimate"] = {{"file", est_path}, {"poses", estimate.size()}};
+    report.table << "estimate " << est_path << ": " << estimate.size() << " poses\n";
 
-  std::unique_ptr<RelationsMetric> relations;
-  if (!o.relations.empty())
-    relations = std::make_unique<RelationsMetric>(EvalRelations(o, estimate, report));
-  if (!o.gt.empty()) {
-    const Trajectory gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
-    const AteResult ate = EvalGroundTruth(o, estimate, gt, report);
-    if (!o.plot.empty()) PlotAte(o.plot, estimate, gt, ate);
-  } else if (!o.plot.empty()) {
-    PlotRelations(o.plot, *relations);
+    std::unique_ptr<RelationsMetric> relations;
+    if (!o.relations.empty())
+      relations = std::make_unique<RelationsMetric>(EvalRelations(o, estimate, report));
+    if (!o.gt.empty()) {
+      const Trajectory gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
+      const AteResult ate = EvalGroundTruth(o, estimate, gt, report);
+      if (!o.plot.empty()) PlotAte(o.plot, estimate, gt, ate);
+    } else if (!o.plot.empty()) {
+      PlotRelations(o.plot, *relations);
+    }
   }
-  // Map-quality mode: `if (!o.map.empty()) EvalMap(o, report);`
+  if (!o.map.empty()) EvalMap(o, report);
 
   if (o.json) {
     std::cout << report.doc.dump(2) << "\n";
@@ -303,7 +334,11 @@ void RegisterEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--all-pairs", options->all_pairs,
                 "RPE over all pairs at the delta, not consecutive ones");
-  // Map-quality mode: register --map / --map-gt here.
+  cmd->add_option("--map", options->map, "Map to score (map_server YAML), needs --map-gt");
+  cmd->add_option("--map-gt", options->map_gt, "Ground-truth map raster (map_server YAML)");
+  cmd->add_option("--map-tolerance", options->map_tolerance_cells,
+                  "Occupied cells match within this many cells")
+      ->capture_default_str();
   cmd->callback([options] { Run(*options); });
 }
 

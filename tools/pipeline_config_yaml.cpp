@@ -52,6 +52,7 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"tracking_icp", "trim_fraction", &t.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
       {"tracking_icp", "kernel_scale", &t.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
       {"tracking_icp", "min_inlier_ratio", &t.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
+      {"tracking_icp", "degeneracy_ratio", &t.degeneracy_ratio, "translation information ratio above which a match is degenerate", 1, 1e12},
       {"tracking_icp", "min_residual_std", &t.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
       {"loop_icp", "max_iterations", &l.max_iterations, "ICP iteration cap for loop closures", 1, 1000},
       {"loop_icp", "max_correspondence_distance", &l.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},

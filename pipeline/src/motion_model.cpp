@@ -41,6 +41,15 @@ Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_informa
   return guess * Pose2::FromVector(fused);
 }
 
+Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Eigen::Vector2d& weak_axis) {
+  const double n = weak_axis.norm();
+  if (!(n > 0.0)) return icp_pose;
+  const Eigen::Vector2d w = weak_axis / n;
+  const Pose2 d = guess.between(icp_pose);
+  const Eigen::Vector2d t = d.translation() - w * w.dot(d.translation());
+  return guess * Pose2(t, d.theta());
+}
+
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
                                     const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov) {
   const Pose2 T_world_b = T_world_a * T_a_b;

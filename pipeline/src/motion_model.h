@@ -25,6 +25,10 @@ Eigen::Matrix3d SafeInverse(const Eigen::Matrix3d& m);
 Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_information,
                        const Pose2& guess, const Eigen::Matrix3d& odometry_information);
 
+/// Removes from the ICP correction guess^-1 * icp the translation along `weak_axis` (a unit
+/// vector in the robot frame), the direction a degenerate match does not observe.
+Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Eigen::Vector2d& weak_axis);
+
 /// Propagates the covariance of T_world_a to T_world_b = T_world_a * T_a_b, where the
 /// increment has covariance `increment_cov` in frame b (first-order, world-frame Jacobians).
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,

@@ -353,7 +353,12 @@ struct SlamPipeline::Impl {
       if (UsableMatch(r)) {
         const Eigen::Matrix3d odo_info =
             pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));
-        T_world = pipeline::FuseWithOdometry(r.T_target_source, r.information, guess, odo_info);
+        Pose2 icp_pose = r.T_target_source;
+        if (r.degeneracy.degenerate) {
+          // Along a corridor's axis ICP slides freely: keep odometry's motion in that direction.
+          icp_pose = pipeline::RemoveDegenerateMotion(guess, icp_pose, r.degeneracy.weakest_translation);
+        }
+        T_world = pipeline::FuseWithOdometry(icp_pose, r.information, guess, odo_info);
         last_match_information = r.information;
         last_match_usable = true;
         if (r.degeneracy.degenerate) ++stats.degenerate_matches;

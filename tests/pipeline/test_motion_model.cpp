@@ -31,6 +31,16 @@ TEST(MotionModel, FusionWithEqualInformationIsTheMidpoint) {
   EXPECT_NEAR(fused.theta(), 0.01, 1e-9);
 }
 
+TEST(MotionModel, DegenerateAxisMotionIsRemoved) {
+  const Pose2 guess(1.0, 2.0, 0.5);
+  const Pose2 icp = guess * Pose2(0.4, 0.03, 0.01);  // slid 0.4 m along the robot's x
+  const Pose2 kept = RemoveDegenerateMotion(guess, icp, Eigen::Vector2d(1.0, 0.0));
+  const Pose2 d = guess.between(kept);
+  EXPECT_NEAR(d.x(), 0.0, 1e-12);
+  EXPECT_NEAR(d.y(), 0.03, 1e-12);
+  EXPECT_NEAR(d.theta(), 0.01, 1e-12);
+}
+
 TEST(MotionModel, PropagatedCovarianceMatchesMonteCarlo) {
   const Pose2 T_world_a(1.0, -2.0, 0.7), T_a_b(2.0, 0.5, 0.3);
   Eigen::Matrix3d cov_a = Eigen::Vector3d(0.01, 0.02, 0.001).asDiagonal();
