@@ -52,6 +52,7 @@ PipelineConfig DefaultPipelineConfig() {
   c.preprocess.max_range = 30.0;
   c.preprocess.voxel_size = 0.05;
   c.tracking_icp.max_correspondence_distance = 0.5;
+  c.tracking_icp.degeneracy_ratio = 50.0;
   c.loop_icp = c.tracking_icp;
   c.loop_icp.max_correspondence_distance = 0.6;
   c.loop_icp.max_iterations = 40;
@@ -194,12 +195,18 @@ struct SlamPipeline::Impl {
       ++stats.loop_rejected_icp;
       return false;
     }
+    // A degenerate match (a corridor seen from inside) fixes nothing along the corridor's
+    // axis, yet ICP slides there to wherever the submap ends: not evidence of a loop.
+    if (best.degeneracy.degenerate) {
+      ++stats.loop_rejected_degenerate;
+      return false;
+    }
     // Consistency with the graph: the measured relative pose against the current estimate,
     // with the current pose's uncertainty (rotated into the candidate's frame) and the match's.
     const Eigen::Matrix3d meas_cov = pipeline::MatchCovariance(best.information, config.match_noise);
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     R.topLeftCorner<2, 2>() = T_c.rotation().transpose();
-    const Eigen::Matrix3d cov = R * cov_last_keyframe * R.transpose() + meas_cov;
+    const Eigen::Matrix3d cov = lc.uncertainty_scale * (R * cov_last_keyframe * R.transpose()) + meas_cov;
     Eigen::Vector3d r = best.T_target_source.vector() - guess.vector();
     r.z() = NormalizeAngle(r.z());
     const double chi2 = r.dot(pipeline::SafeInverse(cov) * r);
@@ -232,8 +239,9 @@ struct SlamPipeline::Impl {
     const std::size_t cur = keyframes.size() - 1;
     const Pose2 T_cur = KeyframePose(cur);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov_last_keyframe.topLeftCorner<2, 2>());
-    const double sigma = std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
-    const double sigma_theta = std::sqrt(std::max(0.0, cov_last_keyframe(2, 2)));
+    const double scale = std::sqrt(lc.uncertainty_scale);
+    const double sigma = scale * std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+    const double sigma_theta = scale * std::sqrt(std::max(0.0, cov_last_keyframe(2, 2)));
     const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
     std::vector<std::pair<double, std::size_t>> candidates;
     for (std::size_t k = 0; k < cur; ++k) {

@@ -46,6 +46,10 @@ struct LoopClosureOptions {
   /// Candidates lie within base_radius + sigma_scale * sigma of the current pose, where sigma
   /// is the largest standard deviation of the current pose's marginal position covariance.
   double base_radius = 1.5;        ///< m
+  /// The graph's marginals come from scan-match information that is too confident about
+  /// drift over long loops; the search radius, windows and gate use the covariance scaled
+  /// by this (4 = twice the standard deviation).
+  double uncertainty_scale = 4.0;
   double sigma_scale = 3.0;
   double max_radius = 8.0;         ///< m
   /// Keyframes closer than this along the travelled path are the recent chain, not loops.
