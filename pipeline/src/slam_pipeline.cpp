@@ -56,6 +56,7 @@ PipelineConfig DefaultPipelineConfig() {
   c.loop_icp = c.tracking_icp;
   c.loop_icp.max_correspondence_distance = 0.6;
   c.loop_icp.max_iterations = 40;
+  c.loop_icp.degeneracy_ratio = 25.0;
   c.optimizer.solver = Solver::kGaussNewton;
   c.optimizer.max_iterations = 6;
   c.optimizer.relative_chi2_tolerance = 1e-5;
@@ -196,18 +197,26 @@ struct SlamPipeline::Impl {
       return false;
     }
     // A degenerate match (a corridor seen from inside) fixes nothing along the corridor's
-    // axis, yet ICP slides there to wherever the submap ends: not evidence of a loop.
+    // axis, and ICP slides there to wherever the submap ends: keep only what it observes
+    // (the lateral offset and the heading), with the estimate's value and no information
+    // along the axis.
+    Pose2 measured = best.T_target_source;
+    Eigen::Matrix3d meas_cov = pipeline::MatchCovariance(best.information, config.match_noise);
     if (best.degeneracy.degenerate) {
-      ++stats.loop_rejected_degenerate;
-      return false;
+      if (!lc.accept_degenerate) {
+        ++stats.loop_rejected_degenerate;
+        return false;
+      }
+      const Eigen::Vector2d w = best.degeneracy.weakest_translation.normalized();
+      measured = pipeline::RemoveDegenerateMotion(guess, measured, w);
+      meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
     }
     // Consistency with the graph: the measured relative pose against the current estimate,
     // with the current pose's uncertainty (rotated into the candidate's frame) and the match's.
-    const Eigen::Matrix3d meas_cov = pipeline::MatchCovariance(best.information, config.match_noise);
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     R.topLeftCorner<2, 2>() = T_c.rotation().transpose();
     const Eigen::Matrix3d cov = lc.uncertainty_scale * (R * cov_last_keyframe * R.transpose()) + meas_cov;
-    Eigen::Vector3d r = best.T_target_source.vector() - guess.vector();
+    Eigen::Vector3d r = measured.vector() - guess.vector();
     r.z() = NormalizeAngle(r.z());
     const double chi2 = r.dot(pipeline::SafeInverse(cov) * r);
     if (debug) {
@@ -221,14 +230,14 @@ struct SlamPipeline::Impl {
     Edge e;
     e.from = keyframes[c].id;
     e.to = keyframes[cur].id;
-    e.measurement = best.T_target_source;
+    e.measurement = measured;
     e.information = pipeline::SafeInverse(meas_cov);
     e.information = 0.5 * (e.information + e.information.transpose());
     e.kind = EdgeKind::kLoopClosure;
     optimizer.AddEdge(e);
     closures.push_back({e.from, e.to, best.inlier_ratio, best.rmse, chi2});
-    (void)score;
     ++stats.loop_closures;
+    if (best.degeneracy.degenerate) ++stats.loop_degenerate_partial;
     return true;
   }
 
@@ -256,16 +265,13 @@ struct SlamPipeline::Impl {
               [](const auto& a, const auto& b) { return a.second < b.second; });
     const std::size_t gap = 2 * static_cast<std::size_t>(lc.submap_half_width) + 1;
     std::vector<std::pair<double, std::size_t>> runs;  // (distance, keyframe) nearest per run
-    std::size_t run_first = 0;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const bool new_run = i == 0 || candidates[i].second - candidates[i - 1].second > gap;
       if (new_run) {
-        run_first = candidates[i].second;
         runs.push_back(candidates[i]);
       } else if (candidates[i].first < runs.back().first) {
         runs.back() = candidates[i];
       }
-      (void)run_first;
     }
     std::sort(runs.begin(), runs.end());
     std::vector<std::size_t> chosen;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "shared_data.h"
+#include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
@@ -39,22 +41,61 @@ RunResult RunPipeline(const std::vector<LaserScan>& scans, PipelineConfig config
   return {pipeline.trajectory(), pipeline.stats(), pipeline.loop_closures().size()};
 }
 
-TEST(PipelineSim, OfficeLoopsBeatOdometryByFar) {
-  const auto sim = SimulateWorld("office", 1500, 3);
-  const RunResult run = RunPipeline(sim.scans);
-  ASSERT_EQ(run.trajectory.size(), sim.scans.size());  // every scan gets a pose
-  for (std::size_t i = 0; i < sim.scans.size(); ++i) {
-    ASSERT_EQ(run.trajectory[i].timestamp, sim.scans[i].timestamp);
+struct ShippedRun {
+  std::vector<LaserScan> scans;
+  Trajectory ground_truth;
+};
+
+ShippedRun ReadShipped(const std::string& name) {
+  const auto dir = testing::SourcePath("data/" + name);
+  ShippedRun run;
+  CarmenReader reader((dir / "log.clf.gz").string());
+  while (auto record = reader.Next()) {
+    if (auto* scan = std::get_if<LaserScan>(&*record)) run.scans.push_back(*scan);
   }
-  const AteResult slam = ComputeAte(run.trajectory, sim.ground_truth);
-  const AteResult odom = ComputeAte(OdometryTrajectory(sim), sim.ground_truth);
-  EXPECT_GT(run.closures, 0u);
-  // Stated tolerances: ATE RMSE below 10 cm and at least 3x better than raw odometry.
-  EXPECT_LT(slam.translation.rmse, 0.10) << "odometry ATE " << odom.translation.rmse;
-  EXPECT_LT(slam.translation.rmse * 3.0, odom.translation.rmse);
+  run.ground_truth = ReadTum((dir / "groundtruth.tum").string());
+  return run;
 }
 
-TEST(PipelineSim, CorridorIsDegenerateButDoesNotDiverge) {
+Trajectory OdometryOf(const std::vector<LaserScan>& scans) {
+  Trajectory t;
+  for (const LaserScan& s : scans) t.push_back({s.timestamp, s.odometry});
+  return t;
+}
+
+/// The shipped datasets (the README's main job runs on office) against their exact ground
+/// truth. Tolerances: measured ATE RMSE with the defaults on 2026-12-13 (office 0.040 m,
+/// corridor 0.150 m, building 0.096 m; odometry 0.72, 1.26, 2.51 m) with a margin.
+struct ShippedCase {
+  const char* name;
+  double max_ate;              ///< m
+  double min_gain_over_odom;   ///< odometry ATE / SLAM ATE at least this
+};
+
+class PipelineShipped : public ::testing::TestWithParam<ShippedCase> {};
+
+TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
+  const ShippedCase& c = GetParam();
+  const ShippedRun data = ReadShipped(c.name);
+  const RunResult run = RunPipeline(data.scans);
+  ASSERT_EQ(run.trajectory.size(), data.scans.size());  // every scan gets a pose
+  for (std::size_t i = 0; i < data.scans.size(); ++i) {
+    ASSERT_EQ(run.trajectory[i].timestamp, data.scans[i].timestamp);
+  }
+  const AteResult slam = ComputeAte(run.trajectory, data.ground_truth);
+  const AteResult odom = ComputeAte(OdometryOf(data.scans), data.ground_truth);
+  EXPECT_GT(run.closures, 0u);
+  EXPECT_LT(slam.translation.rmse, c.max_ate) << "odometry ATE " << odom.translation.rmse;
+  EXPECT_GT(odom.translation.rmse, c.min_gain_over_odom * slam.translation.rmse);
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, PipelineShipped,
+                         ::testing::Values(ShippedCase{"office", 0.10, 5.0},
+                                           ShippedCase{"corridor", 0.30, 3.0},
+                                           ShippedCase{"building", 0.25, 8.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {
   const auto sim = SimulateWorld("corridor", 800, 5);
   const RunResult run = RunPipeline(sim.scans);
   ASSERT_EQ(run.trajectory.size(), sim.scans.size());

@@ -50,6 +50,9 @@ struct LoopClosureOptions {
   /// drift over long loops; the search radius, windows and gate use the covariance scaled
   /// by this (4 = twice the standard deviation).
   double uncertainty_scale = 4.0;
+  /// Keep degenerate (corridor) closures as partial constraints without their axis; false
+  /// rejects them.
+  bool accept_degenerate = true;
   double sigma_scale = 3.0;
   double max_radius = 8.0;         ///< m
   /// Keyframes closer than this along the travelled path are the recent chain, not loops.
