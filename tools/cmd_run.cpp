@@ -152,6 +152,7 @@ void Run(const RunArgs& a) {
                         {"added_by_refinement", s.refined_closures},
                         {"rejected_by_icp", s.loop_rejected_icp},
                         {"rejected_degenerate", s.loop_rejected_degenerate},
+                        {"degenerate_kept_partial", s.loop_degenerate_partial},
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},
                    {"degenerate_matches", s.degenerate_matches},

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/core/map_quality.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <ostream>
@@ -18,7 +19,30 @@ struct Classified {
   const MapImage* map;
   std::vector<Cell> cells;
   std::vector<std::uint8_t> near_occupied;  // occupied within the tolerance (dilated)
+  std::vector<std::uint8_t> near_known;     // free or occupied within the tolerance
 };
+
+/// Chessboard dilation by `t` cells, separable: rows then columns.
+std::vector<std::uint8_t> Dilate(const std::vector<std::uint8_t>& in, int w, int h, int t) {
+  std::vector<std::uint8_t> rows(in.size(), 0), out(in.size(), 0);
+  for (int r = 0; r < h; ++r) {
+    for (int col = 0; col < w; ++col) {
+      if (!in[static_cast<std::size_t>(r) * w + col]) continue;
+      for (int d = std::max(0, col - t); d <= std::min(w - 1, col + t); ++d) {
+        rows[static_cast<std::size_t>(r) * w + d] = 1;
+      }
+    }
+  }
+  for (int r = 0; r < h; ++r) {
+    for (int col = 0; col < w; ++col) {
+      if (!rows[static_cast<std::size_t>(r) * w + col]) continue;
+      for (int d = std::max(0, r - t); d <= std::min(h - 1, r + t); ++d) {
+        out[static_cast<std::size_t>(d) * w + col] = 1;
+      }
+    }
+  }
+  return out;
+}
 
 Classified Classify(const MapImage& m, const MapQualityOptions& o, const char* what) {
   if (m.width <= 0 || m.height <= 0 ||
@@ -30,7 +54,7 @@ Classified Classify(const MapImage& m, const MapQualityOptions& o, const char* w
   }
   const int free_int = static_cast<int>(std::lround(o.free_thresh * 100.0));
   const int occ_int = static_cast<int>(std::lround(o.occupied_thresh * 100.0));
-  Classified c{&m, std::vector<Cell>(m.cells.size(), Cell::kUnknown), {}};
+  Classified c{&m, std::vector<Cell>(m.cells.size(), Cell::kUnknown), {}, {}};
   for (std::size_t i = 0; i < m.cells.size(); ++i) {
     const int v = m.cells[i];
     if (v < 0 || v > 100) continue;
@@ -40,26 +64,13 @@ Classified Classify(const MapImage& m, const MapQualityOptions& o, const char* w
       c.cells[i] = Cell::kFree;
     }
   }
-  // Chessboard dilation, separable: rows then columns.
-  const int t = o.tolerance_cells;
-  std::vector<std::uint8_t> rows(m.cells.size(), 0);
-  for (int r = 0; r < m.height; ++r) {
-    for (int col = 0; col < m.width; ++col) {
-      if (c.cells[static_cast<std::size_t>(r) * m.width + col] != Cell::kOccupied) continue;
-      for (int d = std::max(0, col - t); d <= std::min(m.width - 1, col + t); ++d) {
-        rows[static_cast<std::size_t>(r) * m.width + d] = 1;
-      }
-    }
+  std::vector<std::uint8_t> occ(m.cells.size()), known(m.cells.size());
+  for (std::size_t i = 0; i < m.cells.size(); ++i) {
+    occ[i] = c.cells[i] == Cell::kOccupied;
+    known[i] = c.cells[i] != Cell::kUnknown;
   }
-  c.near_occupied.assign(m.cells.size(), 0);
-  for (int r = 0; r < m.height; ++r) {
-    for (int col = 0; col < m.width; ++col) {
-      if (!rows[static_cast<std::size_t>(r) * m.width + col]) continue;
-      for (int d = std::max(0, r - t); d <= std::min(m.height - 1, r + t); ++d) {
-        c.near_occupied[static_cast<std::size_t>(d) * m.width + col] = 1;
-      }
-    }
-  }
+  c.near_occupied = Dilate(occ, m.width, m.height, o.tolerance_cells);
+  c.near_known = Dilate(known, m.width, m.height, o.tolerance_cells);
   return c;
 }
 
@@ -102,7 +113,9 @@ MapQuality CompareMaps(const MapImage& map, const MapImage& gt, const MapQuality
       const double x = gt.origin.x() + (col + 0.5) * gt.resolution;
       const double y = gt.origin.y() + (r + 0.5) * gt.resolution;
       const std::ptrdiff_t j = Lookup(map, x, y);
-      if (j >= 0 && a.near_occupied[static_cast<std::size_t>(j)]) ++q.gt_matched;
+      if (j < 0 || !a.near_known[static_cast<std::size_t>(j)]) continue;
+      ++q.gt_occupied_observed;
+      if (a.near_occupied[static_cast<std::size_t>(j)]) ++q.gt_matched;
     }
   }
   auto ratio = [](std::size_t num, std::size_t den) {
@@ -110,6 +123,7 @@ MapQuality CompareMaps(const MapImage& map, const MapImage& gt, const MapQuality
   };
   q.precision = ratio(q.true_positives, q.map_occupied);
   q.recall = ratio(q.gt_matched, q.gt_occupied);
+  q.recall_observed = ratio(q.gt_matched, q.gt_occupied_observed);
   q.free_correct = ratio(q.free_matched, q.map_free);
   return q;
 }
@@ -117,7 +131,8 @@ MapQuality CompareMaps(const MapImage& map, const MapImage& gt, const MapQuality
 std::ostream& operator<<(std::ostream& os, const MapQuality& q) {
   return os << "precision " << q.precision << " (" << q.true_positives << "/" << q.map_occupied
             << "), recall " << q.recall << " (" << q.gt_matched << "/" << q.gt_occupied
-            << "), free correct " << q.free_correct << " (" << q.free_matched << "/" << q.map_free
+            << "), observed recall " << q.recall_observed << " (" << q.gt_matched << "/"
+            << q.gt_occupied_observed << "), free correct " << q.free_correct << " (" << q.free_matched << "/" << q.map_free
             << ")";
 }
 

@@ -203,7 +203,7 @@ void OccupancyGrid::InsertScan(const Pose2& T_world_robot, const LaserScan& scan
     }
   }
   // Pass 2: free space along each beam (Bresenham, sensor cell inclusive, endpoint cell
-  // exclusive for hits and inclusive for "no return" clearing).
+  // exclusive for hits and inclusive for "no return" clearing, which stops at occupied cells).
   for (std::size_t i = 0; i < n; ++i) {
     Beam kind;
     const double len = TraceLength(scan, options_, scan.ranges[i], &kind);
@@ -222,8 +222,12 @@ void OccupancyGrid::InsertScan(const Pose2& T_world_robot, const LaserScan& scan
     const std::ptrdiff_t step_major = x_major ? step_x : step_y;
     const std::ptrdiff_t step_minor = x_major ? step_y : step_x;
     int err = major / 2;
-    const int steps = kind == Beam::kHit ? major : major + 1;
+    const bool no_return = kind != Beam::kHit;
+    const int steps = no_return ? major + 1 : major;
     for (int t = 0; t < steps; ++t) {
+      // A "no return" may be a dropout in front of a wall: it stops at the first cell
+      // believed occupied rather than erode the wall and clear space behind it.
+      if (no_return && L[k] > 0.0f) break;
       if (S[k] != cur) {
         S[k] = cur;
         L[k] = std::max(L[k] + miss, lmin);

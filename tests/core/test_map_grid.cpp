@@ -85,6 +85,17 @@ TEST(OccupancyGrid, NoReturnClearsUpToTheLimitAndMarksNothingOccupied) {
   EXPECT_FALSE(g2.ObservedAt({0.5, 0.01}));
 }
 
+TEST(OccupancyGrid, NoReturnStopsAtAKnownWall) {
+  OccupancyGrid grid;  // no_return_free_range 5 m
+  for (int i = 0; i < 3; ++i) grid.InsertScan(Pose2(0.01, 0.01, 0.0), OneBeam(2.0));
+  const Eigen::Vector2d wall(2.025, 0.025);
+  EXPECT_NEAR(grid.LogOddsAt(wall), 3 * 0.85, 1e-5);
+  for (int i = 0; i < 10; ++i) grid.InsertScan(Pose2(0.01, 0.01, 0.0), OneBeam(80.0));  // dropouts
+  EXPECT_NEAR(grid.LogOddsAt(wall), 3 * 0.85, 1e-5);  // not eroded
+  EXPECT_FALSE(grid.ObservedAt({3.0, 0.025}));       // nothing cleared behind it
+  EXPECT_LT(grid.LogOddsAt({1.0, 0.025}), 0.0);
+}
+
 TEST(OccupancyGrid, ClampedLogOddsLetAMovedObstacleBeRevised) {
   OccupancyGrid grid;
   for (int i = 0; i < 30; ++i) grid.InsertScan(Pose2(0.01, 0.01, 0.0), OneBeam(2.0));

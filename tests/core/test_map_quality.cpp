@@ -62,6 +62,18 @@ TEST(MapQuality, ComparesThroughWorldCoordinates) {
   EXPECT_DOUBLE_EQ(qf.recall, 1.0);
 }
 
+TEST(MapQuality, RecallObservedIgnoresWallsTheMapNeverSaw) {
+  const MapImage gt = WallMap(10, 10, 4, 0.1, {0, 0});
+  MapImage half = gt;  // rows 5..9 never observed
+  for (std::size_t i = 50; i < 100; ++i) half.cells[i] = -1;
+  const MapQuality q = CompareMaps(half, gt);
+  EXPECT_DOUBLE_EQ(q.precision, 1.0);
+  EXPECT_EQ(q.gt_occupied, 10u);
+  EXPECT_EQ(q.gt_occupied_observed, 6u);  // row 5 is within one cell of a known row
+  EXPECT_DOUBLE_EQ(q.recall, 0.6);        // row 5 is also within one cell of a map wall cell
+  EXPECT_DOUBLE_EQ(q.recall_observed, 1.0);
+}
+
 TEST(MapQuality, UnknownAndThresholdsAndBadInput) {
   MapImage m = WallMap(4, 1, 0, 0.1, {0, 0});
   m.cells = {-1, 50, 19, 66};  // unknown, unknown (between thresholds), free, occupied

@@ -29,11 +29,15 @@ struct MapQuality {
   /// Of the ground truth's occupied cells, the fraction with a map occupied cell within
   /// the tolerance (1 when the ground truth has none). Walls never seen count as missed.
   double recall = 0.0;
+  /// Recall over the ground-truth occupied cells the map observed at all (a known map cell
+  /// within the tolerance): walls the robot never saw do not count as missed.
+  double recall_observed = 0.0;
   /// Of the map's free cells, the fraction whose ground-truth cell is free (1 when none).
   double free_correct = 0.0;
   std::size_t map_occupied = 0;
   std::size_t map_free = 0;
   std::size_t gt_occupied = 0;
+  std::size_t gt_occupied_observed = 0;  ///< of those, with a known map cell within the tolerance
   std::size_t true_positives = 0;   ///< map occupied cells matched in the ground truth
   std::size_t gt_matched = 0;       ///< ground-truth occupied cells matched in the map
   std::size_t free_matched = 0;     ///< map free cells free in the ground truth

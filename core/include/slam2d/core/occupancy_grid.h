@@ -26,7 +26,9 @@ struct OccupancyGridOptions {
   double min_range = 0.0;       ///< m; shorter readings are ignored
   /// m; readings at or beyond this (or beyond the scan's own max_range) are "no return". 0 = none.
   double max_range = 0.0;
-  /// m; how far a "no return" beam clears free space. Nothing is marked occupied. 0 = no clearing.
+  /// m; how far a "no return" beam clears free space; it stops early at the first cell already
+  /// believed occupied (l > 0), since a dropout in front of a wall must not erase the wall.
+  /// Nothing is marked occupied. 0 = no clearing.
   double no_return_free_range = 5.0;
   /// Upper bound on the grid's memory, bytes; 0 = half of the machine's physical memory.
   std::size_t max_bytes = 0;
