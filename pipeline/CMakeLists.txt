@@ -2,6 +2,7 @@
 # slam2d_pipeline: wires the front end and the back end; the only library that sees both.
 add_library(slam2d_pipeline STATIC
   src/motion_model.cpp
+  src/pipeline_config.cpp
   src/slam_pipeline.cpp
 )
 add_library(slam2d::pipeline ALIAS slam2d_pipeline)

@@ -194,13 +194,17 @@ PipelineConfig ReadPipelineConfig(const std::string& path) {
   if (!root.IsMap()) throw ParseError(path, 1, "config must be a map of sections");
   std::vector<Entry> entries = Entries(config);
   for (const auto& section : root) {
-    const std::string s = section.first.as<std::string>();
     const std::size_t sline = static_cast<std::size_t>(section.first.Mark().line + 1);
+    if (!section.first.IsScalar()) throw ParseError(path, sline, "section name must be a plain word");
+    const std::string s = section.first.Scalar();
     const bool known = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.section == s; });
     if (!known) throw ParseError(path, sline, "unknown section '" + s + "'");
     if (!section.second.IsMap()) throw ParseError(path, sline, "section '" + s + "' must be a map");
     for (const auto& kv : section.second) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {
+        throw ParseError(path, static_cast<std::size_t>(kv.first.Mark().line + 1), "key must be a plain word");
+      }
+      const std::string k = kv.first.Scalar();
       const auto it = std::find_if(entries.begin(), entries.end(),
                                    [&](const Entry& e) { return e.section == s && e.key == k; });
       if (it == entries.end()) {

@@ -1,0 +1,15 @@
+// SPDX-License-Identifier: MIT
+// ReadGraph with the format given explicitly (kToro, then kIsam).
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_common.h"
+#include "slam2d/core/graph_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string path = slam2d::fuzz::WriteInput(data, size, ".graph");
+  slam2d::fuzz::ExpectOnlySlam2dErrors([&] { (void)slam2d::ReadGraph(path, slam2d::GraphFormat::kToro); });
+  // iSAM shares EDGE2 with TORO and adds ODOMETRY lines: the same input exercises both.
+  slam2d::fuzz::ExpectOnlySlam2dErrors([&] { (void)slam2d::ReadGraph(path, slam2d::GraphFormat::kIsam); });
+  return 0;
+}

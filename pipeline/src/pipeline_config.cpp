@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+// The pipeline's defaults, in a file of their own: it needs only headers, so the config
+// fuzzer compiles it without linking the pipeline's libraries.
+#include "slam2d/pipeline/pipeline_config.h"
+
+namespace slam2d {
+
+PipelineConfig DefaultPipelineConfig() {
+  PipelineConfig c;
+  c.preprocess.min_range = 0.1;
+  c.preprocess.max_range = 30.0;
+  c.preprocess.voxel_size = 0.05;
+  c.tracking_icp.max_correspondence_distance = 0.5;
+  c.tracking_icp.degeneracy_ratio = 50.0;
+  c.loop_icp = c.tracking_icp;
+  c.loop_icp.max_correspondence_distance = 0.6;
+  c.loop_icp.max_iterations = 40;
+  c.loop_icp.degeneracy_ratio = 25.0;
+  c.optimizer.solver = Solver::kGaussNewton;
+  c.optimizer.max_iterations = 6;
+  c.optimizer.relative_chi2_tolerance = 1e-5;
+  c.optimizer.step_tolerance = 1e-5;
+  return c;
+}
+
+}  // namespace slam2d

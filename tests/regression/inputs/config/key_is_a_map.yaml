@@ -1,0 +1,2 @@
+optimizer:
+  {a: b}: 1

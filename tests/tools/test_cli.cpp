@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// The slam2d command end to end: outputs, exit codes, messages.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "shared_data.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = 0;
+  std::string output;
+};
+
+Result RunSlam2d(const std::string& args) {
+  const std::string cmd = std::string(SLAM2D_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return {-1, "popen failed"};
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("slam2d_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
+  const fs::path out = TempDir("run");
+  // The first 600 scans of the shipped office log keep the test fast.
+  const fs::path log = out / "short.clf";
+  {
+    std::ostringstream cmd;
+    cmd << "gzip -dc " << slam2d::testing::SourcePath("data/office/log.clf.gz") << " | head -n 1300 > " << log;
+    ASSERT_EQ(std::system(cmd.str().c_str()), 0);
+  }
+  const Result r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"trajectory.tum", "graph.g2o", "map.pgm", "map.yaml", "map.png", "report.json"}) {
+    EXPECT_TRUE(fs::exists(out / "result" / f)) << f;
+  }
+  std::ifstream in(out / "result" / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_FALSE(report["partial"].get<bool>());
+  EXPECT_GT(report["scans"].get<int>(), 500);
+  EXPECT_GT(report["keyframes"].get<int>(), 10);
+  EXPECT_GT(report["real_time_factor"].get<double>(), 1.0);
+  for (const char* key : {"loop_closures", "time_s", "reoptimizations", "peak_memory_mb", "warnings"}) {
+    EXPECT_TRUE(report.contains(key)) << key;
+  }
+  // No temporary files left beside the outputs.
+  for (const auto& e : fs::directory_iterator(out / "result")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  // The trajectory scores against the log's own ground truth.
+  const Result ev = RunSlam2d("eval " + (out / "result").string() + " --gt " +
+                        slam2d::testing::SourcePath("data/office/groundtruth.tum").string() + " --json");
+  EXPECT_EQ(ev.code, 0) << ev.output;
+  EXPECT_NE(ev.output.find("\"ate\""), std::string::npos);
+}
+
+TEST(Cli, PrintConfigListsEveryParameter) {
+  const Result r = RunSlam2d("run --print-config");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("max_candidates"), std::string::npos);
+  EXPECT_NE(r.output.find("# "), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsNonZeroNamingFileAndLine) {
+  const fs::path dir = TempDir("bad");
+  const fs::path log = dir / "bad.clf";
+  std::ofstream(log) << "ODOM 0 0 0 0 0 0 1.0 h 0\nODOM 0 0 zero 0 0 0 1.1 h 0\n";
+  const Result info = RunSlam2d("info " + log.string());
+  EXPECT_EQ(info.code, 1);
+  EXPECT_NE(info.output.find(log.string() + ":2:"), std::string::npos) << info.output;
+  const Result strict = RunSlam2d("run " + log.string() + " -o " + (dir / "o").string() + " --strict");
+  EXPECT_EQ(strict.code, 1);
+  EXPECT_NE(strict.output.find(":2:"), std::string::npos) << strict.output;
+  const Result lenient = RunSlam2d("run " + log.string() + " -o " + (dir / "o2").string());
+  EXPECT_EQ(lenient.code, 1);  // skips the bad line, then: no laser records
+  EXPECT_NE(lenient.output.find("no laser records"), std::string::npos) << lenient.output;
+  EXPECT_FALSE(fs::exists(dir / "o2" / "trajectory.tum"));
+}
+
+TEST(Cli, OptimizeWritesAGraph) {
+  const fs::path dir = TempDir("opt");
+  std::ofstream(dir / "loop.g2o") << "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.1 0 0\nVERTEX_SE2 2 1 1.2 1.6\n"
+                                     "EDGE_SE2 0 1 1 0 0 100 0 0 100 0 100\nEDGE_SE2 1 2 0 1 1.5708 100 0 0 100 0 100\n"
+                                     "EDGE_SE2 0 2 1 1 1.5708 100 0 0 100 0 100\n";
+  const Result r = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " + (dir / "out.g2o").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out.g2o"));
+  const Result missing = RunSlam2d("optimize " + (dir / "none.g2o").string() + " -o " + (dir / "x.g2o").string());
+  EXPECT_NE(missing.code, 0);
+}
+
+}  // namespace

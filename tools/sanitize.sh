@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the test suite, then ctest.
+#
+#   tools/sanitize.sh [build-dir]          (default: build-sanitize next to the sources)
+#
+# Environment: SANITIZE_MODULES (default "core;backend;sim": the readers, the optimiser and
+# the simulator; frontend/pipeline/tools are left out to keep CI time down, see
+# bench/RESULTS.md "Robustness"), SANITIZE_BUILD_TYPE (default RelWithDebInfo), JOBS (default
+# nproc), CTEST_ARGS (extra ctest arguments, e.g. "-R Limits"), SANITIZE_CMAKE_ARGS (extra
+# configure arguments, e.g. -DSLAM2D_WERROR=ON).
+# Any sanitizer report aborts the test (halt_on_error), so ctest fails.
+set -euo pipefail
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-${src}/build-sanitize}"
+modules="${SANITIZE_MODULES:-core;backend;sim}"
+jobs="${JOBS:-$(nproc)}"
+start=$(date +%s)
+# shellcheck disable=SC2086
+cmake -S "${src}" -B "${build}" -DCMAKE_BUILD_TYPE="${SANITIZE_BUILD_TYPE:-RelWithDebInfo}" \
+  -DSLAM2D_SANITIZE=ON -DSLAM2D_BUILD_BENCH=OFF -DSLAM2D_MODULES="${modules}" ${SANITIZE_CMAKE_ARGS:-} >/dev/null
+cmake --build "${build}" -j"${jobs}"
+built=$(date +%s)
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+# shellcheck disable=SC2086
+ctest --test-dir "${build}" --output-on-failure -j"${jobs}" ${CTEST_ARGS:-}
+end=$(date +%s)
+echo "sanitize: modules=${modules} build $((built - start)) s, tests $((end - built)) s"
