@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "slam2d/core/alignment.h"
+#include "slam2d/core/trajectory_errors.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
@@ -32,6 +34,7 @@ struct MapCommandOptions {
   std::string prefix;
   std::string graph;
   std::string sensor;
+  std::string align_to;  ///< ground-truth TUM: align the trajectory to it before mapping
   bool poses_from_log = false;
   bool no_png = false;
   bool json = false;
@@ -62,6 +65,12 @@ Matched MatchScans(const MapCommandOptions& o) {
   if (!o.poses_from_log) {
     trajectory = ReadTum(o.trajectory);
     if (trajectory.empty()) throw Error(o.trajectory + ": trajectory has no poses");
+    if (!o.align_to.empty()) {
+      // Map in the ground truth's frame (the SE(2) alignment of ATE), so the map can be
+      // compared cell by cell with a ground-truth raster.
+      const AteResult ate = ComputeAte(trajectory, ReadTum(o.align_to));
+      trajectory = TransformTrajectory(ate.T_gt_est, trajectory);
+    }
     lookup = std::make_unique<PoseLookup>(trajectory);
   }
   Matched m;
@@ -247,6 +256,9 @@ void RegisterMapCommand(CLI::App& app) {
   cmd->add_option("--keyframe-angle", o->keyframe_angle_deg,
                   "... or after turning this much, degrees (0 = all scans)")
       ->capture_default_str();
+  cmd->add_option("--align-to", o->align_to,
+                  "Ground-truth TUM: align TRAJECTORY to it (SE(2), as ATE) before mapping")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--sensor", o->sensor, "Laser record type to use (default: the log's first)");
   cmd->add_option("--graph", o->graph,
                   "Pose graph (g2o/TORO) whose loop-closure edges are drawn in the PNG");

@@ -7,6 +7,7 @@ PACKAGES=(
   libeigen3-dev libsuitesparse-dev libnanoflann-dev libpcl-dev
   libgtest-dev libbenchmark-dev libceres-dev
   libcli11-dev libyaml-cpp-dev libpng-dev nlohmann-json3-dev zlib1g-dev
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <utility>
 
 namespace slam2d {
 
@@ -47,29 +48,23 @@ Pose2 Pose2::inverse() const {
 }
 
 // V(w) = [sin w / w, -(1 - cos w) / w; (1 - cos w) / w, sin w / w]; t = V v.
+namespace {
+/// The entries a = sin(w)/w and b = (1 - cos(w))/w of V(w), with their series near w = 0.
+std::pair<double, double> VEntries(double w) {
+  if (std::abs(w) < 1e-9) return {1.0 - w * w / 6.0, 0.5 * w};
+  return {std::sin(w) / w, (1.0 - std::cos(w)) / w};
+}
+}  // namespace
+
 Pose2 Pose2::Exp(const Eigen::Vector3d& xi) {
   const double w = xi.z();
-  double a, b;  // sin(w)/w, (1 - cos(w))/w
-  if (std::abs(w) < 1e-9) {
-    a = 1.0 - w * w / 6.0;
-    b = 0.5 * w;
-  } else {
-    a = std::sin(w) / w;
-    b = (1.0 - std::cos(w)) / w;
-  }
+  const auto [a, b] = VEntries(w);
   return {a * xi.x() - b * xi.y(), b * xi.x() + a * xi.y(), w};
 }
 
 Eigen::Vector3d Pose2::Log() const {
   const double w = theta_;
-  double a, b;
-  if (std::abs(w) < 1e-9) {
-    a = 1.0 - w * w / 6.0;
-    b = 0.5 * w;
-  } else {
-    a = std::sin(w) / w;
-    b = (1.0 - std::cos(w)) / w;
-  }
+  const auto [a, b] = VEntries(w);
   // Inverse of [a -b; b a] is [a b; -b a] / (a^2 + b^2).
   const double d = a * a + b * b;
   return {(a * x_ + b * y_) / d, (-b * x_ + a * y_) / d, w};

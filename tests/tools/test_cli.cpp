@@ -15,14 +15,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
+struct RunResult {
   int code = 0;
   std::string output;
 };
 
-Result RunSlam2d(const std::string& args) {
+RunResult RunSlam2d(const std::string& args) {
   const std::string cmd = std::string(SLAM2D_EXE) + " " + args + " 2>&1";
-  Result r;
+  RunResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
   char buf[4096];
@@ -48,7 +48,7 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
     cmd << "gzip -dc " << slam2d::testing::SourcePath("data/office/log.clf.gz") << " | head -n 1300 > " << log;
     ASSERT_EQ(std::system(cmd.str().c_str()), 0);
   }
-  const Result r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
+  const RunResult r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"trajectory.tum", "graph.g2o", "map.pgm", "map.yaml", "map.png", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / "result" / f)) << f;
@@ -67,14 +67,30 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
   }
   // The trajectory scores against the log's own ground truth.
-  const Result ev = RunSlam2d("eval " + (out / "result").string() + " --gt " +
+  const RunResult ev = RunSlam2d("eval " + (out / "result").string() + " --gt " +
                         slam2d::testing::SourcePath("data/office/groundtruth.tum").string() + " --json");
   EXPECT_EQ(ev.code, 0) << ev.output;
   EXPECT_NE(ev.output.find("\"ate\""), std::string::npos);
 }
 
+TEST(Cli, OfficeMapFromGroundTruthPosesMatchesTheTrueRaster) {
+  const fs::path out = TempDir("map");
+  const auto data = slam2d::testing::SourcePath("data/office");
+  const RunResult m = RunSlam2d("map " + (data / "log.clf.gz").string() + " " + (data / "groundtruth.tum").string() +
+                                " -o " + (out / "gt").string() + " --no-png");
+  ASSERT_EQ(m.code, 0) << m.output;
+  const RunResult e = RunSlam2d("eval --map " + (out / "gt.yaml").string() + " --map-gt " +
+                                (data / "groundtruth_map.yaml").string() + " --json");
+  ASSERT_EQ(e.code, 0) << e.output;
+  const nlohmann::json j = nlohmann::json::parse(e.output.substr(e.output.find('{')));
+  // Stated thresholds; measured 2026-12-13: precision 1.0, observed recall 0.979, free 0.998.
+  EXPECT_GE(j["map"]["precision"].get<double>(), 0.9);
+  EXPECT_GE(j["map"]["recall_observed"].get<double>(), 0.9);
+  EXPECT_GE(j["map"]["free_correct"].get<double>(), 0.95);
+}
+
 TEST(Cli, PrintConfigListsEveryParameter) {
-  const Result r = RunSlam2d("run --print-config");
+  const RunResult r = RunSlam2d("run --print-config");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("max_candidates"), std::string::npos);
   EXPECT_NE(r.output.find("# "), std::string::npos);
@@ -84,13 +100,13 @@ TEST(Cli, BadInputExitsNonZeroNamingFileAndLine) {
   const fs::path dir = TempDir("bad");
   const fs::path log = dir / "bad.clf";
   std::ofstream(log) << "ODOM 0 0 0 0 0 0 1.0 h 0\nODOM 0 0 zero 0 0 0 1.1 h 0\n";
-  const Result info = RunSlam2d("info " + log.string());
+  const RunResult info = RunSlam2d("info " + log.string());
   EXPECT_EQ(info.code, 1);
   EXPECT_NE(info.output.find(log.string() + ":2:"), std::string::npos) << info.output;
-  const Result strict = RunSlam2d("run " + log.string() + " -o " + (dir / "o").string() + " --strict");
+  const RunResult strict = RunSlam2d("run " + log.string() + " -o " + (dir / "o").string() + " --strict");
   EXPECT_EQ(strict.code, 1);
   EXPECT_NE(strict.output.find(":2:"), std::string::npos) << strict.output;
-  const Result lenient = RunSlam2d("run " + log.string() + " -o " + (dir / "o2").string());
+  const RunResult lenient = RunSlam2d("run " + log.string() + " -o " + (dir / "o2").string());
   EXPECT_EQ(lenient.code, 1);  // skips the bad line, then: no laser records
   EXPECT_NE(lenient.output.find("no laser records"), std::string::npos) << lenient.output;
   EXPECT_FALSE(fs::exists(dir / "o2" / "trajectory.tum"));
@@ -101,10 +117,10 @@ TEST(Cli, OptimizeWritesAGraph) {
   std::ofstream(dir / "loop.g2o") << "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.1 0 0\nVERTEX_SE2 2 1 1.2 1.6\n"
                                      "EDGE_SE2 0 1 1 0 0 100 0 0 100 0 100\nEDGE_SE2 1 2 0 1 1.5708 100 0 0 100 0 100\n"
                                      "EDGE_SE2 0 2 1 1 1.5708 100 0 0 100 0 100\n";
-  const Result r = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " + (dir / "out.g2o").string());
+  const RunResult r = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " + (dir / "out.g2o").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out.g2o"));
-  const Result missing = RunSlam2d("optimize " + (dir / "none.g2o").string() + " -o " + (dir / "x.g2o").string());
+  const RunResult missing = RunSlam2d("optimize " + (dir / "none.g2o").string() + " -o " + (dir / "x.g2o").string());
   EXPECT_NE(missing.code, 0);
 }
 
