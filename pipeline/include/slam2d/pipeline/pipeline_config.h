@@ -88,7 +88,7 @@ struct LoopClosureOptions {
   double refine_max_correction = 0.3;      ///< m
   double refine_max_correction_theta = 0.1;  ///< rad
   /// Robust kernel on loop-closure edges in the back end (second line of defence).
-  RobustKernel kernel{RobustKernelType::kDcs, 1.0};
+  RobustKernel kernel{RobustKernelType::kDcs, 10.0};
 };
 
 struct PipelineConfig {
