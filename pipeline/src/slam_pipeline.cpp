@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <Eigen/Eigenvalues>
+#include <limits>
 #include <optional>
 #include <unordered_set>
 
@@ -77,18 +78,30 @@ struct SlamPipeline::Impl {
 
   Pose2 KeyframePose(std::size_t k) const { return optimizer.pose(keyframes[k].id); }
 
-  void RebuildLocalMap() {
+  /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
+  /// `radius` of that frame's origin, voxel-filtered.
+  PointCloud2 MergeKeyframes(std::size_t first, std::size_t last, const Pose2& T_frame_world,
+                             double radius) const {
+    const double radius_sq = radius * radius;
     PointCloud2 merged;
-    const int n = static_cast<int>(keyframes.size());
-    const int first = std::max(0, n - config.local_map.keyframes);
-    for (int k = first; k < n; ++k) {
-      const Pose2 T = KeyframePose(static_cast<std::size_t>(k));
-      for (const auto& p : keyframes[static_cast<std::size_t>(k)].points) merged.push_back(T * p);
+    for (std::size_t k = first; k <= last; ++k) {
+      const Pose2 T = T_frame_world * KeyframePose(k);
+      for (const auto& p : keyframes[k].points) {
+        const Eigen::Vector2d q = T * p;
+        if (q.squaredNorm() <= radius_sq) merged.push_back(q);
+      }
     }
     if (config.local_map.voxel_size > 0.0 && !merged.empty()) {
       merged = VoxelDownsample(merged, config.local_map.voxel_size);
     }
-    local_map.emplace(std::move(merged));
+    return merged;
+  }
+
+  void RebuildLocalMap() {
+    const std::size_t n = keyframes.size();
+    const std::size_t window = static_cast<std::size_t>(config.local_map.keyframes);
+    const std::size_t first = n > window ? n - window : 0;
+    local_map.emplace(MergeKeyframes(first, n - 1, Pose2(), std::numeric_limits<double>::infinity()));
   }
 
   void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points, const Pose2& T_world) {
@@ -123,24 +136,12 @@ struct SlamPipeline::Impl {
     ++stats.keyframes;
   }
 
+  /// A loop-closure candidate's submap, in the candidate's frame.
   PointCloud2 Submap(std::size_t center) const {
-    const Pose2 T_world_center_inv = KeyframePose(center).inverse();
-    const int w = config.loop_closure.submap_half_width;
-    const double radius_sq = config.loop_closure.submap_radius * config.loop_closure.submap_radius;
-    const int lo = std::max(0, static_cast<int>(center) - w);
-    const int hi = std::min(static_cast<int>(keyframes.size()) - 1, static_cast<int>(center) + w);
-    PointCloud2 merged;
-    for (int k = lo; k <= hi; ++k) {
-      const Pose2 T = T_world_center_inv * KeyframePose(static_cast<std::size_t>(k));
-      for (const auto& p : keyframes[static_cast<std::size_t>(k)].points) {
-        const Eigen::Vector2d q = T * p;
-        if (q.squaredNorm() <= radius_sq) merged.push_back(q);
-      }
-    }
-    if (config.local_map.voxel_size > 0.0 && !merged.empty()) {
-      merged = VoxelDownsample(merged, config.local_map.voxel_size);
-    }
-    return merged;
+    const std::size_t w = static_cast<std::size_t>(config.loop_closure.submap_half_width);
+    const std::size_t lo = center > w ? center - w : 0;
+    const std::size_t hi = std::min(keyframes.size() - 1, center + w);
+    return MergeKeyframes(lo, hi, KeyframePose(center).inverse(), config.loop_closure.submap_radius);
   }
 
   /// Verifies candidate keyframe `c` against the newest keyframe; adds the edge when accepted.
