@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "shared_data.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
+#include "slam2d/core/pose_lookup.h"
 #include "slam2d/core/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #include "slam2d/sim/builtin_worlds.h"
@@ -32,13 +34,14 @@ struct RunResult {
   Trajectory trajectory;
   PipelineStats stats;
   std::size_t closures = 0;
+  PoseGraph graph;
 };
 
 RunResult RunPipeline(const std::vector<LaserScan>& scans, PipelineConfig config = DefaultPipelineConfig()) {
   SlamPipeline pipeline(config);
   for (const LaserScan& s : scans) pipeline.AddScan(s);
   pipeline.Finish();
-  return {pipeline.trajectory(), pipeline.stats(), pipeline.loop_closures().size()};
+  return {pipeline.trajectory(), pipeline.stats(), pipeline.loop_closures().size(), pipeline.graph()};
 }
 
 struct ShippedRun {
@@ -64,12 +67,16 @@ Trajectory OdometryOf(const std::vector<LaserScan>& scans) {
 }
 
 /// The shipped datasets (the README's main job runs on office) against their exact ground
-/// truth. Tolerances: measured ATE RMSE with the defaults on 2026-12-13 (office 0.040 m,
-/// corridor 0.150 m, building 0.096 m; odometry 0.72, 1.26, 2.51 m) with a margin.
+/// truth. Tolerances: measured ATE RMSE with the defaults on 2026-12-13 (office 0.042 m,
+/// corridor 0.146 m, building 0.088 m; odometry 0.72, 1.26, 2.51 m) with a margin, and the
+/// measured loop-closure precision (office 104/105, corridor 71/88, building 218/228) less a
+/// margin. The corridor's "wrong" closures are partial ones whose along-axis part is the
+/// estimate's by design (no information there), so the 0.3 m test counts the drift against them.
 struct ShippedCase {
   const char* name;
   double max_ate;              ///< m
   double min_gain_over_odom;   ///< odometry ATE / SLAM ATE at least this
+  double min_closure_precision;
 };
 
 class PipelineShipped : public ::testing::TestWithParam<ShippedCase> {};
@@ -87,12 +94,31 @@ TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
   EXPECT_GT(run.closures, 0u);
   EXPECT_LT(slam.translation.rmse, c.max_ate) << "odometry ATE " << odom.translation.rmse;
   EXPECT_GT(odom.translation.rmse, c.min_gain_over_odom * slam.translation.rmse);
+
+  // Loop-closure precision against the exact ground truth: a closure is correct when its
+  // measurement agrees with the true relative pose of its keyframes within 0.3 m and 3 deg
+  // (partial corridor closures take the along-axis part from the estimate, hence the margin).
+  const PoseLookup truth(data.ground_truth);
+  std::size_t closures = 0, correct = 0;
+  for (const Edge& e : run.graph.edges()) {
+    if (e.kind != EdgeKind::kLoopClosure) continue;
+    const auto a = truth.At(run.graph.node(e.from).timestamp), b = truth.At(run.graph.node(e.to).timestamp);
+    ASSERT_TRUE(a && b);
+    const Pose2 err = a->between(*b).between(e.measurement);
+    ++closures;
+    correct += err.translation().norm() < 0.3 && std::abs(err.theta()) < 3.0 * 3.14159265358979 / 180.0;
+  }
+  ASSERT_GT(closures, 0u);
+  const double precision = static_cast<double>(correct) / static_cast<double>(closures);
+  std::cout << c.name << ": " << correct << "/" << closures << " loop closures correct (precision "
+            << precision << ")\n";
+  EXPECT_GE(precision, c.min_closure_precision);
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, PipelineShipped,
-                         ::testing::Values(ShippedCase{"office", 0.10, 5.0},
-                                           ShippedCase{"corridor", 0.30, 3.0},
-                                           ShippedCase{"building", 0.25, 8.0}),
+                         ::testing::Values(ShippedCase{"office", 0.10, 5.0, 0.97},
+                                           ShippedCase{"corridor", 0.30, 3.0, 0.70},
+                                           ShippedCase{"building", 0.25, 8.0, 0.93}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {
