@@ -112,8 +112,10 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
                                 &m.c);
   if (m.A == nullptr) throw Error("CHOLMOD could not allocate the matrix");
   std::memcpy(m.A->p, col_ptr.data(), sizeof(int) * (n + 1));
-  std::memcpy(m.A->i, row_idx.data(), sizeof(int) * nnz);
-  std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
+  if (nnz > 0) {  // an empty pattern (no free node) has no row indices to copy
+    std::memcpy(m.A->i, row_idx.data(), sizeof(int) * nnz);
+    std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
+  }
   m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
   m.perm = n > 0 ? BlockAmdOrdering(n, col_ptr, row_idx, block) : std::vector<int>{};
 }
