@@ -39,6 +39,7 @@ struct RunArgs {
   bool map_keyframes_only = false;
   double resolution = 0.05;
   double max_range = 0.0;
+  double flaser_increment_deg = 0.0;
 };
 
 std::size_t CountScans(const std::string& path) {
@@ -85,7 +86,7 @@ void Run(const RunArgs& a) {
 
   CarmenReadOptions read_options;
   read_options.flaser_max_range = a.max_range;
-  if (const char* inc = std::getenv("SLAM2D_FLASER_INCREMENT_DEG")) read_options.flaser_angle_increment = std::atof(inc) * 3.14159265358979323846 / 180.0;
+  read_options.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
   CarmenReader reader(a.log, read_options);
   ProgressBar bar("slam2d run", ::isatty(STDERR_FILENO) == 1 ? CountScans(a.log) : 0);
   SlamPipeline pipeline(config);
@@ -203,6 +204,9 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_flag("--map-keyframes-only", a->map_keyframes_only, "Build the map from keyframe scans only");
   cmd->add_option("--resolution", a->resolution, "Map resolution, m per cell")->check(CLI::PositiveNumber);
   cmd->add_option("--max-range", a->max_range, "The log's 'no return' range, m (default: inferred)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--flaser-increment-deg", a->flaser_increment_deg,
+                  "FLASER/RLASER bearing step, deg (default: 180-degree scanner from -90)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([a] { Run(*a); });
 }

@@ -41,9 +41,9 @@ struct CarmenReadOptions {
   /// file: the reading that most often is a scan's maximum in the first scans (81.83 m in
   /// Intel, 50 m in ACES); else no maximum.
   double flaser_max_range = 0.0;
-  /// Bearing step of FLASER/RLASER beams, rad; 0 = the default rule (180-degree scanner:
-  /// n odd -> pi / (n - 1), n even -> pi / n). The first beam is at -(n - 1) * step / 2... see
-  /// flaser_centered.
+  /// Bearing step of FLASER/RLASER beams, rad; 0 = the default rule (180-degree scanner,
+  /// first beam at -pi/2: n odd -> pi / (n - 1), n even -> pi / n). When set, the beams are
+  /// centred on the heading: the first is at -(n - 1) * step / 2.
   double flaser_angle_increment = 0.0;
   /// Upper bound on beams per scan: a record claiming more is an error (bounded memory).
   std::size_t max_beams = 100000;
