@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # slam2d_pipeline: wires the front end and the back end; the only library that sees both.
 add_library(slam2d_pipeline STATIC
+  src/loop_closure.cpp
   src/motion_model.cpp
   src/pipeline_config.cpp
   src/slam_pipeline.cpp
