@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <ostream>
@@ -26,17 +27,29 @@ struct Entry {
   double max = INFINITY;
 };
 
+/// The keys of one ICP options section (tracking_icp and loop_icp share them).
+std::vector<Entry> IcpEntries(const std::string& section, IcpOptions& i) {
+  return {
+      {section, "max_iterations", &i.max_iterations, "ICP iteration cap", 1, 1000},
+      {section, "max_correspondence_distance", &i.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},
+      {section, "min_correspondence_distance", &i.min_correspondence_distance, "m; the gate never shrinks below this", 0.001, 100},
+      {section, "trim_fraction", &i.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
+      {section, "kernel_scale", &i.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
+      {section, "min_inlier_ratio", &i.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
+      {section, "degeneracy_ratio", &i.degeneracy_ratio, "translation information ratio above which a match is degenerate", 1, 1e12},
+      {section, "min_residual_std", &i.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
+  };
+}
+
 std::vector<Entry> Entries(PipelineConfig& c) {
   auto& p = c.preprocess;
   auto& kf = c.keyframes;
   auto& lm = c.local_map;
-  auto& t = c.tracking_icp;
-  auto& l = c.loop_icp;
   auto& on = c.odometry_noise;
   auto& mn = c.match_noise;
   auto& lc = c.loop_closure;
   auto& o = c.optimizer;
-  return {
+  std::vector<Entry> entries = {
       {"preprocess", "min_range", &p.min_range, "m; shorter readings are dropped", 0, 1e3},
       {"preprocess", "max_range", &p.max_range, "m; longer and 'no return' readings are dropped", 0, 1e3},
       {"preprocess", "voxel_size", &p.voxel_size, "m; voxel filter edge (0 = off)", 0, 10},
@@ -46,22 +59,6 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"keyframes", "min_rotation", &kf.min_rotation, "rad turned since the last keyframe for a new one", 0, 7},
       {"local_map", "keyframes", &lm.keyframes, "recent keyframes merged into the tracking map", 1, 1000},
       {"local_map", "voxel_size", &lm.voxel_size, "m; voxel filter of the merged local map (0 = off)", 0, 10},
-      {"tracking_icp", "max_iterations", &t.max_iterations, "ICP iteration cap", 1, 1000},
-      {"tracking_icp", "max_correspondence_distance", &t.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},
-      {"tracking_icp", "min_correspondence_distance", &t.min_correspondence_distance, "m; the gate never shrinks below this", 0.001, 100},
-      {"tracking_icp", "trim_fraction", &t.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
-      {"tracking_icp", "kernel_scale", &t.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
-      {"tracking_icp", "min_inlier_ratio", &t.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
-      {"tracking_icp", "degeneracy_ratio", &t.degeneracy_ratio, "translation information ratio above which a match is degenerate", 1, 1e12},
-      {"tracking_icp", "min_residual_std", &t.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
-      {"loop_icp", "max_iterations", &l.max_iterations, "ICP iteration cap for loop closures", 1, 1000},
-      {"loop_icp", "max_correspondence_distance", &l.max_correspondence_distance, "m; initial correspondence gate", 0.001, 100},
-      {"loop_icp", "min_correspondence_distance", &l.min_correspondence_distance, "m; the gate never shrinks below this", 0.001, 100},
-      {"loop_icp", "trim_fraction", &l.trim_fraction, "keep this fraction of closest pairs", 0.05, 1},
-      {"loop_icp", "kernel_scale", &l.kernel_scale, "m; Huber scale of the point residuals", 1e-4, 10},
-      {"loop_icp", "min_inlier_ratio", &l.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
-      {"loop_icp", "degeneracy_ratio", &l.degeneracy_ratio, "translation information ratio above which a closure is degenerate", 1, 1e12},
-      {"loop_icp", "min_residual_std", &l.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
       {"odometry_noise", "translation_noise", &on.translation_noise, "m of std per m travelled", 0, 10},
       {"odometry_noise", "rotation_noise", &on.rotation_noise, "rad of std per rad turned", 0, 10},
       {"odometry_noise", "translation_rotation_noise", &on.translation_rotation_noise, "rad of std per m travelled", 0, 10},
@@ -104,6 +101,14 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"optimizer", "step_tolerance", &o.step_tolerance, "stop on a step below this", 0, 1},
       {"optimizer", "final_iterations", &c.final_iterations, "LM iterations of the final optimisation", 0, 1000},
   };
+  // The ICP sections print after local_map, as before.
+  const auto at = std::find_if(entries.begin(), entries.end(), [](const Entry& e) { return e.section == "odometry_noise"; });
+  const std::ptrdiff_t pos = at - entries.begin();
+  std::vector<Entry> icp = IcpEntries("tracking_icp", c.tracking_icp);
+  const std::vector<Entry> loop = IcpEntries("loop_icp", c.loop_icp);
+  icp.insert(icp.end(), loop.begin(), loop.end());
+  entries.insert(entries.begin() + pos, icp.begin(), icp.end());
+  return entries;
 }
 
 std::string Format(const Value& v) {
