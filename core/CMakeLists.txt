@@ -9,6 +9,7 @@ add_library(slam2d_core STATIC
   src/graph_io.cpp
   src/laser_scan.cpp
   src/line_reader.cpp
+  src/loop_closure_quality.cpp
   src/map_image.cpp
   src/map_png.cpp
   src/map_quality.cpp

@@ -2,6 +2,7 @@
 slam2d_add_tests(slam2d_core_tests
   test_bad_input.cpp
   test_io_roundtrip.cpp
+  test_loop_closure_quality.cpp
   test_metrics.cpp
   test_metrics_ate.cpp
   test_metrics_data.cpp
