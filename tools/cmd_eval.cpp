@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `slam2d eval ESTIMATE (--relations FILE | --gt GT.tum) [--json] [--plot OUT.png]`: scores a
-// trajectory against ground truth. One function per mode; each adds a section to the report.
+// trajectory against ground truth (and a run directory's loop closures, with --gt). One
+// function per mode; each adds a section to the report.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,8 @@
 #include "commands.h"
 #include "slam2d/core/alignment.h"
 #include "slam2d/core/error.h"
+#include "slam2d/core/graph_io.h"
+#include "slam2d/core/loop_closure_quality.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/map_quality.h"
 #include "slam2d/core/metrics.h"
@@ -215,6 +218,83 @@ AteResult EvalGroundTruth(const EvalOptions& o, const Trajectory& estimate, cons
   return ate;
 }
 
+// ---- Loop-closure precision and recall of a `slam2d run` directory against --gt ----
+/// The run's graph.g2o with its nodes stamped from keyframes.tum (node-id order, as `run`
+/// writes it); throws naming keyframes.tum when the two do not belong together.
+PoseGraph ReadStampedGraph(const std::string& graph_path, const std::string& keyframes_path) {
+  PoseGraph graph = ReadGraph(graph_path).graph;
+  const Trajectory keyframes = ReadTrajectoryOrExplain(keyframes_path, "keyframe trajectory");
+  if (keyframes.size() != graph.numNodes()) {
+    throw Error(keyframes_path + ": " + std::to_string(keyframes.size()) + " poses, but " +
+                graph_path + " has " + std::to_string(graph.numNodes()) +
+                " nodes (both must come from the same `slam2d run`)");
+  }
+  std::vector<Node*> nodes;
+  for (Node& n : graph.nodes()) nodes.push_back(&n);
+  std::sort(nodes.begin(), nodes.end(), [](const Node* a, const Node* b) { return a->id < b->id; });
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (!keyframes[k].pose.isApprox(nodes[k]->pose, 1e-3)) {
+      std::ostringstream msg;
+      msg << keyframes_path << ": pose " << k + 1 << " " << keyframes[k].pose << " is not node "
+          << nodes[k]->id << " of " << graph_path << " " << nodes[k]->pose
+          << " (both must come from the same `slam2d run`)";
+      throw Error(msg.str());
+    }
+    nodes[k]->timestamp = keyframes[k].timestamp;
+  }
+  return graph;
+}
+
+void EvalLoopClosures(const EvalOptions& o, const Trajectory& gt, EvalReport& report) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.estimate);
+  if (!fs::is_directory(dir) || !fs::exists(dir / "graph.g2o")) return;
+  const std::string graph_path = (dir / "graph.g2o").string();
+  const std::string keyframes_path = (dir / "keyframes.tum").string();
+  if (!fs::exists(keyframes_path)) {
+    std::cerr << "slam2d eval: note: " << dir.string()
+              << " has no keyframes.tum (a run from an older slam2d): loop closures not scored\n";
+    return;
+  }
+  const LoopClosureQualityOptions lo;
+  const LoopClosureQuality q =
+      EvaluateLoopClosures(ReadStampedGraph(graph_path, keyframes_path), gt, lo);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  json incorrect = json::array();
+  for (const IncorrectClosure& c : q.incorrect) {
+    incorrect.push_back({{"from", c.from.value},
+                         {"to", c.to.value},
+                         {"translation_error_m", c.translation_error},
+                         {"rotation_error_deg", c.rotation_error * kDeg},
+                         {"partial", c.partial}});
+  }
+  report.doc["loop_closures"] = {
+      {"graph", graph_path},
+      {"keyframes", keyframes_path},
+      {"max_translation_error_m", lo.max_translation_error},
+      {"max_rotation_error_deg", lo.max_rotation_error * kDeg},
+      {"unconstrained_std_m", lo.unconstrained_std},
+      {"revisit_radius_m", lo.revisit_radius},
+      {"revisit_max_angle_deg", lo.revisit_max_angle * kDeg},
+      {"min_path_distance_m", lo.min_path_distance},
+      {"recall_window_keyframes", lo.recall_window},
+      {"closures", q.closures},
+      {"scored", q.scored},
+      {"correct", q.correct},
+      {"partial", q.partial},
+      {"unscored", q.unscored},
+      {"precision", q.precision},
+      {"revisit_keyframes", q.revisit_keyframes},
+      {"recalled_keyframes", q.recalled_keyframes},
+      {"keyframe_recall", q.keyframe_recall},
+      {"revisits", q.revisits},
+      {"recalled_revisits", q.recalled_revisits},
+      {"revisit_recall", q.revisit_recall},
+      {"incorrect", incorrect},
+  };
+  report.table << "loop closures vs " << o.gt << ": " << q << "\n";
+}
+
 // ---- Map-quality mode (`--map MAP.yaml --map-gt GT.yaml`, owned by the "map" engineer) ----
 // Add `void EvalMap(const EvalOptions& o, EvalReport& report)` here, filling report.doc["map"]
 // and report.table, and call it from Run() below where marked.
@@ -287,6 +367,7 @@ void Run(const EvalOptions& o) {
     if (!o.gt.empty()) {
       const Trajectory gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
       const AteResult ate = EvalGroundTruth(o, estimate, gt, report);
+      EvalLoopClosures(o, gt, report);
       if (!o.plot.empty()) PlotAte(o.plot, estimate, gt, ate);
     } else if (!o.plot.empty()) {
       PlotRelations(o.plot, *relations);
@@ -312,7 +393,9 @@ void RegisterEvalCommand(CLI::App& app) {
                   "Estimated trajectory (TUM) or a `slam2d run` output directory");
   cmd->add_option("--relations", options->relations,
                   "Kümmerle et al. relations file (t1 t2 x y z roll pitch yaw)");
-  cmd->add_option("--gt", options->gt, "Ground-truth trajectory (TUM) for ATE and RPE");
+  cmd->add_option("--gt", options->gt,
+                  "Ground-truth trajectory (TUM) for ATE and RPE, and for a run directory the "
+                  "loop closures' precision and recall");
   cmd->add_flag("--json", options->json, "Print the results as JSON instead of a table");
   cmd->add_option("--plot", options->plot,
                   "Write a PNG: the aligned estimate over the ground truth (--gt), else the "

@@ -71,6 +71,16 @@ double Percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
 }
 
+/// The graph's nodes (keyframes) in node-id order, stamped: graph.g2o has no stamps, and
+/// `slam2d eval` needs them to score the loop closures against ground truth.
+Trajectory KeyframeTrajectory(const PoseGraph& graph) {
+  std::vector<Node> nodes = graph.nodes();
+  std::sort(nodes.begin(), nodes.end(), [](const Node& a, const Node& b) { return a.id < b.id; });
+  Trajectory keyframes;
+  for (const Node& n : nodes) keyframes.push_back({n.timestamp, n.pose});
+  return keyframes;
+}
+
 void Run(const RunArgs& a) {
   const PipelineConfig config = a.config.empty() ? DefaultPipelineConfig() : ReadPipelineConfig(a.config);
   if (a.print_config) {
@@ -128,6 +138,7 @@ void Run(const RunArgs& a) {
   const std::filesystem::path out(a.out);
   WriteTum((out / "trajectory.tum").string(), trajectory);
   WriteG2o((out / "graph.g2o").string(), pipeline.graph());
+  WriteTum((out / "keyframes.tum").string(), KeyframeTrajectory(pipeline.graph()));
   double map_s = 0.0;
   if (!a.no_map) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -184,7 +195,7 @@ void Run(const RunArgs& a) {
             << std::fixed << std::setprecision(2) << wall << " s (" << std::setprecision(0)
             << (wall > 0 ? duration / wall : 0.0) << "x real time), peak " << PeakMemoryMb()
             << " MB" << (partial ? ", PARTIAL (interrupted)" : "") << "\n"
-            << "  outputs in " << a.out << ": trajectory.tum graph.g2o"
+            << "  outputs in " << a.out << ": trajectory.tum graph.g2o keyframes.tum"
             << (a.no_map ? "" : " map.pgm map.yaml map.png") << " report.json\n";
   for (const auto& w : warnings) std::cout << "  warning: " << w << "\n";
   if (partial) throw CLI::RuntimeError(130);

@@ -13,4 +13,4 @@ data="$root/data/office"
 # cell by cell against the simulator's true occupancy raster.
 "$slam2d" map "$data/log.clf.gz" "$out/trajectory.tum" --align-to "$data/groundtruth.tum" -o "$out/map_in_gt_frame" --no-png
 "$slam2d" eval --map "$out/map_in_gt_frame.yaml" --map-gt "$data/groundtruth_map.yaml"
-echo "slam2d: outputs in $out: trajectory.tum graph.g2o map.pgm map.yaml map.png report.json"
+echo "slam2d: outputs in $out: trajectory.tum graph.g2o keyframes.tum map.pgm map.yaml map.png report.json"

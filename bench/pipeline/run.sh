@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The pipeline benchmark: `slam2d run` on Intel, ACES and the shipped simulated datasets with
-# the default parameters, scored with `slam2d eval`. Prints one table row per dataset.
+# the default parameters, scored with `slam2d eval`. Prints one table row per dataset; the
+# loop-closure columns (precision, revisit recall: core/.../loop_closure_quality.h) need ground
+# truth, so Intel and ACES show "-".
 # Usage: bench/pipeline/run.sh [SLAM2D_BINARY] [OUTDIR]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -22,14 +24,17 @@ e = json.load(open(d + "/eval.json")); r = json.load(open(d + "/report.json"))
 rel = e["relations"]; t = rel["translation_m"]["abs"]; q = rel["rotation_deg"]["abs"]
 ate = e.get("ate", {}).get("translation_m", {}).get("rmse")
 lc = r["loop_closures"]
+lq = e.get("loop_closures")  # with ground truth only: precision and revisit recall
+lcq = (f"{lq['precision']:.3f} | {lq['revisit_recall']:.3f} ({lq['recalled_revisits']}/{lq['revisits']})"
+       if lq else "- | -")
 print(f"| {name} | {t['mean']:.4f} ± {t['std']:.4f} | {q['mean']:.3f} ± {q['std']:.3f} | "
-      f"{'%.3f' % ate if ate is not None else '-'} | {r['scans']} | {r['keyframes']} | "
+      f"{'%.3f' % ate if ate is not None else '-'} | {lcq} | {r['scans']} | {r['keyframes']} | "
       f"{lc['accepted']}+{lc['added_by_refinement']} | {r['reoptimizations']['median_ms']:.1f} | "
       f"{r['time_s']['total_wall']:.1f} | {r['real_time_factor']:.0f}x | {r['peak_memory_mb']:.0f} |")
 PY
 }
-echo "| dataset | relations transl. m (mean ± std) | relations rot. deg | ATE RMSE m | scans | keyframes | loop closures (online+refined) | re-opt median ms | wall s | real time | peak MB |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| dataset | relations transl. m (mean ± std) | relations rot. deg | ATE RMSE m | loop-closure precision | revisit recall (recalled/revisits) | scans | keyframes | loop closures (online+refined) | re-opt median ms | wall s | real time | peak MB |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 row intel "$shared/carmen/intel.clf.gz" "$shared/carmen/intel.relations"
 row aces "$shared/carmen/aces.clf.gz" "$shared/carmen/aces.relations"
 for ds in office corridor building; do

@@ -4,11 +4,12 @@
 
 #include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "shared_data.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
-#include "slam2d/core/pose_lookup.h"
+#include "slam2d/core/loop_closure_quality.h"
 #include "slam2d/core/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #include "slam2d/sim/builtin_worlds.h"
@@ -68,15 +69,21 @@ Trajectory OdometryOf(const std::vector<LaserScan>& scans) {
 
 /// The shipped datasets (the README's main job runs on office) against their exact ground
 /// truth. Tolerances: measured ATE RMSE with the defaults on 2026-12-13 (office 0.042 m,
-/// corridor 0.146 m, building 0.088 m; odometry 0.72, 1.26, 2.51 m) with a margin, and the
-/// measured loop-closure precision (office 104/105, corridor 71/88, building 218/228) less a
-/// margin. The corridor's "wrong" closures are partial ones whose along-axis part is the
-/// estimate's by design (no information there), so the 0.3 m test counts the drift against them.
+/// corridor 0.146 m, building 0.088 m; odometry 0.72, 1.26, 2.51 m) with a margin. Loop
+/// closures with EvaluateLoopClosures' defaults, measured 2026-12-13 at 296cf0f: precision
+/// office 105/105, corridor 88/88 (81 partial), building 228/228, asserted at the 99 %;
+/// keyframe recall office 145/164 = 0.88, building 248/253 = 0.98; revisit recall office 9/10,
+/// building 3/3, each less a margin (one revisit). The corridor, driven to the end and back,
+/// has no revisit within 90 degrees of heading; at any heading (the pipeline closes those in
+/// the corridor) keyframe recall was office 172/244 = 0.70, corridor 275/276, building 252/257.
 struct ShippedCase {
   const char* name;
   double max_ate;              ///< m
   double min_gain_over_odom;   ///< odometry ATE / SLAM ATE at least this
   double min_closure_precision;
+  double min_keyframe_recall;
+  double min_revisit_recall;
+  double min_keyframe_recall_any_heading;
 };
 
 class PipelineShipped : public ::testing::TestWithParam<ShippedCase> {};
@@ -95,30 +102,31 @@ TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
   EXPECT_LT(slam.translation.rmse, c.max_ate) << "odometry ATE " << odom.translation.rmse;
   EXPECT_GT(odom.translation.rmse, c.min_gain_over_odom * slam.translation.rmse);
 
-  // Loop-closure precision against the exact ground truth: a closure is correct when its
-  // measurement agrees with the true relative pose of its keyframes within 0.3 m and 3 deg
-  // (partial corridor closures take the along-axis part from the estimate, hence the margin).
-  const PoseLookup truth(data.ground_truth);
-  std::size_t closures = 0, correct = 0;
-  for (const Edge& e : run.graph.edges()) {
-    if (e.kind != EdgeKind::kLoopClosure) continue;
-    const auto a = truth.At(run.graph.node(e.from).timestamp), b = truth.At(run.graph.node(e.to).timestamp);
-    ASSERT_TRUE(a && b);
-    const Pose2 err = a->between(*b).between(e.measurement);
-    ++closures;
-    correct += err.translation().norm() < 0.3 && std::abs(err.theta()) < 3.0 * 3.14159265358979 / 180.0;
+  // Loop closures against the exact ground truth, with the definitions and defaults of
+  // EvaluateLoopClosures (partial corridor closures are scored across their axis only).
+  const LoopClosureQuality q = EvaluateLoopClosures(run.graph, data.ground_truth);
+  std::cout << c.name << ": loop closures " << q << "\n";
+  for (const IncorrectClosure& w : q.incorrect) {
+    std::cout << "  incorrect " << w.from << " -> " << w.to << ": " << w.translation_error << " m, "
+              << w.rotation_error * 180.0 / 3.14159265358979 << " deg" << (w.partial ? " (partial)" : "")
+              << "\n";
   }
-  ASSERT_GT(closures, 0u);
-  const double precision = static_cast<double>(correct) / static_cast<double>(closures);
-  std::cout << c.name << ": " << correct << "/" << closures << " loop closures correct (precision "
-            << precision << ")\n";
-  EXPECT_GE(precision, c.min_closure_precision);
+  ASSERT_GT(q.closures, 0u);
+  EXPECT_EQ(q.unscored, 0u);  // every keyframe has a true pose
+  EXPECT_GE(q.precision, c.min_closure_precision);
+  EXPECT_GE(q.keyframe_recall, c.min_keyframe_recall);
+  EXPECT_GE(q.revisit_recall, c.min_revisit_recall);
+  LoopClosureQualityOptions any_heading;
+  any_heading.revisit_max_angle = std::numbers::pi;
+  const LoopClosureQuality qa = EvaluateLoopClosures(run.graph, data.ground_truth, any_heading);
+  std::cout << c.name << ": at any heading " << qa << "\n";
+  EXPECT_GE(qa.keyframe_recall, c.min_keyframe_recall_any_heading);
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, PipelineShipped,
-                         ::testing::Values(ShippedCase{"office", 0.10, 5.0, 0.97},
-                                           ShippedCase{"corridor", 0.30, 3.0, 0.70},
-                                           ShippedCase{"building", 0.25, 8.0, 0.93}),
+                         ::testing::Values(ShippedCase{"office", 0.10, 5.0, 0.99, 0.85, 0.8, 0.65},
+                                           ShippedCase{"corridor", 0.30, 3.0, 0.99, 0.0, 0.0, 0.95},
+                                           ShippedCase{"building", 0.25, 8.0, 0.99, 0.95, 0.66, 0.95}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {

@@ -10,6 +10,9 @@
 #include <sstream>
 
 #include "shared_data.h"
+#include "slam2d/core/graph_io.h"
+#include "slam2d/core/loop_closure_quality.h"
+#include "slam2d/core/trajectory.h"
 
 namespace {
 
@@ -50,7 +53,7 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   }
   const RunResult r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"trajectory.tum", "graph.g2o", "map.pgm", "map.yaml", "map.png", "report.json"}) {
+  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml", "map.png", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / "result" / f)) << f;
   }
   std::ifstream in(out / "result" / "report.json");
@@ -71,6 +74,60 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
                         slam2d::testing::SourcePath("data/office/groundtruth.tum").string() + " --json");
   EXPECT_EQ(ev.code, 0) << ev.output;
   EXPECT_NE(ev.output.find("\"ate\""), std::string::npos);
+}
+
+nlohmann::json ParseJson(const std::string& output) {
+  return nlohmann::json::parse(output.substr(output.find('{')));
+}
+
+TEST(Cli, EvalScoresARunsLoopClosuresAsTheLibraryDoes) {
+  const fs::path out = TempDir("loops");
+  const auto data = slam2d::testing::SourcePath("data/office");
+  const std::string gt = (data / "groundtruth.tum").string();
+  const RunResult r = RunSlam2d("run " + (data / "log.clf.gz").string() + " -o " + (out / "run").string() + " --no-map");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const RunResult ev = RunSlam2d("eval " + (out / "run").string() + " --gt " + gt + " --json");
+  ASSERT_EQ(ev.code, 0) << ev.output;
+  const nlohmann::json lc = ParseJson(ev.output)["loop_closures"];
+  ASSERT_TRUE(lc.is_object()) << ev.output;
+  EXPECT_GT(lc["closures"].get<int>(), 0);
+  EXPECT_GE(lc["precision"].get<double>(), 0.0);
+  EXPECT_LE(lc["precision"].get<double>(), 1.0);
+
+  // The library on the same files: graph.g2o stamped from keyframes.tum (node-id order).
+  slam2d::PoseGraph graph = slam2d::ReadGraph((out / "run" / "graph.g2o").string()).graph;
+  const slam2d::Trajectory keyframes = slam2d::ReadTum((out / "run" / "keyframes.tum").string());
+  ASSERT_EQ(keyframes.size(), graph.numNodes());
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    slam2d::Node& n = graph.node(slam2d::NodeId(static_cast<std::int64_t>(k)));
+    EXPECT_TRUE(n.pose.isApprox(keyframes[k].pose, 1e-6)) << k;
+    n.timestamp = keyframes[k].timestamp;
+  }
+  const slam2d::LoopClosureQuality q = slam2d::EvaluateLoopClosures(graph, slam2d::ReadTum(gt));
+  EXPECT_EQ(lc["closures"].get<std::size_t>(), q.closures);
+  EXPECT_EQ(lc["scored"].get<std::size_t>(), q.scored);
+  EXPECT_EQ(lc["correct"].get<std::size_t>(), q.correct);
+  EXPECT_EQ(lc["partial"].get<std::size_t>(), q.partial);
+  EXPECT_EQ(lc["revisits"].get<std::size_t>(), q.revisits);
+  EXPECT_DOUBLE_EQ(lc["precision"].get<double>(), q.precision);
+  EXPECT_DOUBLE_EQ(lc["keyframe_recall"].get<double>(), q.keyframe_recall);
+  EXPECT_DOUBLE_EQ(lc["revisit_recall"].get<double>(), q.revisit_recall);
+  const RunResult text = RunSlam2d("eval " + (out / "run").string() + " --gt " + gt);
+  EXPECT_NE(text.output.find("loop closures vs"), std::string::npos) << text.output;
+
+  // keyframes.tum with a node too few is a clear error naming it; without it, a note.
+  const fs::path kf = out / "run" / "keyframes.tum";
+  ASSERT_EQ(std::system(("head -n -1 " + kf.string() + " > " + kf.string() + ".short && mv " +
+                         kf.string() + ".short " + kf.string()).c_str()), 0);
+  const RunResult bad = RunSlam2d("eval " + (out / "run").string() + " --gt " + gt + " --json");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.output.find(kf.string() + ": " + std::to_string(graph.numNodes() - 1) + " poses"),
+            std::string::npos) << bad.output;
+  fs::remove(kf);
+  const RunResult old = RunSlam2d("eval " + (out / "run").string() + " --gt " + gt + " --json");
+  EXPECT_EQ(old.code, 0) << old.output;
+  EXPECT_NE(old.output.find("no keyframes.tum"), std::string::npos) << old.output;
+  EXPECT_FALSE(ParseJson(old.output).contains("loop_closures"));
 }
 
 TEST(Cli, OfficeMapFromGroundTruthPosesMatchesTheTrueRaster) {
