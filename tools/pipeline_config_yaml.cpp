@@ -50,6 +50,8 @@ std::vector<Entry> Entries(PipelineConfig& c) {
   auto& lc = c.loop_closure;
   auto& o = c.optimizer;
   std::vector<Entry> entries = {
+      {"input", "max_time_gap", &c.input.max_time_gap, "s; a longer forward step between scans is reported as a time gap", 0, 1e9},
+      {"input", "min_return_fraction", &c.input.min_return_fraction, "scans with returns on fewer of their beams are reported as sparse", 0, 1},
       {"preprocess", "min_range", &p.min_range, "m; shorter readings are dropped", 0, 1e3},
       {"preprocess", "max_range", &p.max_range, "m; longer and 'no return' readings are dropped", 0, 1e3},
       {"preprocess", "voxel_size", &p.voxel_size, "m; voxel filter edge (0 = off)", 0, 10},

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 
+#include <cstdio>
+
 #include "slam2d/core/error.h"
 #include "slam_pipeline_impl.h"
 
@@ -81,6 +83,20 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
     ++stats.timestamps_backwards;
     Warn("scan timestamps step backwards; scans processed in file order");
   }
+  if (index > 0 && scan.timestamp > last_timestamp) {
+    const double gap = scan.timestamp - last_timestamp;
+    stats.longest_time_gap = std::max(stats.longest_time_gap, gap);
+    // Reported, not acted on: tracking across a gap is as across any step, from odometry's
+    // motion refined by one scan match against the local map.
+    if (gap > config.input.max_time_gap && ++stats.time_gaps == 1) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "time gaps between scans longer than %g s (the first: %.1f s before the "
+                    "scan at t=%.3f): the motion across a gap rests on odometry and one scan match",
+                    config.input.max_time_gap, gap, scan.timestamp);
+      Warn(buf);
+    }
+  }
   last_timestamp = scan.timestamp;
   if (last_beams != 0 && scan.ranges.size() != last_beams) {
     ++stats.beam_count_changes;
@@ -95,6 +111,19 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   if (!enough) {
     ++stats.empty_scans;
     Warn("some scans have too few valid points (placed by odometry)");
+  } else {
+    const auto returns = std::count_if(scan.ranges.begin(), scan.ranges.end(),
+                                       [&](float r) { return IsValidReading(scan, r); });
+    if (static_cast<double>(returns) <
+        config.input.min_return_fraction * static_cast<double>(scan.ranges.size())) {
+      ++stats.sparse_scans;
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "some scans have returns on fewer than %g%% of their beams (tracked on few "
+                    "points)",
+                    100.0 * config.input.min_return_fraction);
+      Warn(buf);
+    }
   }
 
   if (!started) {
@@ -138,6 +167,7 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
       if (r.degeneracy.degenerate) ++stats.degenerate_matches;
     } else {
       ++stats.tracking_icp_failures;
+      Warn("tracking ICP failed on some scans (placed by odometry)");
     }
   } else {
     ++stats.tracking_icp_failures;

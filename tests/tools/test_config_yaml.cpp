@@ -42,6 +42,13 @@ TEST(ConfigYaml, KeysOverrideDefaults) {
   EXPECT_DOUBLE_EQ(c.local_map.voxel_size, DefaultPipelineConfig().local_map.voxel_size);
 }
 
+TEST(ConfigYaml, InputChecksAreKeys) {
+  const PipelineConfig c = ReadPipelineConfig(
+      Write("input.yaml", "input:\n  max_time_gap: 30\n  min_return_fraction: 0.1\n"));
+  EXPECT_DOUBLE_EQ(c.input.max_time_gap, 30.0);
+  EXPECT_DOUBLE_EQ(c.input.min_return_fraction, 0.1);
+}
+
 void ExpectError(const std::string& name, const std::string& text, std::size_t line, const std::string& needle) {
   const std::string path = Write(name, text);
   try {

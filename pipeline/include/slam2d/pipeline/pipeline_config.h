@@ -10,6 +10,17 @@
 
 namespace slam2d {
 
+/// Thresholds of the input checks. They only decide what is reported as degraded
+/// (PipelineStats, warnings); no estimate depends on them.
+struct InputChecks {
+  /// s; a longer forward step between consecutive scans' stamps is reported as a time gap
+  /// (the logger paused): the motion across it rests on odometry and one scan match.
+  double max_time_gap = 5.0;
+  /// Scans with returns on fewer than this fraction of their beams (an open hall, most beams
+  /// at "no return") are reported as sparse: tracked, but on few points.
+  double min_return_fraction = 0.25;
+};
+
 /// When a scan becomes a keyframe (a pose-graph node).
 struct KeyframeOptions {
   double min_translation = 0.25;  ///< m moved since the last keyframe
@@ -92,6 +103,7 @@ struct LoopClosureOptions {
 };
 
 struct PipelineConfig {
+  InputChecks input;
   PreprocessOptions preprocess;
   KeyframeOptions keyframes;
   LocalMapOptions local_map;

@@ -14,8 +14,11 @@ struct PipelineStats {
   std::size_t tracking_icp_failures = 0;    ///< scans placed by odometry alone
   std::size_t degenerate_matches = 0;       ///< scans where ICP was degenerate (leaned on odometry)
   std::size_t empty_scans = 0;              ///< scans with too few valid points
+  std::size_t sparse_scans = 0;             ///< enough points, but few beams returned (InputChecks)
   std::size_t timestamps_backwards = 0;     ///< scans stamped earlier than the one before
   std::size_t beam_count_changes = 0;       ///< scans whose beam count differs from the previous
+  std::size_t time_gaps = 0;                ///< stamps step forward by more than max_time_gap
+  double longest_time_gap = 0.0;            ///< s, longest forward step between consecutive scans
   std::size_t loop_candidates = 0;          ///< candidates verified
   std::size_t loop_closures = 0;            ///< accepted
   std::size_t loop_rejected_icp = 0;        ///< ICP did not converge / low overlap / high RMSE
