@@ -2,6 +2,7 @@
 slam2d_add_tests(slam2d_pipeline_tests
   test_motion_model.cpp
   test_pipeline_sim.cpp
+  test_pipeline_degraded.cpp
 )
 target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
 target_link_libraries(slam2d_pipeline_tests PRIVATE slam2d_pipeline slam2d_sim)
