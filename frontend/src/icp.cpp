@@ -2,6 +2,7 @@
 #include "slam2d/frontend/icp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <ostream>
 
@@ -43,6 +44,49 @@ std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const
     if (const auto hit = target.Nearest(R * source[i] + t, max_distance)) {
       pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(hit->index),
                        hit->distance_sq});
+    }
+  }
+  return pairs;
+}
+
+CorrespondenceSearch::CorrespondenceSearch(const PointCloud2& source, const KdTree2& target)
+    : source_(source), target_(target), cache_(source.size()) {}
+
+std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_source,
+                                                       double max_distance) {
+  const Eigen::Matrix2d R = T_target_source.rotation();
+  const Eigen::Vector2d t = T_target_source.translation();
+  std::vector<Correspondence> pairs;
+  pairs.reserve(source_.size());
+  const PointCloud2& targets = target_.points();
+  for (std::size_t i = 0; i < source_.size(); ++i) {
+    const Eigen::Vector2d q = R * source_[i] + t;
+    Entry& e = cache_[i];
+    const double moved = (q - e.query).norm();  // NaN before the first search: not <
+    bool reuse = false;
+    if (e.found) {
+      reuse = 2.0 * moved < e.d2 - e.d1;
+    } else {
+      reuse = moved <= e.d2 - max_distance;  // d2: the gate of the search that found nothing
+    }
+    if (!reuse) {
+      std::array<Neighbor, 2> hits;
+      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), max_distance);
+      ++searches_;
+      e.query = q;
+      e.found = n > 0;
+      if (e.found) {
+        e.nearest = static_cast<std::uint32_t>(hits[0].index);
+        e.d1 = std::sqrt(hits[0].distance_sq);
+      }
+      // Nothing else lies closer than the second hit, or than the gate when there is none.
+      e.d2 = n > 1 ? std::sqrt(hits[1].distance_sq) : max_distance;
+    }
+    if (!e.found) continue;
+    const Eigen::Vector2d diff = q - targets[e.nearest];
+    const double distance_sq = diff.x() * diff.x() + diff.y() * diff.y();
+    if (distance_sq < max_distance * max_distance) {
+      pairs.push_back({static_cast<std::uint32_t>(i), e.nearest, distance_sq});
     }
   }
   return pairs;
@@ -150,11 +194,11 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
   double gate = options.max_correspondence_distance;
   double previous_mse = -1.0;
   std::vector<Correspondence> pairs;
+  CorrespondenceSearch search(source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     result.iterations = iteration;
-    pairs =
-        TrimCorrespondences(FindCorrespondences(source, target, T, gate), options.trim_fraction);
+    pairs = TrimCorrespondences(search.Find(T, gate), options.trim_fraction);
     if (pairs.size() < min_pairs) {
       result.T_target_source = T;
       return Fail(result, IcpStatus::kTooFewCorrespondences,

@@ -15,9 +15,11 @@ Eigen::Vector2d EstimateNormal(const KdTree2& target, std::size_t index, std::si
                                double radius) {
   constexpr std::size_t kMaxNeighbors = 32;
   std::array<Neighbor, kMaxNeighbors> buffer;
+  // Only neighbours within the radius count: the search is bounded by it.
   const std::size_t found =
       target.Knn(target.points()[index],
-                 std::span<Neighbor>(buffer.data(), std::min(neighbors, kMaxNeighbors)));
+                 std::span<Neighbor>(buffer.data(), std::min(neighbors, kMaxNeighbors)),
+                 std::nextafter(radius, std::numeric_limits<double>::infinity()));
   const double radius_sq = radius * radius;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double sxx = 0.0, sxy = 0.0, syy = 0.0;

@@ -2,6 +2,7 @@
 #include "slam2d/frontend/kd_tree.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nanoflann.hpp>
 
 namespace slam2d {
@@ -71,7 +72,8 @@ std::vector<Neighbor> KdTree2::Knn(const Eigen::Vector2d& query, std::size_t k) 
   return out;
 }
 
-std::size_t KdTree2::Knn(const Eigen::Vector2d& query, std::span<Neighbor> out) const {
+std::size_t KdTree2::Knn(const Eigen::Vector2d& query, std::span<Neighbor> out,
+                         double max_distance) const {
   constexpr std::size_t kMaxStack = 32;
   const std::size_t k = std::min(out.size(), impl_->points.size());
   if (k == 0) return 0;
@@ -84,6 +86,9 @@ std::size_t KdTree2::Knn(const Eigen::Vector2d& query, std::span<Neighbor> out) 
   double dists[kMaxStack];
   nanoflann::KNNResultSet<double, std::size_t> result(k);
   result.init(indices, dists);
+  // As in Nearest: a finite worst distance prunes the search to the radius from the start;
+  // it stays the bound until k points closer than it are found.
+  if (std::isfinite(max_distance)) dists[k - 1] = max_distance * max_distance;
   impl_->index.findNeighbors(result, query.data(), nanoflann::SearchParams());
   for (std::size_t i = 0; i < result.size(); ++i) out[i] = {indices[i], dists[i]};
   return result.size();

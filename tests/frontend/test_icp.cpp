@@ -61,6 +61,38 @@ TEST(IcpSteps, CorrespondencesEqualBruteForceWithinGate) {
   EXPECT_EQ(trimmed.size(), (pairs.size() + 1) / 2);
 }
 
+TEST(IcpSteps, CachedCorrespondenceSearchEqualsFindCorrespondences) {
+  // A sequence of poses converging on the truth with a shrinking gate, as in Align, plus a
+  // jump back out and a wider gate: the cached search must give exactly the same pairs.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  PointCloud2 target, source;
+  for (int i = 0; i < 300; ++i) target.emplace_back(u(rng), u(rng));
+  for (int i = 0; i < 200; ++i) source.emplace_back(u(rng), u(rng));
+  const KdTree2 tree(target);
+  CorrespondenceSearch search(source, tree);
+  std::vector<std::pair<Pose2, double>> steps;
+  for (int k = 0; k < 12; ++k) {
+    const double s = std::pow(0.5, k);
+    steps.emplace_back(Pose2(0.2 * s, -0.1 * s, 0.05 * s), std::max(0.05, 0.5 * s));
+  }
+  steps.emplace_back(Pose2(0.3, 0.3, 0.1), 0.05);
+  steps.emplace_back(Pose2(0.3, 0.3, 0.1), 0.8);
+  steps.emplace_back(Pose2(0.3001, 0.3, 0.1), 0.8);
+  for (const auto& [T, gate] : steps) {
+    const auto expected = FindCorrespondences(source, tree, T, gate);
+    const auto got = search.Find(T, gate);
+    ASSERT_EQ(got.size(), expected.size()) << T << " gate " << gate;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].source, expected[i].source);
+      EXPECT_EQ(got[i].target, expected[i].target);
+      EXPECT_EQ(got[i].distance_sq, expected[i].distance_sq);
+    }
+  }
+  // The point of it: later iterations barely move the points, and most are not searched again.
+  EXPECT_LT(search.searches(), steps.size() * source.size() / 2);
+}
+
 TEST(IcpSteps, EstimateNormalOfALineAndNoneForABlob) {
   PointCloud2 pts;
   for (int i = 0; i < 20; ++i)

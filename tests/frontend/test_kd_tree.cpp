@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 
 #include "slam2d/frontend/kd_tree.h"
@@ -54,6 +55,15 @@ TEST(KdTree2, KnnAndRadiusEqualBruteForce) {
     for (std::size_t i = 0; i < knn.size(); ++i) {
       EXPECT_DOUBLE_EQ(knn[i].distance_sq, sorted[i]);
       EXPECT_DOUBLE_EQ(d[knn[i].index], sorted[i]);
+    }
+    // Bounded k-NN: the k nearest among the points strictly within the bound.
+    for (double bound : {0.5, 1.0, 2.0, 100.0}) {
+      std::array<Neighbor, 7> buffer;
+      const std::size_t found = tree.Knn(q, std::span<Neighbor>(buffer), bound);
+      const auto within =
+          std::count_if(d.begin(), d.end(), [&](double x) { return x < bound * bound; });
+      ASSERT_EQ(found, std::min<std::size_t>(7, static_cast<std::size_t>(within))) << bound;
+      for (std::size_t i = 0; i < found; ++i) EXPECT_DOUBLE_EQ(buffer[i].distance_sq, sorted[i]);
     }
     const double radius = 1.5;
     const auto in = tree.Radius(q, radius);

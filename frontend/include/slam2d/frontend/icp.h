@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,32 @@ struct Correspondence {
 /// Nearest target point of each transformed source point, strictly within max_distance (m).
 std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const KdTree2& target,
                                                 const Pose2& T_target_source, double max_distance);
+
+/// FindCorrespondences over the iterations of one match, with the same result, searching
+/// again only where the answer can have changed. Each search keeps the nearest (d1) and the
+/// second-nearest (d2) distance; after the source point has moved by delta since, no other
+/// target point can have come closer than the old nearest while 2 delta < d2 - d1 (triangle
+/// inequality), and no point at all can have entered a gate g while delta <= g_then - g.
+class CorrespondenceSearch {
+ public:
+  CorrespondenceSearch(const PointCloud2& source, const KdTree2& target);
+  /// The same pairs, in the same order, as FindCorrespondences(source, target, T, max_distance).
+  std::vector<Correspondence> Find(const Pose2& T_target_source, double max_distance);
+  std::size_t searches() const { return searches_; }  ///< KD-tree queries made so far
+
+ private:
+  struct Entry {
+    Eigen::Vector2d query = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::uint32_t nearest = 0;
+    bool found = false;
+    double d1 = 0.0;  ///< distance to the nearest (when found)
+    double d2 = 0.0;  ///< lower bound on the distance to any other target point
+  };
+  const PointCloud2& source_;
+  const KdTree2& target_;
+  std::vector<Entry> cache_;
+  std::size_t searches_ = 0;
+};
 
 /// Keeps the ceil(fraction * n) closest pairs (all when fraction >= 1), in no particular order.
 std::vector<Correspondence> TrimCorrespondences(std::vector<Correspondence> pairs, double fraction);

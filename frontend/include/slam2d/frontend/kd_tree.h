@@ -44,8 +44,10 @@ class KdTree2 {
       double max_distance = std::numeric_limits<double>::infinity()) const;
   /// Up to `k` nearest points, closest first.
   std::vector<Neighbor> Knn(const Eigen::Vector2d& query, std::size_t k) const;
-  /// The same into a caller's buffer (k = out.size(), no allocation); returns the count found.
-  std::size_t Knn(const Eigen::Vector2d& query, std::span<Neighbor> out) const;
+  /// The same into a caller's buffer (k = out.size(), no allocation), only points strictly
+  /// closer than `max_distance` (m); returns the count found.
+  std::size_t Knn(const Eigen::Vector2d& query, std::span<Neighbor> out,
+                  double max_distance = std::numeric_limits<double>::infinity()) const;
   /// All points within `radius` (m), closest first.
   std::vector<Neighbor> Radius(const Eigen::Vector2d& query, double radius) const;
 
