@@ -8,6 +8,7 @@ add_library(slam2d_backend STATIC
   src/normal_equations.cpp
   src/optimizer.cpp
   src/optimizer_core.cpp
+  src/pcg.cpp
   src/robust_kernel.cpp
   src/spanning_tree.cpp
   src/sparse_cholesky.cpp

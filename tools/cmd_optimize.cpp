@@ -23,6 +23,7 @@ struct OptimizeArgs {
   std::string init = "auto";
   std::string factor = "auto";
   double tolerance = 1e-10;
+  double reuse_factor_below = OptimizerOptions{}.reuse_factor_below_step;
   bool anchor_components = false;
   bool quiet = false;
 };
@@ -51,6 +52,8 @@ void Run(const OptimizeArgs& a) {
     throw Error("--factor must be auto, simplicial or supernodal");
   }
   opt.anchor_components = a.anchor_components;
+  if (!(a.reuse_factor_below >= 0.0)) throw Error("--reuse-factor-below must be >= 0");
+  opt.reuse_factor_below_step = a.reuse_factor_below;
   if (a.init != "auto" && a.init != "file" && a.init != "spanning-tree") {
     throw Error("--init must be file or spanning-tree, not '" + a.init + "'");
   }
@@ -66,21 +69,23 @@ void Run(const OptimizeArgs& a) {
               ToString(read.format), graph.numNodes(), graph.numEdges(),
               tree ? "spanning tree" : "file");
   if (!a.quiet) {
-    std::printf("%4s %16s %12s %6s %11s %9s\n", "iter", "chi2", "lambda", "step", "max|dx|",
-                "time_ms");
+    std::printf("%4s %16s %12s %6s %11s %8s %9s\n", "iter", "chi2", "lambda", "step", "max|dx|",
+                "solve", "time_ms");
     opt.callback = [](const IterationStats& st) {
-      std::printf("%4d %16.6f %12.4g %6s %11.4g %9.3f\n", st.iteration, st.chi2, st.lambda,
-                  st.accepted ? "ok" : "reject", st.step_norm, st.total_s * 1e3);
+      const std::string solve = st.factorized ? "factor" : "pcg:" + std::to_string(st.cg_iterations);
+      std::printf("%4d %16.6f %12.4g %6s %11.4g %8s %9.3f\n", st.iteration, st.chi2, st.lambda,
+                  st.accepted ? "ok" : "reject", st.step_norm, solve.c_str(), st.total_s * 1e3);
       std::fflush(stdout);
     };
   }
   const OptimizationSummary s = Optimize(graph, opt);
   WriteG2o(a.output, graph);
   std::printf(
-      "final chi2 %.6f (initial %.6f), robust cost %.6f, %d iterations, %s, %s; total %.3f ms "
+      "final chi2 %.6f (initial %.6f), robust cost %.6f, %d iterations (%d factorisations), %s, "
+      "%s; total %.3f ms "
       "(analysis %.3f, linearise %.3f, assemble %.3f, factor %.3f, solve %.3f); %d unknowns, "
       "nnz(L) %ld, %s\n",
-      s.final_chi2, s.initial_chi2, s.final_cost, s.iterations,
+      s.final_chi2, s.initial_chi2, s.final_cost, s.iterations, s.factorizations,
       s.converged ? "converged" : "not converged", ToString(s.stop_reason), s.total_s * 1e3,
       s.analysis_s * 1e3, s.linearize_s * 1e3, s.assemble_s * 1e3, s.factor_s * 1e3,
       s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.supernodal ? "supernodal" : "simplicial");
@@ -111,6 +116,10 @@ void RegisterOptimizeCommand(CLI::App& app) {
   cmd->add_option("--factor", args->factor, "CHOLMOD factorisation: auto, simplicial, supernodal")
       ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop on a relative chi2 decrease below this")
+      ->capture_default_str();
+  cmd->add_option("--reuse-factor-below", args->reuse_factor_below,
+                  "after a step with max|dx| below this, solve by PCG on the previous factor "
+                  "before factorising afresh (0: always factorise)")
       ->capture_default_str();
   cmd->add_flag("--anchor-components", args->anchor_components,
                 "fix the first node of each disconnected component instead of failing");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/backend/incremental_optimizer.h"
 
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -66,9 +67,14 @@ OptimizationSummary IncrementalOptimizer::Optimize(const OptimizerOptions& optio
     options_ = options;
     structure_changed_ = true;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   EnsureCore();
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int before = core_->analyses();
   OptimizationSummary s = core_->Run(graph_, options);
+  s.setup_s = setup_s;
+  s.total_s += setup_s;
   analyses_ += core_->analyses() - before;
   return s;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/backend/optimizer.h"
 
+#include <chrono>
+
 #include "optimizer_core.h"
 #include "slam2d/backend/graph_check.h"
 
@@ -23,9 +25,15 @@ const char* ToString(StopReason reason) {
 }
 
 OptimizationSummary Optimize(PoseGraph& graph, const OptimizerOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
   ValidateGraph(graph);
   detail::OptimizerCore core(graph, options);
-  return core.Run(graph, options);
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  OptimizationSummary summary = core.Run(graph, options);
+  summary.setup_s = setup_s;
+  summary.total_s += setup_s;
+  return summary;
 }
 
 }  // namespace slam2d

@@ -59,6 +59,24 @@ bool OptimizerCore::FactorWithLambda(double lambda) {
   return chol_.Factorize();
 }
 
+bool OptimizerCore::SolveWithReusedFactor(double lambda, const PcgOptions& pcg, int& iterations) {
+  const auto apply_h = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    MultiplySymmetricUpper(eq_.col_ptr(), eq_.row_idx(), eq_.values(), x, y);
+    if (lambda != 0.0) y += lambda * (Eigen::Map<const Eigen::VectorXd>(damping_.data(),
+                                                      static_cast<Eigen::Index>(damping_.size()))
+                                          .cwiseProduct(x));
+  };
+  const auto apply_factor_inverse = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+    z.resize(r.size());
+    chol_.Solve({r.data(), static_cast<std::size_t>(r.size())},
+                {z.data(), static_cast<std::size_t>(z.size())});
+  };
+  rhs_ = -eq_.b();
+  const PcgResult r = SolvePcg(apply_h, apply_factor_inverse, rhs_, dx_, pcg);
+  iterations = r.iterations;
+  return r.converged && dx_.allFinite();
+}
+
 void OptimizerCore::UpdateDamping(bool scale_by_diagonal) {
   damping_.resize(eq_.diagonal().size());
   for (std::size_t k = 0; k < damping_.size(); ++k) {
@@ -114,6 +132,8 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   }
   bool need_fill = false;
   int rejections = 0;
+  double last_accepted_step = std::numeric_limits<double>::infinity();
+  factor_valid_ = false;  // the values changed since any earlier factorisation
   sum.stop_reason = StopReason::kMaxIterations;
   IterationStats st;
   st.linearize_s = fill.linearize_s;
@@ -131,17 +151,32 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
       UpdateDamping(lm && options.lm_scale_by_diagonal);
     }
     auto t = Clock::now();
-    const int analyses_before = chol_.analyses();
-    const bool ok = FactorWithLambda(lm ? lambda : 0.0);
-    st.factor_s = Since(t);
-    if (chol_.analyses() != analyses_before) {
-      sum.analysis_s += chol_.analysis_seconds();
-      st.factor_s -= chol_.analysis_seconds();
-    }
-    sum.factor_s += st.factor_s;
-    ++sum.factorizations;
     st.lambda = lm ? lambda : 0.0;
-    st.solve_s = 0.0;
+    st.solve_s = st.factor_s = 0.0;
+    st.cg_iterations = 0;
+    // A reused factor is only a preconditioner: PCG solves the current system to tolerance.
+    bool solved = false;
+    if (factor_valid_ && last_accepted_step < options.reuse_factor_below_step) {
+      solved = SolveWithReusedFactor(lm ? lambda : 0.0, options.pcg, st.cg_iterations);
+      st.solve_s = Since(t);
+      sum.solve_s += st.solve_s;
+      sum.cg_iterations += st.cg_iterations;
+    }
+    st.factorized = !solved;
+    bool ok = true;
+    if (!solved) {
+      t = Clock::now();
+      const int analyses_before = chol_.analyses();
+      ok = FactorWithLambda(lm ? lambda : 0.0);
+      factor_valid_ = ok;
+      st.factor_s = Since(t);
+      if (chol_.analyses() != analyses_before) {
+        sum.analysis_s += chol_.analysis_seconds();
+        st.factor_s -= chol_.analysis_seconds();
+      }
+      sum.factor_s += st.factor_s;
+      ++sum.factorizations;
+    }
     if (!ok) {
       if (!lm) {
         throw Error("Gauss-Newton: H is not positive definite (under-constrained graph or"
@@ -154,12 +189,15 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
       st.robust_cost = cost.robust;
       st.step_norm = 0.0;
     } else {
-      t = Clock::now();
-      rhs_ = -eq_.b();
-      chol_.Solve({rhs_.data(), static_cast<std::size_t>(rhs_.size())},
-                  {dx_.data(), static_cast<std::size_t>(dx_.size())});
-      st.solve_s = Since(t);
-      sum.solve_s += st.solve_s;
+      if (!solved) {
+        t = Clock::now();
+        rhs_ = -eq_.b();
+        chol_.Solve({rhs_.data(), static_cast<std::size_t>(rhs_.size())},
+                    {dx_.data(), static_cast<std::size_t>(dx_.size())});
+        const double direct_s = Since(t);
+        st.solve_s += direct_s;  // after any PCG attempt that fell short
+        sum.solve_s += direct_s;
+      }
       st.step_norm = dx_.cwiseAbs().maxCoeff();
       if (!std::isfinite(st.step_norm)) throw Error("the linear solve produced a non-finite step");
       saved_.resize(graph.numNodes());
@@ -187,6 +225,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
         cost = next;
         need_fill = true;
         rejections = 0;
+        last_accepted_step = st.step_norm;
       } else {
         ++rejections;
       }

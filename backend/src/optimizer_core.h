@@ -25,6 +25,8 @@ class OptimizerCore {
 
  private:
   bool FactorWithLambda(double lambda);
+  /// Solves (H + lambda D) dx = -b into dx_ by PCG preconditioned with the current factor.
+  bool SolveWithReusedFactor(double lambda, const PcgOptions& pcg, int& iterations);
   void UpdateDamping(bool scale_by_diagonal);
   void ApplyStep(PoseGraph& graph, const Eigen::VectorXd& dx, double scale);
 
@@ -34,6 +36,7 @@ class OptimizerCore {
   Eigen::VectorXd dx_, rhs_;
   std::vector<Pose2> saved_;
   std::vector<double> damping_;  // LM: D in (H + lambda D) dx = -b
+  bool factor_valid_ = false;  // chol_ holds a factorisation (maybe of earlier values)
   bool exact_factor_ = false;  // the factor is of the undamped H at the current poses
 };
 

@@ -23,7 +23,9 @@ struct SparseCholesky::Impl {
   cholmod_dense* X = nullptr;
   cholmod_dense* Y = nullptr;
   cholmod_dense* E = nullptr;
-  std::vector<int> perm;
+  std::vector<int> perm;      // permuted unknown k is original unknown perm[k]
+  std::vector<double> values;  // the caller's values, in the caller's pattern order
+  std::vector<int> target;     // values[k] goes to A->x[target[k]] (A = P H P^T, upper)
   int n = 0;
   int analyses = 0;
   double analysis_s = 0.0;
@@ -98,6 +100,11 @@ std::vector<int> BlockAmdOrdering(int n, std::span<const int> col_ptr,
 
 }  // namespace
 
+// CHOLMOD's simplicial factorisation of an upper-triangle matrix with a fill-reducing
+// permutation P transposes it twice into fresh memory on every call (cholmod_factorize.c);
+// with the natural ordering it reads the matrix as it is. So the permutation is applied here,
+// once per pattern: A holds the upper triangle of P H P^T, and each Factorize only scatters
+// the new values through `target`.
 void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
                                 std::span<const int> row_idx, int block) {
   Impl& m = *impl_;
@@ -108,21 +115,53 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
   m.FreeAll();
   m.n = n;
   const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
+  m.perm = n > 0 ? BlockAmdOrdering(n, col_ptr, row_idx, block) : std::vector<int>{};
+  std::vector<int> inverse(n);
+  for (int k = 0; k < n; ++k) inverse[m.perm[k]] = k;
+
   m.A = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
                                 &m.c);
   if (m.A == nullptr) throw Error("CHOLMOD could not allocate the matrix");
-  std::memcpy(m.A->p, col_ptr.data(), sizeof(int) * (n + 1));
-  if (nnz > 0) {  // an empty pattern (no free node) has no row indices to copy
-    std::memcpy(m.A->i, row_idx.data(), sizeof(int) * nnz);
-    std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
+  int* p = static_cast<int*>(m.A->p);
+  int* rows = static_cast<int*>(m.A->i);
+  // Entry (i, j) of H moves to (inverse[i], inverse[j]), kept in the upper triangle: count
+  // the entries per new column, place them, then sort each (short) column by row.
+  std::fill_n(p, n + 1, 0);
+  for (int j = 0; j < n; ++j) {
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      ++p[std::max(inverse[row_idx[k]], inverse[j]) + 1];
+    }
   }
+  for (int j = 0; j < n; ++j) p[j + 1] += p[j];
+  std::vector<int> next(p, p + n);
+  std::vector<int> source(nnz);  // original position of each permuted entry
+  for (int j = 0; j < n; ++j) {
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int a = inverse[row_idx[k]], b = inverse[j];
+      const int slot = next[std::max(a, b)]++;
+      rows[slot] = std::min(a, b);
+      source[slot] = k;
+    }
+  }
+  std::vector<std::pair<int, int>> column;  // (row, source) of one column
+  m.target.assign(nnz, 0);
+  for (int c = 0; c < n; ++c) {
+    column.clear();
+    for (int q = p[c]; q < p[c + 1]; ++q) column.emplace_back(rows[q], source[q]);
+    std::sort(column.begin(), column.end());
+    for (std::size_t t = 0; t < column.size(); ++t) {
+      rows[p[c] + static_cast<int>(t)] = column[t].first;
+      m.target[column[t].second] = p[c] + static_cast<int>(t);
+    }
+  }
+  if (nnz > 0) std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
+  m.values.assign(nnz, 0.0);
   m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
-  m.perm = n > 0 ? BlockAmdOrdering(n, col_ptr, row_idx, block) : std::vector<int>{};
 }
 
 std::span<double> SparseCholesky::values() {
   if (impl_->A == nullptr) return {};
-  return {static_cast<double*>(impl_->A->x), impl_->A->nzmax};
+  return impl_->values;
 }
 
 bool SparseCholesky::Factorize() {
@@ -131,15 +170,17 @@ bool SparseCholesky::Factorize() {
   if (m.L == nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     m.c.nmethods = 1;
-    m.c.method[0].ordering = CHOLMOD_GIVEN;
-    m.c.postorder = 1;
+    m.c.method[0].ordering = CHOLMOD_NATURAL;  // A is already permuted
+    m.c.postorder = 0;                          // and AMD's order is already postordered
     m.c.supernodal = m.UseSupernodal() ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     m.c.final_ll = 0;
-    m.L = cholmod_analyze_p(m.A, m.perm.data(), nullptr, 0, &m.c);
+    m.L = cholmod_analyze(m.A, &m.c);
     if (m.L == nullptr) throw Error("CHOLMOD symbolic analysis failed");
     ++m.analyses;
     m.analysis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  double* x = static_cast<double*>(m.A->x);
+  for (std::size_t k = 0; k < m.values.size(); ++k) x[m.target[k]] = m.values[k];
   cholmod_factorize(m.A, m.L, &m.c);
   m.factor_ok = m.c.status == CHOLMOD_OK && m.L->minor == m.L->n;
   return m.factor_ok;
@@ -151,11 +192,13 @@ void SparseCholesky::Solve(std::span<const double> rhs, std::span<double> x) {
   if (rhs.size() != static_cast<std::size_t>(m.n) || x.size() != rhs.size()) {
     throw Error("SparseCholesky::Solve: size mismatch");
   }
-  std::memcpy(m.B->x, rhs.data(), sizeof(double) * m.n);
+  double* b = static_cast<double*>(m.B->x);
+  for (int k = 0; k < m.n; ++k) b[k] = rhs[m.perm[k]];
   if (!cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.c)) {
     throw Error("CHOLMOD solve failed");
   }
-  std::memcpy(x.data(), m.X->x, sizeof(double) * m.n);
+  const double* y = static_cast<const double*>(m.X->x);
+  for (int k = 0; k < m.n; ++k) x[m.perm[k]] = y[k];
 }
 
 Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
@@ -163,12 +206,19 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
   if (!m.factor_ok) throw Error("SparseCholesky::Solve without a valid factor");
   if (rhs.rows() != m.n) throw Error("SparseCholesky::Solve: size mismatch");
   cholmod_dense* b = cholmod_allocate_dense(m.n, rhs.cols(), m.n, CHOLMOD_REAL, &m.c);
-  std::memcpy(b->x, rhs.data(), sizeof(double) * rhs.size());
+  if (b == nullptr) throw Error("CHOLMOD could not allocate the right-hand sides");
+  double* bx = static_cast<double*>(b->x);
+  for (Eigen::Index c = 0; c < rhs.cols(); ++c) {
+    for (int k = 0; k < m.n; ++k) bx[c * m.n + k] = rhs(m.perm[k], c);
+  }
   cholmod_dense* x = cholmod_solve(CHOLMOD_A, m.L, b, &m.c);
   cholmod_free_dense(&b, &m.c);
   if (x == nullptr) throw Error("CHOLMOD solve failed");
   Eigen::MatrixXd out(m.n, rhs.cols());
-  std::memcpy(out.data(), x->x, sizeof(double) * out.size());
+  const double* xx = static_cast<const double*>(x->x);
+  for (Eigen::Index c = 0; c < rhs.cols(); ++c) {
+    for (int k = 0; k < m.n; ++k) out(m.perm[k], c) = xx[c * m.n + k];
+  }
   cholmod_free_dense(&x, &m.c);
   return out;
 }

@@ -134,9 +134,11 @@ int main(int argc, char** argv) {
     splits.emplace_back(d.file, gn.summary);
   }
   std::printf("\nPer-iteration split of GN (simplicial), ms: linearise / assemble / factor / "
-              "solve (symbolic analysis once: analysis)\n\n");
+              "solve (once per structure: setup = validation + pattern + ordering, analysis = symbolic "
+              "factorisation)\n\n");
   for (const auto& [file, s] : splits) {
-    std::printf("- %s: analysis %.2f;", file.c_str(), s.analysis_s * 1e3);
+    std::printf("- %s: setup %.2f, analysis %.2f;", file.c_str(), s.setup_s * 1e3,
+                s.analysis_s * 1e3);
     for (const IterationStats& st : s.history) {
       std::printf(" [%d] %.2f/%.2f/%.2f/%.2f", st.iteration, st.linearize_s * 1e3,
                   st.assemble_s * 1e3, st.factor_s * 1e3, st.solve_s * 1e3);

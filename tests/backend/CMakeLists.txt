@@ -6,5 +6,6 @@ slam2d_add_tests(slam2d_backend_tests
   test_incremental_optimizer.cpp
   test_robust_kernel.cpp
   test_posegraph_datasets.cpp
+  test_pcg.cpp
 )
 target_link_libraries(slam2d_backend_tests PRIVATE slam2d_backend slam2d_core)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slam2d/backend/normal_equations.h"
+#include "slam2d/backend/pcg.h"
 #include "slam2d/backend/robust_kernel.h"
 #include "slam2d/backend/sparse_cholesky.h"
 #include "slam2d/core/pose_graph.h"
@@ -24,7 +25,8 @@ enum class StopReason {
 };
 const char* ToString(StopReason reason);
 
-/// One iteration (one factorisation). Times in seconds.
+/// One iteration: one linear solve, by a fresh factorisation or by conjugate gradients
+/// preconditioned with an earlier factor (cg_iterations > 0). Times in seconds.
 struct IterationStats {
   int iteration = 0;
   double chi2 = 0.0;         ///< g2o chi2 (sum e^T Omega e) after the iteration
@@ -32,6 +34,8 @@ struct IterationStats {
   double lambda = 0.0;       ///< LM damping used (0 for GN)
   bool accepted = true;      ///< LM: step accepted
   double step_norm = 0.0;    ///< max |dx| of the step
+  bool factorized = true;    ///< a numeric factorisation was done in this iteration
+  int cg_iterations = 0;     ///< PCG iterations on the reused factor (0: direct solve only)
   double linearize_s = 0.0, assemble_s = 0.0, factor_s = 0.0, solve_s = 0.0, total_s = 0.0;
 };
 
@@ -54,6 +58,14 @@ struct OptimizerOptions {
   /// Robust kernel per EdgeKind (index static_cast<int>(kind)); kNone by default.
   KernelSet kernels{};
   FactorMethod factor_method = FactorMethod::kAuto;
+  /// Factor reuse: once the last accepted step's largest component is below this (m / rad),
+  /// the poses barely move and H barely changes, so the next system (H + lambda D) dx = -b is
+  /// first solved by conjugate gradients preconditioned with the previous factorisation: a few
+  /// triangular solves instead of a numeric factorisation. When PCG does not reach
+  /// `pcg.relative_tolerance` within `pcg.max_iterations`, H is factorised afresh as usual.
+  /// Converged poses are the same (the stopping tests are unchanged); 0 disables reuse.
+  double reuse_factor_below_step = 1.0;
+  PcgOptions pcg{};
   /// See ChooseFixedNodes: fix the first node of every component that has no fixed node
   /// instead of failing.
   bool anchor_components = false;
@@ -68,13 +80,17 @@ struct OptimizationSummary {
   double initial_chi2 = 0.0, final_chi2 = 0.0;
   double initial_cost = 0.0, final_cost = 0.0;  ///< robust costs (= chi2 without kernels)
   int iterations = 0;
-  int factorizations = 0;
+  int factorizations = 0;          ///< numeric factorisations (iterations - reused ones)
+  int cg_iterations = 0;           ///< total PCG iterations on reused factors
   bool converged = false;
   StopReason stop_reason = StopReason::kMaxIterations;
   int dimension = 0;               ///< number of unknowns
   long factor_nonzeros = 0;        ///< nnz(L)
   bool supernodal = false;
   bool reused_analysis = false;    ///< the symbolic factorisation was reused from before
+  /// setup_s: validation, sparsity pattern and fill-reducing ordering (once per structure);
+  /// analysis_s: CHOLMOD's symbolic factorisation (once per structure). total_s includes both.
+  double setup_s = 0.0;
   double analysis_s = 0.0, linearize_s = 0.0, assemble_s = 0.0, factor_s = 0.0, solve_s = 0.0;
   double total_s = 0.0;
   std::vector<IterationStats> history;

@@ -20,7 +20,9 @@ inline constexpr int kSupernodalMinDimension = 1 << 30;
 /// compressed-column form. The fill-reducing ordering and symbolic analysis run once per
 /// pattern (on the first Factorize after SetPattern) and are reused for every refactorisation
 /// with new values. The ordering is AMD on the graph of `block`-sized blocks (so each node's
-/// unknowns stay together), expanded to the scalar unknowns. CHOLMOD types stay in the .cpp.
+/// unknowns stay together), expanded to the scalar unknowns, and applied to the pattern once
+/// (CHOLMOD then factorises in its natural order, without copying the matrix each time).
+/// CHOLMOD types stay in the .cpp.
 class SparseCholesky {
  public:
   explicit SparseCholesky(FactorMethod method = FactorMethod::kAuto);
