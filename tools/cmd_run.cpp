@@ -168,7 +168,8 @@ void Run(const RunArgs& a) {
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},
                    {"degenerate_matches", s.degenerate_matches},
-                   {"scans_with_too_few_points", s.empty_scans}};
+                   {"scans_with_too_few_points", s.empty_scans},
+                   {"scans_with_few_returns", s.sparse_scans}};
   j["reoptimizations"] = {{"count", s.optimizations},
                           {"median_ms", Median(s.optimization_ms)},
                           {"p95_ms", Percentile(s.optimization_ms, 0.95)},
@@ -184,7 +185,9 @@ void Run(const RunArgs& a) {
   j["input_issues"] = {{"bad_lines_skipped", bad_lines},
                        {"examples", bad_examples},
                        {"timestamps_backwards", s.timestamps_backwards},
-                       {"beam_count_changes", s.beam_count_changes}};
+                       {"beam_count_changes", s.beam_count_changes},
+                       {"time_gaps", s.time_gaps},
+                       {"longest_time_gap_s", s.longest_time_gap}};
   std::vector<std::string> warnings = s.warnings;
   if (bad_lines > 0) warnings.push_back(std::to_string(bad_lines) + " bad lines skipped");
   j["warnings"] = warnings;

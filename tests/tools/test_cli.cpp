@@ -65,6 +65,10 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   for (const char* key : {"loop_closures", "time_s", "reoptimizations", "peak_memory_mb", "warnings"}) {
     EXPECT_TRUE(report.contains(key)) << key;
   }
+  // The degraded-input counters, all zero on a clean simulated log.
+  EXPECT_EQ(report["input_issues"]["time_gaps"].get<int>(), 0);
+  EXPECT_LT(report["input_issues"]["longest_time_gap_s"].get<double>(), 1.0);
+  EXPECT_EQ(report["tracking"]["scans_with_few_returns"].get<int>(), 0);
   // No temporary files left beside the outputs.
   for (const auto& e : fs::directory_iterator(out / "result")) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
