@@ -19,6 +19,7 @@ add_library(slam2d_core STATIC
   src/pose2.cpp
   src/pose_graph.cpp
   src/pose_lookup.cpp
+  src/process_memory.cpp
   src/relations.cpp
   src/trajectory.cpp
   src/trajectory_errors.cpp

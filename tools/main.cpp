@@ -5,8 +5,10 @@
 
 #include "commands.h"
 #include "slam2d/core/error.h"
+#include "slam2d/core/process_memory.h"
 
 int main(int argc, char** argv) {
+  slam2d::RetainFreedMemory();
   CLI::App app{"slam2d: graph-based 2-D lidar SLAM (ICP front end, sparse SE(2) back end)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "slam2d 0.1.0");

@@ -49,6 +49,7 @@ NormalEquations::NormalEquations(const PoseGraph& graph, const std::vector<bool>
   slot_start_.resize(pairs.size());
   diagonal_.resize(dimension_);
   row_idx_.clear();
+  row_idx_.reserve(9 * pairs.size());  // 9 per off-diagonal block, 6 per diagonal one
   std::size_t p = 0;
   for (int c = 0; c < nb; ++c) {
     const std::size_t first = p;

@@ -131,6 +131,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
     lambda = options.lm_scale_by_diagonal ? options.lm_tau : options.lm_tau * max_diag;
   }
   bool need_fill = false;
+  bool prefilled = false;  // `fill` already holds H and b at the current poses
   int rejections = 0;
   double last_accepted_step = std::numeric_limits<double>::infinity();
   factor_valid_ = false;  // the values changed since any earlier factorisation
@@ -141,13 +142,13 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   for (int it = 1; it <= options.max_iterations; ++it) {
     const auto t_iter = Clock::now();
     st.iteration = it;
-    if (need_fill) {
-      fill = eq_.Fill(graph, kernels);
+    if (need_fill || prefilled) {
+      if (need_fill) fill = eq_.Fill(graph, kernels);
       st.linearize_s = fill.linearize_s;
       st.assemble_s = fill.assemble_s;
       sum.linearize_s += fill.linearize_s;
       sum.assemble_s += fill.assemble_s;
-      need_fill = false;
+      need_fill = prefilled = false;
       UpdateDamping(lm && options.lm_scale_by_diagonal);
     }
     auto t = Clock::now();
@@ -203,7 +204,16 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
       saved_.resize(graph.numNodes());
       for (std::size_t i = 0; i < graph.numNodes(); ++i) saved_[i] = graph.nodes()[i].pose;
       ApplyStep(graph, dx_, 1.0);
-      const Cost next = Evaluate(graph, kernels, graph.nodes(), ends);
+      // Gauss-Newton keeps every step, so it linearises at the new poses right away: that
+      // gives the new cost too, without a separate pass over the edges. LM may reject.
+      Cost next;
+      if (lm) {
+        next = Evaluate(graph, kernels, graph.nodes(), ends);
+      } else {
+        fill = eq_.Fill(graph, kernels);
+        prefilled = true;
+        next = {fill.chi2, fill.robust_cost};
+      }
       bool accept = true;
       if (lm) {
         double predicted = -dx_.dot(eq_.b());
@@ -223,7 +233,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
       st.accepted = accept;
       if (accept) {
         cost = next;
-        need_fill = true;
+        need_fill = !prefilled;
         rejections = 0;
         last_accepted_step = st.step_norm;
       } else {
@@ -248,6 +258,10 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
     sum.history.push_back(st);
     if (options.callback) options.callback(st);
     if (sum.converged || sum.stop_reason == StopReason::kNoProgress) break;
+  }
+  if (prefilled) {
+    sum.linearize_s += fill.linearize_s;
+    sum.assemble_s += fill.assemble_s;
   }
   sum.final_chi2 = cost.chi2;
   sum.final_cost = cost.robust;

@@ -15,6 +15,7 @@
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/spanning_tree.h"
 #include "slam2d/core/graph_io.h"
+#include "slam2d/core/process_memory.h"
 
 namespace {
 
@@ -95,6 +96,7 @@ std::string Cell(const Run& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  slam2d::RetainFreedMemory();
   int repeats = 5;
   std::string only;
   std::filesystem::path data = SLAM2D_DEFAULT_SHARED_DATA;

@@ -23,6 +23,7 @@
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
+#include "slam2d/core/process_memory.h"
 
 namespace slam2d::bench {
 namespace {
@@ -320,6 +321,7 @@ int Main(int argc, char** argv) {
 }  // namespace slam2d::bench
 
 int main(int argc, char** argv) {
+  slam2d::RetainFreedMemory();
   try {
     return slam2d::bench::Main(argc, argv);
   } catch (const std::exception& e) {

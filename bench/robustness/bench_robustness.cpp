@@ -22,6 +22,7 @@
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
 #include "slam2d/core/line_reader.h"
+#include "slam2d/core/process_memory.h"
 
 namespace slam2d::bench {
 namespace {
@@ -185,6 +186,7 @@ int Main(int argc, char** argv) {
 }  // namespace slam2d::bench
 
 int main(int argc, char** argv) {
+  slam2d::RetainFreedMemory();
   try {
     return slam2d::bench::Main(argc, argv);
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@ slam2d_add_tests(slam2d_core_tests
   test_metrics_data.cpp
   test_metrics_plot.cpp
   test_pose2.cpp
+  test_process_memory.cpp
   test_shared_datasets.cpp
   test_map_grid.cpp
   test_map_image.cpp

@@ -52,7 +52,9 @@ struct OptimizerOptions {
   /// rule: accepted step (gain ratio rho > 0): lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2;
   /// rejected: lambda *= nu, nu *= 2.
   bool lm_scale_by_diagonal = true;
-  double lm_tau = 1e-5;
+  /// 1e-8: start almost at Gauss-Newton and damp only once a step fails. On the benchmark
+  /// graphs 1e-5 doubled the iterations (M3500 14 vs 7) without converging on more graphs.
+  double lm_tau = 1e-8;
   /// LM: give up after this many rejected steps in a row.
   int lm_max_rejections = 12;
   /// Robust kernel per EdgeKind (index static_cast<int>(kind)); kNone by default.

@@ -9,9 +9,11 @@
 namespace slam2d {
 
 struct PcgOptions {
-  int max_iterations = 8;
-  /// Converged when |b - A x| <= relative_tolerance * |b| (Euclidean norms).
-  double relative_tolerance = 1e-6;
+  int max_iterations = 12;
+  /// Converged when |b - A x| <= relative_tolerance * |b| (Euclidean norms). Tight by default:
+  /// a residual test does not bound the error along weakly constrained directions (a corridor
+  /// closure kept without its axis), where 1e-6 let the pipeline's estimates drift.
+  double relative_tolerance = 1e-10;
   /// Stop early (not converged) when, from the third iteration on, the residual's average
   /// reduction per iteration so far predicts more than max_iterations iterations: a poor
   /// preconditioner is then given up after a few iterations rather than all of them.
