@@ -68,12 +68,14 @@ NormalEquations::NormalEquations(const PoseGraph& graph, const std::vector<bool>
   }
   col_ptr_[dimension_] = static_cast<int>(row_idx_.size());
 
+  // Block column c's slots are pairs[column_start[c] .. column_start[c + 1]), sorted by row:
+  // a short search within the column finds a slot.
+  std::vector<int> column_start(nb + 1, 0);
+  for (const auto& [r, c] : pairs) ++column_start[c + 1];
+  for (int c = 0; c < nb; ++c) column_start[c + 1] += column_start[c];
   auto slot_of = [&](int r, int c) {
-    const auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(r, c),
-                                     [](const auto& a, const auto& b) {
-                                       return a.second != b.second ? a.second < b.second
-                                                                   : a.first < b.first;
-                                     });
+    const auto first = pairs.begin() + column_start[c], last = pairs.begin() + column_start[c + 1];
+    const auto it = std::lower_bound(first, last, r, [](const auto& a, int row) { return a.first < row; });
     return static_cast<int>(it - pairs.begin());
   };
   for (EdgeSlots& s : edges_) {

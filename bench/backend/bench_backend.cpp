@@ -54,13 +54,14 @@ struct Run {
 Run RunOurs(const PoseGraph& start, Solver solver, FactorMethod method, int repeats) {
   Run r;
   std::vector<double> times;
-  for (int k = 0; k < repeats; ++k) {
+  for (int k = -1; k < repeats; ++k) {  // k = -1: an untimed warm-up (heap, caches)
     PoseGraph g = start;
     OptimizerOptions opt;
     opt.solver = solver;
     opt.factor_method = method;
     const auto t0 = std::chrono::steady_clock::now();
     r.summary = Optimize(g, opt);
+    if (k < 0) continue;
     times.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -74,9 +75,10 @@ Run RunOurs(const PoseGraph& start, Solver solver, FactorMethod method, int repe
 Run RunCeres(const PoseGraph& start, int repeats) {
   Run r;
   std::vector<double> times;
-  for (int k = 0; k < repeats; ++k) {
+  for (int k = -1; k < repeats; ++k) {  // k = -1: an untimed warm-up, as for ours
     PoseGraph g = start;
     const bench::CeresResult c = bench::SolveWithCeres(g);
+    if (k < 0) continue;
     times.push_back(c.solve_s * 1e3);
     r.chi2 = Chi2(g);
     r.iterations = c.iterations;
