@@ -69,14 +69,11 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
   }
   // Consistency with the graph: the measured relative pose against the current estimate,
-  // with the current pose's uncertainty (rotated into the candidate's frame) and the match's.
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  R.topLeftCorner<2, 2>() = T_c.rotation().transpose();
-  const Eigen::Matrix3d cov =
-      lc.uncertainty_scale * (R * cov_last_keyframe * R.transpose()) + meas_cov;
-  Eigen::Vector3d r = measured.vector() - guess.vector();
+  // with the current pose's uncertainty and the match's, in the current keyframe's frame.
+  const double chi2 = pipeline::LoopClosureChi2(guess, measured, T_cur, cov_last_keyframe,
+                                                lc.uncertainty_scale, meas_cov);
+  Eigen::Vector3d r = guess.between(measured).vector();  // for the debug line
   r.z() = NormalizeAngle(r.z());
-  const double chi2 = r.dot(pipeline::SafeInverse(cov) * r);
   if (debug) {
     std::fprintf(stderr,
                  "loop cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f r=[%.3f %.3f %.3f] "

@@ -62,4 +62,15 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
   return J1 * cov_a * J1.transpose() + J2 * increment_cov * J2.transpose();
 }
 
+double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T_world_current,
+                       const Eigen::Matrix3d& current_cov_world, double state_scale,
+                       const Eigen::Matrix3d& match_cov) {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R.topLeftCorner<2, 2>() = T_world_current.rotation().transpose();
+  const Eigen::Matrix3d cov = state_scale * (R * current_cov_world * R.transpose()) + match_cov;
+  Eigen::Vector3d r = guess.between(measured).vector();
+  r.z() = NormalizeAngle(r.z());
+  return r.dot(SafeInverse(cov) * r);
+}
+
 }  // namespace slam2d::pipeline

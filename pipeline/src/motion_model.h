@@ -34,4 +34,13 @@ Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Ei
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
                                     const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov);
 
+/// Chi-square of a loop-closure match against the graph's estimate. Both relative poses are
+/// T_candidate_current; the residual guess^-1 * measured is in the current keyframe's frame,
+/// the frame of the back end's edge error and of the match covariance `match_cov` (with its
+/// inflation along a corridor's axis). The current pose's world-frame covariance
+/// `current_cov_world` (times `state_scale`) is rotated into that frame by T_world_current.
+double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T_world_current,
+                       const Eigen::Matrix3d& current_cov_world, double state_scale,
+                       const Eigen::Matrix3d& match_cov);
+
 }  // namespace slam2d::pipeline

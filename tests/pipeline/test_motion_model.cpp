@@ -88,3 +88,38 @@ TEST(MotionModel, OdometryCovarianceGrowsWithMotion) {
 
 }  // namespace
 }  // namespace slam2d::pipeline
+
+namespace slam2d::pipeline {
+namespace {
+
+TEST(LoopClosureGate, ResidualAndCovariancesAreInTheCurrentKeyframesFrame) {
+  // The candidate faces +x, the current keyframe +y (90 degrees apart). A partial corridor
+  // closure carries no information along the current keyframe's own x axis (world y).
+  const Pose2 T_world_candidate(0.0, 0.0, 0.0), T_world_current(3.0, 1.0, 1.5707963267948966);
+  const Pose2 guess = T_world_candidate.between(T_world_current);
+  Eigen::Matrix3d match_cov = Eigen::Vector3d(0.01 * 0.01, 0.01 * 0.01, 1e-4).asDiagonal();
+  match_cov(0, 0) += 1e4;  // unconstrained along the current frame's x
+  const Eigen::Matrix3d no_state = Eigen::Matrix3d::Zero();
+  // 2 m along the unconstrained axis: consistent.
+  EXPECT_LT(LoopClosureChi2(guess, guess * Pose2(2.0, 0.0, 0.0), T_world_current, no_state, 4.0,
+                            match_cov),
+            0.01);
+  // 5 cm sideways: 25 sigma, inconsistent.
+  const double sideways = LoopClosureChi2(guess, guess * Pose2(0.0, 0.05, 0.0), T_world_current,
+                                          no_state, 4.0, match_cov);
+  EXPECT_NEAR(sideways, (0.05 / 0.01) * (0.05 / 0.01), 1e-6);
+
+  // The state's world covariance is rotated into the current frame: 1 m std along world y
+  // is the current frame's x, which then absorbs an x error but not a y error.
+  Eigen::Matrix3d state_world = Eigen::Vector3d(1e-8, 1.0, 1e-8).asDiagonal();
+  const Eigen::Matrix3d tight = Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal();
+  EXPECT_NEAR(LoopClosureChi2(guess, guess * Pose2(0.5, 0.0, 0.0), T_world_current, state_world,
+                              1.0, tight),
+              0.25 / (1.0 + 1e-4), 1e-6);
+  EXPECT_GT(LoopClosureChi2(guess, guess * Pose2(0.0, 0.5, 0.0), T_world_current, state_world,
+                            1.0, tight),
+            1000.0);
+}
+
+}  // namespace
+}  // namespace slam2d::pipeline
