@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
 // False loop closures: injects 10 and 100 (on request also 1000) random false closures into
-// M3500, intel and ring, optimises without a kernel and with Huber, Cauchy and DCS on the
-// loop-closure edges, and prints the aligned ATE to the ground truth (intel: to the clean
-// graph's optimum).
+// M3500, intel and ring, and into the keyframe graph slam2d builds of the shipped simulated
+// office log (SLAM2D_HAVE_PIPELINE), optimises without a kernel and with Huber, Cauchy and DCS
+// on the loop-closure edges, and prints the aligned ATE to the ground truth (intel: to the
+// clean graph's optimum; office: the simulator's true poses at the keyframes' stamps).
 //
 //   slam2d_bench_robustness [shared-data-dir] [counts, default 10,100] [seed, default 42]
 //                           [solver gn|lm, default gn]
 //                           [kernels, default none,huber,cauchy,dcs:1,dcs:10]
-//                           [datasets, default M3500,intel,ring]
+//                           [datasets, default M3500,intel,ring,office]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +24,12 @@
 #include "slam2d/core/graph_io.h"
 #include "slam2d/core/line_reader.h"
 #include "slam2d/core/process_memory.h"
+#ifdef SLAM2D_HAVE_PIPELINE
+#include "slam2d/core/carmen.h"
+#include "slam2d/core/pose_lookup.h"
+#include "slam2d/core/trajectory.h"
+#include "slam2d/pipeline/slam_pipeline.h"
+#endif
 
 namespace slam2d::bench {
 namespace {
@@ -48,6 +55,28 @@ struct Dataset {
   std::vector<Pose2> reference;
   std::string reference_kind;
 };
+
+#ifdef SLAM2D_HAVE_PIPELINE
+/// slam2d's own keyframe graph of a shipped simulated log (data/NAME), as `slam2d run` builds
+/// it, with the simulator's true poses at the keyframes' stamps as the reference.
+Dataset SimulatedRun(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(SLAM2D_SOURCE_DIR) / "data" / name;
+  SlamPipeline pipeline;
+  CarmenReader reader((dir / "log.clf.gz").string());
+  while (auto record = reader.Next()) {
+    if (const auto* scan = std::get_if<LaserScan>(&*record)) pipeline.AddScan(*scan);
+  }
+  pipeline.Finish();
+  const PoseLookup truth(ReadTum((dir / "groundtruth.tum").string()));
+  Dataset d{name, pipeline.graph(), {}, "simulator's truth"};
+  for (const Node& n : d.graph.nodes()) {
+    const auto p = truth.At(n.timestamp);
+    if (!p) throw Error(name + ": keyframe stamp outside the ground truth");
+    d.reference.push_back(*p);
+  }
+  return d;
+}
+#endif
 
 Solver g_solver = Solver::kGaussNewton;
 
@@ -101,7 +130,7 @@ int Main(int argc, char** argv) {
   }
 
   std::string wanted = ",";
-  wanted.append(argc > 6 ? argv[6] : "M3500,intel,ring").append(",");
+  wanted.append(argc > 6 ? argv[6] : "M3500,intel,ring,office").append(",");
   const auto want = [&](const std::string& name) {
     std::string key = ",";
     key.append(name).append(",");
@@ -127,6 +156,12 @@ int Main(int argc, char** argv) {
               "ground truth"};
     datasets.push_back(std::move(d));
   }
+
+#ifdef SLAM2D_HAVE_PIPELINE
+  for (const char* name : {"office", "corridor", "building"}) {
+    if (want(name)) datasets.push_back(SimulatedRun(name));
+  }
+#endif
 
   std::printf("false loop closures: x, y ~ U(+-%.0f m), theta ~ U(+-pi), information of a random true "
               "closure, seed %llu; %s <= 100 iterations; kernels on kLoopClosure edges only\n",
