@@ -66,7 +66,9 @@ struct OptimizerOptions {
   /// triangular solves instead of a numeric factorisation. When PCG does not reach
   /// `pcg.relative_tolerance` within `pcg.max_iterations`, H is factorised afresh as usual.
   /// Converged poses are the same (the stopping tests are unchanged); 0 disables reuse.
-  double reuse_factor_below_step = 1.0;
+  /// 0.1: at 1 the first attempt failed on M3500, city10000 and ais2klinik and cost PCG
+  /// iterations for nothing; below 0.1 it succeeded on every benchmark graph.
+  double reuse_factor_below_step = 0.1;
   PcgOptions pcg{};
   /// See ChooseFixedNodes: fix the first node of every component that has no fixed node
   /// instead of failing.
