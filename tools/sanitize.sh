@@ -4,20 +4,23 @@
 #
 #   tools/sanitize.sh [build-dir]          (default: build-sanitize next to the sources)
 #
-# Environment: SANITIZE_MODULES (default "core;backend;sim": the readers, the optimiser and
-# the simulator; frontend/pipeline/tools are left out to keep CI time down, see
-# bench/RESULTS.md "Robustness"), SANITIZE_BUILD_TYPE (default RelWithDebInfo), JOBS (default
-# nproc), CTEST_ARGS (extra ctest arguments, e.g. "-R Limits"), SANITIZE_CMAKE_ARGS (extra
-# configure arguments, e.g. -DSLAM2D_WERROR=ON).
+# Environment: SANITIZE_MODULES (default: every module, "core;frontend;backend;sim;pipeline;
+# tools"; the tools' CLI tests then run the sanitized slam2d binary), SANITIZE_OPT_FLAGS
+# (default "-O1 -g1": what AddressSanitizer recommends, line tables for the stack traces,
+# assertions on; it compiles in less than half the time of -O2 -g), JOBS (default nproc),
+# CTEST_ARGS (extra ctest arguments, e.g. "-R Limits"), SANITIZE_CMAKE_ARGS (extra configure
+# arguments, e.g. -DSLAM2D_WERROR=ON).
 # Any sanitizer report aborts the test (halt_on_error), so ctest fails.
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-${src}/build-sanitize}"
-modules="${SANITIZE_MODULES:-core;backend;sim}"
+modules="${SANITIZE_MODULES:-core;frontend;backend;sim;pipeline;tools}"
+opt_flags="${SANITIZE_OPT_FLAGS:--O1 -g1}"
 jobs="${JOBS:-$(nproc)}"
 start=$(date +%s)
 # shellcheck disable=SC2086
-cmake -S "${src}" -B "${build}" -DCMAKE_BUILD_TYPE="${SANITIZE_BUILD_TYPE:-RelWithDebInfo}" \
+cmake -S "${src}" -B "${build}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="${opt_flags}" -DCMAKE_C_FLAGS_RELWITHDEBINFO="${opt_flags}" \
   -DSLAM2D_SANITIZE=ON -DSLAM2D_BUILD_BENCH=OFF -DSLAM2D_MODULES="${modules}" ${SANITIZE_CMAKE_ARGS:-} >/dev/null
 cmake --build "${build}" -j"${jobs}"
 built=$(date +%s)
