@@ -23,7 +23,8 @@
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
-#include "slam2d/core/process_memory.h"
+
+#include "../common/bench_main.h"
 
 namespace slam2d::bench {
 namespace {
@@ -321,11 +322,5 @@ int Main(int argc, char** argv) {
 }  // namespace slam2d::bench
 
 int main(int argc, char** argv) {
-  slam2d::RetainFreedMemory();
-  try {
-    return slam2d::bench::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "slam2d_bench_icp: error: %s\n", e.what());
-    return 1;
-  }
+  return slam2d::bench::RunBenchMain("slam2d_bench_icp", slam2d::bench::Main, argc, argv);
 }

@@ -23,13 +23,14 @@
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
 #include "slam2d/core/line_reader.h"
-#include "slam2d/core/process_memory.h"
 #ifdef SLAM2D_HAVE_PIPELINE
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/pose_lookup.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #endif
+
+#include "../common/bench_main.h"
 
 namespace slam2d::bench {
 namespace {
@@ -221,11 +222,5 @@ int Main(int argc, char** argv) {
 }  // namespace slam2d::bench
 
 int main(int argc, char** argv) {
-  slam2d::RetainFreedMemory();
-  try {
-    return slam2d::bench::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "slam2d_bench_robustness: %s\n", e.what());
-    return 1;
-  }
+  return slam2d::bench::RunBenchMain("slam2d_bench_robustness", slam2d::bench::Main, argc, argv);
 }

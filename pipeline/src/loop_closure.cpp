@@ -72,13 +72,12 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   // with the current pose's uncertainty and the match's, in the current keyframe's frame.
   const double chi2 = pipeline::LoopClosureChi2(guess, measured, T_cur, cov_last_keyframe,
                                                 lc.uncertainty_scale, meas_cov);
-  Eigen::Vector3d r = guess.between(measured).vector();  // for the debug line
-  r.z() = NormalizeAngle(r.z());
   if (debug) {
+    const Eigen::Vector3d r = guess.between(measured).vector();  // as LoopClosureChi2's
     std::fprintf(stderr,
                  "loop cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f r=[%.3f %.3f %.3f] "
                  "inl=%.2f rmse=%.3f chi2=%.1f\n",
-                 cur, c, sigma_xy, sigma_theta, search, score, r.x(), r.y(), r.z(),
+                 cur, c, sigma_xy, sigma_theta, search, score, r.x(), r.y(), NormalizeAngle(r.z()),
                  best.inlier_ratio, best.rmse, chi2);
   }
   if (!(chi2 <= lc.chi2_gate)) {

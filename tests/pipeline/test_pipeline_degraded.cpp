@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "pipeline_test_util.h"
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
@@ -18,28 +19,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct RunResult {
-  Trajectory trajectory;
-  PipelineStats stats;
-  PoseGraph graph;
-};
-
-RunResult RunPipeline(const std::vector<LaserScan>& scans,
-                      const PipelineConfig& config = DefaultPipelineConfig()) {
-  SlamPipeline pipeline(config);
-  for (const LaserScan& s : scans) pipeline.AddScan(s);
-  pipeline.Finish();
-  return {pipeline.trajectory(), pipeline.stats(), pipeline.graph()};
-}
+using testing::OdometryOf;
+using testing::RunPipeline;
+using testing::RunResult;
 
 bool Finite(const Pose2& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.theta());
-}
-
-Trajectory OdometryOf(const std::vector<LaserScan>& scans) {
-  Trajectory t;
-  for (const LaserScan& s : scans) t.push_back({s.timestamp, s.odometry});
-  return t;
 }
 
 bool HasWarning(const PipelineStats& stats, const std::string& needle) {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "pipeline_test_util.h"
 #include "shared_data.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
@@ -25,25 +26,9 @@ sim::SimulationResult SimulateWorld(const std::string& world, std::size_t max_sc
   return sim::Simulate(sim::BuiltinWorld(world), options);
 }
 
-Trajectory OdometryTrajectory(const sim::SimulationResult& r) {
-  Trajectory t;
-  for (const LaserScan& s : r.scans) t.push_back({s.timestamp, s.odometry});
-  return t;
-}
-
-struct RunResult {
-  Trajectory trajectory;
-  PipelineStats stats;
-  std::size_t closures = 0;
-  PoseGraph graph;
-};
-
-RunResult RunPipeline(const std::vector<LaserScan>& scans, PipelineConfig config = DefaultPipelineConfig()) {
-  SlamPipeline pipeline(config);
-  for (const LaserScan& s : scans) pipeline.AddScan(s);
-  pipeline.Finish();
-  return {pipeline.trajectory(), pipeline.stats(), pipeline.loop_closures().size(), pipeline.graph()};
-}
+using testing::OdometryOf;
+using testing::RunPipeline;
+using testing::RunResult;
 
 struct ShippedRun {
   std::vector<LaserScan> scans;
@@ -59,12 +44,6 @@ ShippedRun ReadShipped(const std::string& name) {
   }
   run.ground_truth = ReadTum((dir / "groundtruth.tum").string());
   return run;
-}
-
-Trajectory OdometryOf(const std::vector<LaserScan>& scans) {
-  Trajectory t;
-  for (const LaserScan& s : scans) t.push_back({s.timestamp, s.odometry});
-  return t;
 }
 
 /// The shipped datasets (the README's main job runs on office) against their exact ground
@@ -136,7 +115,7 @@ TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {
   ASSERT_EQ(run.trajectory.size(), sim.scans.size());
   EXPECT_GT(run.stats.degenerate_matches, 0u);
   const AteResult slam = ComputeAte(run.trajectory, sim.ground_truth);
-  const AteResult odom = ComputeAte(OdometryTrajectory(sim), sim.ground_truth);
+  const AteResult odom = ComputeAte(OdometryOf(sim.scans), sim.ground_truth);
   // Along the corridor only odometry constrains the motion: no worse than it, within margin.
   EXPECT_LT(slam.translation.rmse, 1.5 * odom.translation.rmse + 0.05);
 }
