@@ -3,6 +3,7 @@
 # CHOLMOD). CHOLMOD stays inside sparse_cholesky.cpp; links slam2d_core only.
 find_package(CHOLMOD REQUIRED)
 add_library(slam2d_backend STATIC
+  src/block_cholesky.cpp
   src/graph_check.cpp
   src/incremental_optimizer.cpp
   src/normal_equations.cpp

@@ -48,8 +48,10 @@ void Run(const OptimizeArgs& a) {
     opt.factor_method = FactorMethod::kSimplicial;
   } else if (a.factor == "supernodal") {
     opt.factor_method = FactorMethod::kSupernodal;
+  } else if (a.factor == "block") {
+    opt.factor_method = FactorMethod::kBlock;
   } else if (a.factor != "auto") {
-    throw Error("--factor must be auto, simplicial or supernodal");
+    throw Error("--factor must be auto, block, simplicial or supernodal");
   }
   opt.anchor_components = a.anchor_components;
   if (!(a.reuse_factor_below >= 0.0)) throw Error("--reuse-factor-below must be >= 0");
@@ -88,7 +90,7 @@ void Run(const OptimizeArgs& a) {
       s.final_chi2, s.initial_chi2, s.final_cost, s.iterations, s.factorizations,
       s.converged ? "converged" : "not converged", ToString(s.stop_reason), s.total_s * 1e3,
       s.analysis_s * 1e3, s.linearize_s * 1e3, s.assemble_s * 1e3, s.factor_s * 1e3,
-      s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.supernodal ? "supernodal" : "simplicial");
+      s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.factorization);
 }
 
 }  // namespace
@@ -113,7 +115,8 @@ void RegisterOptimizeCommand(CLI::App& app) {
   cmd->add_option("--init", args->init,
                   "initial guess: file or spanning-tree (default: file when the file has "
                   "vertices, else spanning-tree)");
-  cmd->add_option("--factor", args->factor, "CHOLMOD factorisation: auto, simplicial, supernodal")
+  cmd->add_option("--factor", args->factor, "factorisation: auto (block for pose graphs), block (slam2d's 3x3-block Cholesky), "
+                  "simplicial or supernodal (CHOLMOD's)")
       ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop on a relative chi2 decrease below this")
       ->capture_default_str();

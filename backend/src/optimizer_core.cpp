@@ -267,6 +267,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   sum.final_cost = cost.robust;
   sum.factor_nonzeros = chol_.factor_nonzeros();
   sum.supernodal = chol_.supernodal();
+  sum.factorization = chol_.method_name();
   sum.total_s = Since(t_start);
   return sum;
 }

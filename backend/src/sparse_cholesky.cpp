@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "block_cholesky.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d {
@@ -30,6 +31,14 @@ struct SparseCholesky::Impl {
   int analyses = 0;
   double analysis_s = 0.0;
   bool factor_ok = false;
+  // The 3x3-block factorisation (FactorMethod::kBlock) on the same permuted matrix.
+  bool use_block = false;
+  detail::BlockCholesky3 block;
+  std::vector<int> block_col_ptr, block_row_idx;  // block pattern of A
+  std::vector<int> block_target;                  // values[k] goes to blocks[block_target[k]]
+  std::vector<double> blocks;                     // 9 per block of the pattern
+  bool block_analysed = false;
+  mutable std::vector<double> work;
 
   explicit Impl(FactorMethod m) : method(m) {
     cholmod_start(&c);
@@ -48,10 +57,12 @@ struct SparseCholesky::Impl {
     if (Y) cholmod_free_dense(&Y, &c);
     if (E) cholmod_free_dense(&E, &c);
     factor_ok = false;
+    block_analysed = false;
   }
   bool UseSupernodal() const {
     switch (method) {
       case FactorMethod::kSimplicial:
+      case FactorMethod::kBlock:
         return false;
       case FactorMethod::kSupernodal:
         return true;
@@ -60,6 +71,8 @@ struct SparseCholesky::Impl {
     }
     return n >= kSupernodalMinDimension;
   }
+  // Block structure of A (already permuted) for the 3x3-block factorisation.
+  void SetBlockPattern();
 };
 
 SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
@@ -157,6 +170,54 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
   if (nnz > 0) std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
   m.values.assign(nnz, 0.0);
   m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
+  m.use_block = m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
+  if (m.use_block) {
+    if (block != 3) throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
+    m.SetBlockPattern();
+  }
+}
+
+void SparseCholesky::Impl::SetBlockPattern() {
+  // A's scalar pattern is made of whole blocks (block AMD keeps a node's unknowns together);
+  // a block is in the pattern when any of its entries is, the diagonal block always.
+  const int nb = n / 3;
+  const int* p = static_cast<const int*>(A->p);
+  const int* rows = static_cast<const int*>(A->i);
+  block_col_ptr.assign(nb + 1, 0);
+  block_row_idx.clear();
+  std::vector<int> seen(nb, -1), slot_of(nb, -1);
+  std::vector<int> column;
+  for (int cb = 0; cb < nb; ++cb) {
+    column.clear();
+    seen[cb] = cb;
+    column.push_back(cb);
+    for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
+      for (int q = p[c]; q < p[c + 1]; ++q) {
+        const int rb = rows[q] / 3;
+        if (seen[rb] != cb) {
+          seen[rb] = cb;
+          column.push_back(rb);
+        }
+      }
+    }
+    std::sort(column.begin(), column.end());
+    block_row_idx.insert(block_row_idx.end(), column.begin(), column.end());
+    block_col_ptr[cb + 1] = static_cast<int>(block_row_idx.size());
+  }
+  // Where each entry of A lands: 9 doubles per block, column-major.
+  std::vector<int> entry_block(static_cast<std::size_t>(p[n]));
+  for (int cb = 0; cb < nb; ++cb) {
+    for (int t = block_col_ptr[cb]; t < block_col_ptr[cb + 1]; ++t) slot_of[block_row_idx[t]] = t;
+    for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
+      for (int q = p[c]; q < p[c + 1]; ++q) {
+        entry_block[q] = 9 * slot_of[rows[q] / 3] + rows[q] % 3 + 3 * (c % 3);
+      }
+    }
+  }
+  block_target.resize(target.size());
+  for (std::size_t k = 0; k < target.size(); ++k) block_target[k] = entry_block[target[k]];
+  blocks.assign(9 * block_row_idx.size(), 0.0);
+  work.assign(n, 0.0);
 }
 
 std::span<double> SparseCholesky::values() {
@@ -167,6 +228,18 @@ std::span<double> SparseCholesky::values() {
 bool SparseCholesky::Factorize() {
   Impl& m = *impl_;
   if (m.A == nullptr) throw Error("SparseCholesky::Factorize before SetPattern");
+  if (m.use_block) {
+    if (!m.block_analysed) {
+      const auto t0 = std::chrono::steady_clock::now();
+      m.block.Analyze(m.n / 3, m.block_col_ptr, m.block_row_idx);
+      m.block_analysed = true;
+      ++m.analyses;
+      m.analysis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    for (std::size_t k = 0; k < m.values.size(); ++k) m.blocks[m.block_target[k]] = m.values[k];
+    m.factor_ok = m.block.Factorize(m.blocks);
+    return m.factor_ok;
+  }
   if (m.L == nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     m.c.nmethods = 1;
@@ -192,6 +265,12 @@ void SparseCholesky::Solve(std::span<const double> rhs, std::span<double> x) {
   if (rhs.size() != static_cast<std::size_t>(m.n) || x.size() != rhs.size()) {
     throw Error("SparseCholesky::Solve: size mismatch");
   }
+  if (m.use_block) {
+    for (int k = 0; k < m.n; ++k) m.work[k] = rhs[m.perm[k]];
+    m.block.Solve(m.work);
+    for (int k = 0; k < m.n; ++k) x[m.perm[k]] = m.work[k];
+    return;
+  }
   double* b = static_cast<double*>(m.B->x);
   for (int k = 0; k < m.n; ++k) b[k] = rhs[m.perm[k]];
   if (!cholmod_solve2(CHOLMOD_A, m.L, m.B, nullptr, &m.X, nullptr, &m.Y, &m.E, &m.c)) {
@@ -205,6 +284,15 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
   Impl& m = *impl_;
   if (!m.factor_ok) throw Error("SparseCholesky::Solve without a valid factor");
   if (rhs.rows() != m.n) throw Error("SparseCholesky::Solve: size mismatch");
+  if (m.use_block) {
+    Eigen::MatrixXd out(m.n, rhs.cols());
+    for (Eigen::Index c = 0; c < rhs.cols(); ++c) {
+      for (int k = 0; k < m.n; ++k) m.work[k] = rhs(m.perm[k], c);
+      m.block.Solve(m.work);
+      for (int k = 0; k < m.n; ++k) out(m.perm[k], c) = m.work[k];
+    }
+    return out;
+  }
   cholmod_dense* b = cholmod_allocate_dense(m.n, rhs.cols(), m.n, CHOLMOD_REAL, &m.c);
   if (b == nullptr) throw Error("CHOLMOD could not allocate the right-hand sides");
   double* bx = static_cast<double*>(b->x);
@@ -226,6 +314,7 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
 int SparseCholesky::dimension() const { return impl_->n; }
 int SparseCholesky::analyses() const { return impl_->analyses; }
 long SparseCholesky::factor_nonzeros() const {
+  if (impl_->use_block) return impl_->block_analysed ? impl_->block.nonzeros() : 0;
   if (impl_->L == nullptr) return 0;
   if (impl_->L->is_super) return static_cast<long>(impl_->L->xsize);
   const int* colcount = static_cast<const int*>(impl_->L->nz);
@@ -234,6 +323,10 @@ long SparseCholesky::factor_nonzeros() const {
   return total;
 }
 bool SparseCholesky::supernodal() const { return impl_->L != nullptr && impl_->L->is_super; }
+const char* SparseCholesky::method_name() const {
+  if (impl_->use_block) return "block 3x3";
+  return supernodal() ? "CHOLMOD supernodal" : "CHOLMOD simplicial";
+}
 double SparseCholesky::analysis_seconds() const { return impl_->analysis_s; }
 
 }  // namespace slam2d

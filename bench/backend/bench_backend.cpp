@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Back-end benchmark: slam2d GN / LM (CHOLMOD simplicial and supernodal) against Ceres on the
-// public 2-D pose graphs, same initial guess, same run. Prints a Markdown table.
+// Back-end benchmark: slam2d GN / LM (the default 3x3-block factorisation; GN also on CHOLMOD's
+// simplicial LDL^T) against Ceres on the public 2-D pose graphs, same initial guess, same run.
+// Prints a Markdown table.
 //   slam2d_bench_backend [--repeats N] [--only SUBSTRING] [--data DIR]
 #include <algorithm>
 #include <chrono>
@@ -59,6 +60,7 @@ Run RunOurs(const PoseGraph& start, Solver solver, FactorMethod method, int repe
     OptimizerOptions opt;
     opt.solver = solver;
     opt.factor_method = method;
+    opt.max_iterations = 500;  // to convergence, as the Ceres baseline (its cap is 500 too)
     const auto t0 = std::chrono::steady_clock::now();
     r.summary = Optimize(g, opt);
     if (k < 0) continue;
@@ -112,32 +114,35 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("| graph | unknowns | nnz(L) | GN simplicial | GN supernodal | LM simplicial | "
-              "Ceres (LM, SPARSE_NORMAL_CHOLESKY) | Ceres / GN | Ceres / LM |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| graph | unknowns | nnz(L) | GN | GN on CHOLMOD simplicial | LM | "
+              "Ceres (LM, SPARSE_NORMAL_CHOLESKY) | Ceres / GN | Ceres / LM | factor ms: block / "
+              "CHOLMOD |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::pair<std::string, OptimizationSummary>> splits;
   for (const Dataset& d : kDatasets) {
     if (!only.empty() && std::string(d.file).find(only) == std::string::npos) continue;
     const auto path = data / "posegraphs" / d.file;
     if (!std::filesystem::exists(path)) {
-      std::printf("| %s | missing | | | | | | | |\n", d.file);
+      std::printf("| %s | missing | | | | | | | | |\n", d.file);
       continue;
     }
     GraphReadResult read = ReadGraph(path.string());
     if (d.spanning_tree || !read.has_vertices) InitializeSpanningTree(read.graph);
-    const Run gn = RunOurs(read.graph, Solver::kGaussNewton, FactorMethod::kSimplicial, repeats);
-    const Run gns = RunOurs(read.graph, Solver::kGaussNewton, FactorMethod::kSupernodal, repeats);
-    const Run lm =
-        RunOurs(read.graph, Solver::kLevenbergMarquardt, FactorMethod::kSimplicial, repeats);
+    const Run gn = RunOurs(read.graph, Solver::kGaussNewton, FactorMethod::kAuto, repeats);
+    const Run gns = RunOurs(read.graph, Solver::kGaussNewton, FactorMethod::kSimplicial, repeats);
+    const Run lm = RunOurs(read.graph, Solver::kLevenbergMarquardt, FactorMethod::kAuto, repeats);
     const Run ce = RunCeres(read.graph, std::max(1, repeats / 2));
-    std::printf("| %s%s | %d | %ld | %s | %s | %s | %s | %.1fx | %.1fx |\n", d.file,
+    const auto per_factor = [](const Run& r) {
+      return r.summary.factor_s * 1e3 / std::max(1, r.summary.factorizations);
+    };
+    std::printf("| %s%s | %d | %ld | %s | %s | %s | %s | %.1fx | %.1fx | %.2f / %.2f |\n", d.file,
                 d.spanning_tree ? " (spanning tree)" : "", gn.summary.dimension,
                 gn.summary.factor_nonzeros, Cell(gn).c_str(), Cell(gns).c_str(), Cell(lm).c_str(),
-                Cell(ce).c_str(), ce.ms / gn.ms, ce.ms / lm.ms);
+                Cell(ce).c_str(), ce.ms / gn.ms, ce.ms / lm.ms, per_factor(gn), per_factor(gns));
     std::fflush(stdout);
     splits.emplace_back(d.file, gn.summary);
   }
-  std::printf("\nPer-iteration split of GN (simplicial), ms: linearise / assemble / factor / "
+  std::printf("\nPer-iteration split of GN (block factorisation), ms: linearise / assemble / factor / "
               "solve (once per structure: setup = validation + pattern + ordering, analysis = symbolic "
               "factorisation)\n\n");
   for (const auto& [file, s] : splits) {

@@ -7,5 +7,6 @@ slam2d_add_tests(slam2d_backend_tests
   test_robust_kernel.cpp
   test_posegraph_datasets.cpp
   test_pcg.cpp
+  test_block_cholesky.cpp
 )
 target_link_libraries(slam2d_backend_tests PRIVATE slam2d_backend slam2d_core)

@@ -35,7 +35,7 @@ TEST_P(PoseGraphDataset, ConvergesToReferenceChi2) {
   if (c.spanning_tree || !read.has_vertices) InitializeSpanningTree(read.graph);
   OptimizerOptions opt;
   opt.solver = c.solver;
-  PoseGraph without_reuse = read.graph;
+  PoseGraph with_reuse = read.graph;
   const OptimizationSummary s = Optimize(read.graph, opt);
   std::cout << "[ dataset  ] " << c.file << ": chi2 " << s.initial_chi2 << " -> "
             << s.final_chi2 << " (reference " << c.reference_chi2 << ") in " << s.iterations
@@ -44,12 +44,13 @@ TEST_P(PoseGraphDataset, ConvergesToReferenceChi2) {
   EXPECT_LE(s.final_chi2, c.reference_chi2 * (1.0 + 1e-6));
   EXPECT_NEAR(s.final_chi2, Chi2(read.graph), 1e-9 * s.final_chi2);
 
-  // Reusing a factorisation as a PCG preconditioner changes the cost, not the optimum.
-  opt.reuse_factor_below_step = 0.0;
-  const OptimizationSummary plain = Optimize(without_reuse, opt);
-  EXPECT_EQ(plain.factorizations, plain.iterations);
-  EXPECT_LE(s.factorizations, plain.factorizations);
-  EXPECT_NEAR(s.final_chi2, plain.final_chi2, 1e-8 * plain.final_chi2);
+  // Reusing a factorisation as a PCG preconditioner (off by default) changes the cost, not
+  // the optimum.
+  EXPECT_EQ(s.factorizations, s.iterations);
+  opt.reuse_factor_below_step = 0.1;
+  const OptimizationSummary reused = Optimize(with_reuse, opt);
+  EXPECT_LE(reused.factorizations, s.factorizations);
+  EXPECT_NEAR(reused.final_chi2, s.final_chi2, 1e-8 * s.final_chi2);
 }
 
 INSTANTIATE_TEST_SUITE_P(

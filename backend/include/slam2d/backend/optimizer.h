@@ -66,9 +66,13 @@ struct OptimizerOptions {
   /// triangular solves instead of a numeric factorisation. When PCG does not reach
   /// `pcg.relative_tolerance` within `pcg.max_iterations`, H is factorised afresh as usual.
   /// Converged poses are the same (the stopping tests are unchanged); 0 disables reuse.
-  /// 0.1: at 1 the first attempt failed on M3500, city10000 and ais2klinik and cost PCG
-  /// iterations for nothing (solve time M3500 7.0 -> 5.8 ms, city10000 45 -> 28 ms at 0.1).
-  double reuse_factor_below_step = 0.1;
+  /// Off by default: with the 3x3-block factorisation a factorisation costs about as much as
+  /// 4-6 triangular solves, and PCG's 5-6 iterations (a solve and a product with H each) cost
+  /// more (GN totals, `slam2d optimize --reuse-factor-below 0.1` vs 0: M3500 36.3 vs 34.8 ms,
+  /// ais2klinik 111 vs 105, ringCity 20.6 vs 19.0; only city10000 gains, 192 vs 203). With
+  /// CHOLMOD's simplicial factorisation (FactorMethod::kSimplicial) 0.1 pays: M3500 solve
+  /// 7.0 -> 5.8 ms, city10000 45 -> 28 ms.
+  double reuse_factor_below_step = 0.0;
   PcgOptions pcg{};
   /// See ChooseFixedNodes: fix the first node of every component that has no fixed node
   /// instead of failing.
@@ -91,6 +95,7 @@ struct OptimizationSummary {
   int dimension = 0;               ///< number of unknowns
   long factor_nonzeros = 0;        ///< nnz(L)
   bool supernodal = false;
+  const char* factorization = "";  ///< SparseCholesky::method_name()
   bool reused_analysis = false;    ///< the symbolic factorisation was reused from before
   /// setup_s: validation, sparsity pattern and fill-reducing ordering (once per structure);
   /// analysis_s: CHOLMOD's symbolic factorisation (once per structure). total_s includes both.

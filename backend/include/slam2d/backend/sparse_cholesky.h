@@ -8,10 +8,13 @@
 
 namespace slam2d {
 
-/// Which CHOLMOD factorisation to use. Debian's supernodal CHOLMOD opens a hard-coded
-/// 4-thread OpenMP region per supernode, which costs more than it gains on small 2-D graphs
-/// (see bench/RESULTS.md), so kAuto picks simplicial LDL^T below `kSupernodalMinDimension`.
-enum class FactorMethod { kAuto, kSimplicial, kSupernodal };
+/// Which factorisation to use. kBlock: slam2d's up-looking Cholesky on 3x3 blocks
+/// (backend/src/block_cholesky.h), 2-3x faster than CHOLMOD's simplicial LDL^T on pose graphs
+/// here (bench/RESULTS.md); the ordering is SuiteSparse's AMD either way. Debian's supernodal
+/// CHOLMOD opens a hard-coded 4-thread OpenMP region per supernode and calls the generic ATLAS
+/// BLAS on tiny supernodes, which costs more than it gains on 2-D graphs. kAuto: kBlock when
+/// the blocks are 3x3 (pose graphs), else CHOLMOD simplicial below `kSupernodalMinDimension`.
+enum class FactorMethod { kAuto, kSimplicial, kSupernodal, kBlock };
 
 /// Dimension from which kAuto chooses the supernodal factorisation.
 inline constexpr int kSupernodalMinDimension = 1 << 30;
@@ -52,6 +55,8 @@ class SparseCholesky {
   /// Number of nonzeros in the factor L (0 before the first analysis).
   long factor_nonzeros() const;
   bool supernodal() const;
+  /// "block 3x3", "CHOLMOD simplicial" or "CHOLMOD supernodal".
+  const char* method_name() const;
   /// Seconds spent in the last analysis.
   double analysis_seconds() const;
 

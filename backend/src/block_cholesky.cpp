@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+#include "block_cholesky.h"
+
+#include <cmath>
+
+#include "slam2d/core/error.h"
+
+namespace slam2d::detail {
+
+namespace {
+
+// Lower-triangular L with D = L L^T for a symmetric 3x3 D given by its upper triangle;
+// false when D is not positive definite.
+bool Cholesky3(const Eigen::Matrix3d& d, Eigen::Matrix3d& l) {
+  l.setZero();
+  const double a00 = d(0, 0);
+  if (!(a00 > 0.0)) return false;
+  l(0, 0) = std::sqrt(a00);
+  l(1, 0) = d(0, 1) / l(0, 0);
+  l(2, 0) = d(0, 2) / l(0, 0);
+  const double a11 = d(1, 1) - l(1, 0) * l(1, 0);
+  if (!(a11 > 0.0)) return false;
+  l(1, 1) = std::sqrt(a11);
+  l(2, 1) = (d(1, 2) - l(2, 0) * l(1, 0)) / l(1, 1);
+  const double a22 = d(2, 2) - l(2, 0) * l(2, 0) - l(2, 1) * l(2, 1);
+  if (!(a22 > 0.0) || !std::isfinite(a22)) return false;
+  l(2, 2) = std::sqrt(a22);
+  return true;
+}
+
+// (L^-1)^T of a lower-triangular 3x3 L with a positive diagonal.
+Eigen::Matrix3d InverseTranspose(const Eigen::Matrix3d& l) {
+  Eigen::Matrix3d inv = Eigen::Matrix3d::Zero();
+  inv(0, 0) = 1.0 / l(0, 0);
+  inv(1, 1) = 1.0 / l(1, 1);
+  inv(2, 2) = 1.0 / l(2, 2);
+  inv(1, 0) = -l(1, 0) * inv(0, 0) * inv(1, 1);
+  inv(2, 1) = -l(2, 1) * inv(1, 1) * inv(2, 2);
+  inv(2, 0) = -(l(2, 0) * inv(0, 0) + l(2, 1) * inv(1, 0)) * inv(2, 2);
+  return inv.transpose();
+}
+
+}  // namespace
+
+void BlockCholesky3::Analyze(int nb, std::span<const int> col_ptr, std::span<const int> row_idx) {
+  if (nb < 0 || col_ptr.size() != static_cast<std::size_t>(nb) + 1) {
+    throw Error("BlockCholesky3::Analyze: inconsistent pattern");
+  }
+  nb_ = nb;
+  const auto unb = static_cast<std::size_t>(nb);
+  a_ptr_.assign(col_ptr.begin(), col_ptr.end());
+  a_row_.assign(row_idx.begin(), row_idx.begin() + col_ptr[static_cast<std::size_t>(nb)]);
+  // Elimination tree of the symmetric matrix from its upper triangle (cs_etree).
+  std::vector<int> parent(unb, -1), ancestor(unb, -1);
+  for (int k = 0; k < nb; ++k) {
+    for (int p = a_ptr_[k]; p < a_ptr_[k + 1]; ++p) {
+      for (int i = a_row_[p]; i != -1 && i < k;) {
+        const int next = ancestor[i];
+        ancestor[i] = k;
+        if (next == -1) parent[i] = k;
+        i = next;
+      }
+    }
+  }
+  // Pattern of each row of L: the nodes reached from A(0:k-1, k) up the tree (cs_ereach),
+  // pushed so that every node comes after its descendants.
+  std::vector<int>& mark = scratch_[0];
+  std::vector<int>& stack = scratch_[1];
+  std::vector<int>& path = scratch_[2];
+  std::vector<int>& count = scratch_[3];
+  mark.assign(unb, -1);
+  stack.assign(unb, 0);
+  path.assign(unb, 0);
+  count.assign(unb, 1);
+  std::vector<int> rows;  // row patterns, concatenated
+  row_ptr_.assign(unb + 1, 0);
+  for (int k = 0; k < nb; ++k) {
+    mark[k] = k;
+    int top = nb;
+    for (int p = a_ptr_[k]; p < a_ptr_[k + 1]; ++p) {
+      int len = 0;
+      for (int i = a_row_[p]; i < k && mark[i] != k; i = parent[i]) {
+        path[len++] = i;
+        mark[i] = k;
+      }
+      while (len > 0) stack[--top] = path[--len];
+    }
+    for (int t = top; t < nb; ++t) {
+      rows.push_back(stack[t]);
+      ++count[stack[t]];
+    }
+    row_ptr_[k + 1] = static_cast<int>(rows.size());
+  }
+  l_ptr_.assign(unb + 1, 0);
+  for (int j = 0; j < nb; ++j) l_ptr_[j + 1] = l_ptr_[j] + count[j];
+  // Columns of L fill in increasing row order: the diagonal, then row k's entries as k grows.
+  std::vector<int> next(unb);
+  for (int j = 0; j < nb; ++j) next[j] = l_ptr_[j];
+  l_row_.assign(static_cast<std::size_t>(l_ptr_[nb]), 0);
+  row_pattern_.resize(rows.size());
+  for (int j = 0; j < nb; ++j) l_row_[next[j]++] = j;
+  for (int k = 0; k < nb; ++k) {
+    for (int t = row_ptr_[k]; t < row_ptr_[k + 1]; ++t) {
+      const int i = rows[t];
+      const int pos = next[i]++;
+      l_row_[pos] = k;
+      row_pattern_[t] = {i, pos};
+    }
+  }
+  l_.assign(static_cast<std::size_t>(l_ptr_[nb]), Block::Zero());
+  diag_inv_t_.assign(unb, Block::Zero());
+  work_.assign(unb, Block::Zero());
+}
+
+bool BlockCholesky3::Factorize(std::span<const double> blocks) {
+  if (blocks.size() != 9 * a_row_.size()) throw Error("BlockCholesky3::Factorize: size mismatch");
+  for (int k = 0; k < nb_; ++k) {
+    // Scatter column k of the upper triangle as row k of the lower one: work(i) = A(k, i).
+    Block d = Block::Zero();
+    for (int p = a_ptr_[k]; p < a_ptr_[k + 1]; ++p) {
+      const Eigen::Map<const Block> a(blocks.data() + 9 * static_cast<std::size_t>(p));
+      if (a_row_[p] == k) {
+        d = a;
+      } else {
+        work_[a_row_[p]] = a.transpose();
+      }
+    }
+    // Solve L(0:k-1, 0:k-1) L(k, 0:k-1)^T = A(0:k-1, k), one block column at a time.
+    for (int t = row_ptr_[k]; t < row_ptr_[k + 1]; ++t) {
+      const auto [i, pos] = row_pattern_[t];
+      const Block lki = work_[i] * diag_inv_t_[i];
+      work_[i].setZero();
+      for (int p = l_ptr_[i] + 1; p < pos; ++p) work_[l_row_[p]].noalias() -= lki * l_[p].transpose();
+      d.noalias() -= lki * lki.transpose();
+      l_[pos] = lki;
+    }
+    Block lkk;
+    // The loop left work_ all zero (every row it touched is in row k's pattern, after i).
+    if (!Cholesky3(d, lkk)) return false;
+    l_[l_ptr_[k]] = lkk;
+    diag_inv_t_[k] = InverseTranspose(lkk);
+  }
+  return true;
+}
+
+void BlockCholesky3::Solve(std::span<double> x) const {
+  if (x.size() != 3 * static_cast<std::size_t>(nb_)) throw Error("BlockCholesky3::Solve: size");
+  using Vec = Eigen::Map<Eigen::Vector3d>;
+  for (int j = 0; j < nb_; ++j) {  // L z = b
+    Vec xj(x.data() + 3 * j);
+    xj = diag_inv_t_[j].transpose() * Eigen::Vector3d(xj);
+    for (int p = l_ptr_[j] + 1; p < l_ptr_[j + 1]; ++p) {
+      Vec(x.data() + 3 * l_row_[p]).noalias() -= l_[p] * xj;
+    }
+  }
+  for (int j = nb_ - 1; j >= 0; --j) {  // L^T x = z
+    Vec xj(x.data() + 3 * j);
+    Eigen::Vector3d s = xj;
+    for (int p = l_ptr_[j] + 1; p < l_ptr_[j + 1]; ++p) {
+      s.noalias() -= l_[p].transpose() * Vec(x.data() + 3 * l_row_[p]);
+    }
+    xj = diag_inv_t_[j] * s;
+  }
+}
+
+long BlockCholesky3::nonzeros() const {
+  return 6L * nb_ + 9L * (static_cast<long>(l_row_.size()) - nb_);
+}
+
+}  // namespace slam2d::detail

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// Private: sparse Cholesky L L^T on 3x3 blocks, for pose graphs (three unknowns per node).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace slam2d::detail {
+
+/// Up-looking sparse Cholesky (Davis 2006, "Direct Methods for Sparse Linear Systems",
+/// cs_chol, sec. 4.7) in which every entry is a dense 3x3 block: each of the scalar
+/// algorithm's multiply-adds becomes a fixed-size 3x3 product, so the index bookkeeping is
+/// paid once per block instead of once per number. The matrix must already be ordered (the
+/// caller applies the fill-reducing permutation); the elimination tree, the pattern of
+/// every row of L and where each entry of L goes are computed once by Analyze and reused
+/// by every Factorize.
+class BlockCholesky3 {
+ public:
+  /// Block pattern of the upper triangle of the matrix: `nb` block columns, block rows sorted
+  /// within each column, the diagonal block present in every column.
+  void Analyze(int nb, std::span<const int> col_ptr, std::span<const int> row_idx);
+  /// Numeric factorisation. `blocks` holds 9 doubles per block of the pattern, in the pattern's
+  /// order, each block column-major; of a diagonal block only the upper triangle is read.
+  /// Returns false when the matrix is not positive definite (or not finite).
+  bool Factorize(std::span<const double> blocks);
+  /// Solves L L^T x = b in place (x holds b on entry), 3 nb values.
+  void Solve(std::span<double> x) const;
+
+  int block_columns() const { return nb_; }
+  /// Scalar nonzeros of L: 6 per diagonal block, 9 per off-diagonal block.
+  long nonzeros() const;
+
+ private:
+  using Block = Eigen::Matrix3d;
+  int nb_ = 0;
+  std::vector<int> a_ptr_, a_row_;   // the matrix's block pattern (upper)
+  std::vector<int> l_ptr_, l_row_;   // L's block pattern by columns, diagonal first
+  // Row k of L, in the topological order the up-looking solve needs: (column i, position of
+  // L(k, i) in l_) for row_pattern_[row_ptr_[k] .. row_ptr_[k + 1]).
+  std::vector<int> row_ptr_;
+  std::vector<std::pair<int, int>> row_pattern_;
+  std::vector<Block> l_;             // blocks of L, by columns
+  std::vector<Block> diag_inv_t_;    // L(k, k)^-T
+  std::vector<Block> work_;          // the row being computed, scattered by column
+  std::array<std::vector<int>, 4> scratch_;  // Analyze's work arrays
+};
+
+}  // namespace slam2d::detail

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+// The 3x3-block Cholesky (FactorMethod::kBlock) against dense Eigen answers and against
+// CHOLMOD on random block-sparse matrices and on pose graphs.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "slam2d/backend/optimizer.h"
+#include "slam2d/backend/sparse_cholesky.h"
+#include "slam2d/core/error.h"
+#include "test_helpers.h"
+
+namespace slam2d {
+namespace {
+
+// A symmetric matrix on nb 3x3 blocks: block pairs (i, j) from `pairs` are coupled by a random
+// positive semi-definite term, every diagonal gets `shift` * I; stored as its upper triangle in
+// compressed columns, each pattern block whole (the diagonal block's upper triangle).
+struct BlockMatrix {
+  int n = 0;
+  std::vector<int> col_ptr, row_idx;
+  std::vector<double> values;
+  Eigen::MatrixXd dense;
+};
+
+BlockMatrix MakeBlockMatrix(int nb, const std::vector<std::pair<int, int>>& pairs, double shift,
+                            unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  BlockMatrix m;
+  m.n = 3 * nb;
+  m.dense = shift * Eigen::MatrixXd::Identity(m.n, m.n);
+  std::vector<std::set<int>> block_rows(static_cast<std::size_t>(nb));
+  for (int j = 0; j < nb; ++j) block_rows[j].insert(j);
+  for (auto [a, b] : pairs) {
+    Eigen::Matrix<double, 3, 6> jac;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 6; ++c) jac(r, c) = nd(rng);
+    }
+    const Eigen::Matrix<double, 6, 6> h = jac.transpose() * jac;
+    const int idx[2] = {a, b};
+    for (int u = 0; u < 2; ++u) {
+      for (int v = 0; v < 2; ++v) {
+        m.dense.block<3, 3>(3 * idx[u], 3 * idx[v]) += h.block<3, 3>(3 * u, 3 * v);
+      }
+    }
+    block_rows[std::max(a, b)].insert(std::min(a, b));
+  }
+  m.col_ptr.push_back(0);
+  for (int c = 0; c < m.n; ++c) {
+    for (int rb : block_rows[c / 3]) {
+      for (int r = 3 * rb; r < 3 * rb + 3 && r <= c; ++r) {
+        m.row_idx.push_back(r);
+        m.values.push_back(m.dense(r, c));
+      }
+    }
+    m.col_ptr.push_back(static_cast<int>(m.row_idx.size()));
+  }
+  return m;
+}
+
+std::vector<std::pair<int, int>> RandomPairs(int nb, int extra, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, nb - 1);
+  std::vector<std::pair<int, int>> pairs;
+  for (int k = 1; k < nb; ++k) pairs.emplace_back(k - 1, k);  // a chain, as odometry
+  for (int e = 0; e < extra; ++e) {
+    const int a = pick(rng), b = pick(rng);
+    if (a != b) pairs.emplace_back(a, b);
+  }
+  return pairs;
+}
+
+SparseCholesky Factor(const BlockMatrix& m, FactorMethod method, bool* ok) {
+  SparseCholesky chol(method);
+  chol.SetPattern(m.n, m.col_ptr, m.row_idx, 3);
+  std::copy(m.values.begin(), m.values.end(), chol.values().begin());
+  *ok = chol.Factorize();
+  return chol;
+}
+
+Eigen::VectorXd Solve(SparseCholesky& chol, const Eigen::VectorXd& b) {
+  Eigen::VectorXd x(b.size());
+  chol.Solve({b.data(), static_cast<std::size_t>(b.size())},
+             {x.data(), static_cast<std::size_t>(x.size())});
+  return x;
+}
+
+TEST(BlockCholesky, SolvesLikeDenseCholeskyOnRandomBlockMatrices) {
+  struct Case {
+    int nb, extra;
+  };
+  // One block; a plain chain; sparse loops; a nearly dense matrix (much fill).
+  for (const Case c : {Case{1, 0}, Case{30, 0}, Case{60, 25}, Case{150, 120}, Case{12, 60}}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const BlockMatrix m = MakeBlockMatrix(c.nb, RandomPairs(c.nb, c.extra, seed), 0.5, seed);
+      bool ok = false;
+      SparseCholesky chol = Factor(m, FactorMethod::kBlock, &ok);
+      ASSERT_TRUE(ok) << c.nb << " blocks, seed " << seed;
+      EXPECT_STREQ(chol.method_name(), "block 3x3");
+      std::mt19937 rng(seed + 100);
+      std::normal_distribution<double> nd(0.0, 1.0);
+      Eigen::MatrixXd b(m.n, 3);
+      for (Eigen::Index k = 0; k < b.size(); ++k) b.data()[k] = nd(rng);
+      const Eigen::MatrixXd expected = m.dense.llt().solve(b);
+      const Eigen::VectorXd x = Solve(chol, b.col(0));
+      EXPECT_LT((x - expected.col(0)).norm(), 1e-10 * expected.col(0).norm())
+          << c.nb << " blocks, seed " << seed;
+      const Eigen::MatrixXd X = chol.Solve(b);  // several right-hand sides
+      EXPECT_LT((X - expected).norm(), 1e-10 * expected.norm());
+    }
+  }
+}
+
+TEST(BlockCholesky, HasCholmodsFillOnTheSameOrdering) {
+  // Both factor P A P^T with the same block-AMD P, so L has the same nonzeros (counted as
+  // CHOLMOD's simplicial factor stores them: the lower triangle).
+  const BlockMatrix m = MakeBlockMatrix(200, RandomPairs(200, 80, 9), 0.5, 9);
+  bool ok_block = false, ok_cholmod = false;
+  const SparseCholesky block = Factor(m, FactorMethod::kBlock, &ok_block);
+  const SparseCholesky cholmod = Factor(m, FactorMethod::kSimplicial, &ok_cholmod);
+  ASSERT_TRUE(ok_block && ok_cholmod);
+  EXPECT_STREQ(cholmod.method_name(), "CHOLMOD simplicial");
+  EXPECT_EQ(block.factor_nonzeros(), cholmod.factor_nonzeros());
+  EXPECT_GT(block.factor_nonzeros(), static_cast<long>(m.values.size()));  // there is fill
+}
+
+TEST(BlockCholesky, ReportsIndefiniteAndNonFiniteMatricesAndRecovers) {
+  BlockMatrix m = MakeBlockMatrix(40, RandomPairs(40, 20, 4), 0.5, 4);
+  SparseCholesky chol(FactorMethod::kBlock);
+  chol.SetPattern(m.n, m.col_ptr, m.row_idx, 3);
+  const auto load = [&](const std::vector<double>& v) {
+    std::copy(v.begin(), v.end(), chol.values().begin());
+  };
+  // A strongly negative diagonal entry somewhere in the middle: not positive definite.
+  std::vector<double> bad = m.values;
+  const int col = 3 * 20 + 1;
+  bad[static_cast<std::size_t>(m.col_ptr[col + 1] - 1)] = -50.0;  // A(col, col)
+  load(bad);
+  EXPECT_FALSE(chol.Factorize());
+  EXPECT_THROW(chol.Solve(Eigen::MatrixXd::Zero(m.n, 1)), Error);
+  std::vector<double> nan = m.values;
+  nan[nan.size() / 2] = std::numeric_limits<double>::quiet_NaN();
+  load(nan);
+  EXPECT_FALSE(chol.Factorize());
+  // The same pattern with good values again: the failed attempts left nothing behind.
+  load(m.values);
+  ASSERT_TRUE(chol.Factorize());
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0);
+  const Eigen::VectorXd expected = m.dense.llt().solve(b);
+  EXPECT_LT((Solve(chol, b) - expected).norm(), 1e-10 * expected.norm());
+}
+
+TEST(BlockCholesky, NeedsThreeByThreeBlocks) {
+  const BlockMatrix m = MakeBlockMatrix(5, RandomPairs(5, 2, 1), 0.5, 1);
+  SparseCholesky block(FactorMethod::kBlock);
+  EXPECT_THROW(block.SetPattern(m.n, m.col_ptr, m.row_idx, 1), Error);
+  // kAuto falls back to CHOLMOD for other block sizes.
+  SparseCholesky automatic(FactorMethod::kAuto);
+  automatic.SetPattern(m.n, m.col_ptr, m.row_idx, 1);
+  std::copy(m.values.begin(), m.values.end(), automatic.values().begin());
+  ASSERT_TRUE(automatic.Factorize());
+  EXPECT_STREQ(automatic.method_name(), "CHOLMOD simplicial");
+}
+
+TEST(BlockCholesky, OptimisesLikeCholmod) {
+  std::mt19937 rng(21);
+  PoseGraph start = testing::MakeLoop(120, 15.0, &rng, 0.05);
+  testing::Perturb(start, rng, 0.5, 0.1);
+  for (Solver solver : {Solver::kGaussNewton, Solver::kLevenbergMarquardt}) {
+    PoseGraph a = start, b = start;
+    OptimizerOptions o;
+    o.solver = solver;
+    o.factor_method = FactorMethod::kBlock;
+    const OptimizationSummary sa = Optimize(a, o);
+    o.factor_method = FactorMethod::kSimplicial;
+    const OptimizationSummary sb = Optimize(b, o);
+    ASSERT_TRUE(sa.converged && sb.converged);
+    EXPECT_STREQ(sa.factorization, "block 3x3");
+    EXPECT_NEAR(sa.final_chi2, sb.final_chi2, 1e-9 * sb.final_chi2);
+    for (std::size_t i = 0; i < a.numNodes(); ++i) {
+      EXPECT_LT((a.nodes()[i].pose.vector() - b.nodes()[i].pose.vector()).norm(), 1e-7);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace slam2d
