@@ -15,6 +15,14 @@
 
 namespace slam2d {
 
+namespace {
+// The pattern of `block` x `block` blocks of an upper-triangle pattern: a block is in it when
+// any of its entries is, the diagonal block always; rows sorted within each block column.
+struct BlockPattern {
+  std::vector<int> col_ptr, row_idx;
+};
+}  // namespace
+
 struct SparseCholesky::Impl {
   FactorMethod method;
   cholmod_common c{};
@@ -39,6 +47,7 @@ struct SparseCholesky::Impl {
   std::vector<double> blocks;                     // 9 per block of the pattern
   bool block_analysed = false;
   mutable std::vector<double> work;
+  bool patterned = false;  // SetPattern was called
 
   explicit Impl(FactorMethod m) : method(m) {
     cholmod_start(&c);
@@ -71,8 +80,9 @@ struct SparseCholesky::Impl {
     }
     return n >= kSupernodalMinDimension;
   }
-  // Block structure of A (already permuted) for the 3x3-block factorisation.
-  void SetBlockPattern();
+  // The permuted block pattern and where each value goes, for the 3x3-block factorisation.
+  void SetBlockPattern(const BlockPattern& bp, const std::vector<int>& bperm,
+                       std::span<const int> col_ptr, std::span<const int> row_idx);
 };
 
 SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
@@ -82,33 +92,42 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 namespace {
 
-// AMD on the block graph, expanded so that block k's unknowns are consecutive.
-std::vector<int> BlockAmdOrdering(int n, std::span<const int> col_ptr,
-                                  std::span<const int> row_idx, int block) {
+BlockPattern BlockPatternOf(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                            int block) {
   const int nb = n / block;
-  std::vector<int> bp(nb + 1, 0), bi;
-  bi.reserve(col_ptr[n] / (block * block) + nb);
+  BlockPattern bp;
+  bp.col_ptr.assign(static_cast<std::size_t>(nb) + 1, 0);
+  bp.row_idx.reserve(static_cast<std::size_t>(col_ptr[n] / (block * block) + nb));
+  std::vector<int> seen(static_cast<std::size_t>(nb), -1);
   for (int cb = 0; cb < nb; ++cb) {
-    const int j = cb * block;  // the first scalar column of the block column
-    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
-      const int rb = row_idx[k] / block;
-      if (bi.size() == static_cast<std::size_t>(bp[cb]) || bi.back() != rb) bi.push_back(rb);
+    const std::size_t first = bp.row_idx.size();
+    seen[cb] = cb;
+    bp.row_idx.push_back(cb);
+    for (int c = cb * block; c < (cb + 1) * block; ++c) {
+      for (int k = col_ptr[c]; k < col_ptr[c + 1]; ++k) {
+        const int rb = row_idx[k] / block;
+        if (seen[rb] != cb) {
+          seen[rb] = cb;
+          bp.row_idx.push_back(rb);
+        }
+      }
     }
-    // The diagonal block may start after the first column's last row; add it explicitly.
-    if (bi.size() == static_cast<std::size_t>(bp[cb]) || bi.back() != cb) bi.push_back(cb);
-    bp[cb + 1] = static_cast<int>(bi.size());
+    std::sort(bp.row_idx.begin() + static_cast<std::ptrdiff_t>(first), bp.row_idx.end());
+    bp.col_ptr[cb + 1] = static_cast<int>(bp.row_idx.size());
   }
-  std::vector<int> bperm(nb);
+  return bp;
+}
+
+// AMD on the block graph: permuted block k is original block result[k].
+std::vector<int> BlockAmd(const BlockPattern& bp) {
+  const int nb = static_cast<int>(bp.col_ptr.size()) - 1;
+  std::vector<int> bperm(static_cast<std::size_t>(nb));
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
-  if (amd_order(nb, bp.data(), bi.data(), bperm.data(), control, info) < AMD_OK) {
+  if (amd_order(nb, bp.col_ptr.data(), bp.row_idx.data(), bperm.data(), control, info) < AMD_OK) {
     throw Error("AMD ordering failed");
   }
-  std::vector<int> perm(n);
-  for (int k = 0; k < nb; ++k) {
-    for (int d = 0; d < block; ++d) perm[k * block + d] = bperm[k] * block + d;
-  }
-  return perm;
+  return bperm;
 }
 
 }  // namespace
@@ -128,7 +147,20 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
   m.FreeAll();
   m.n = n;
   const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
-  m.perm = n > 0 ? BlockAmdOrdering(n, col_ptr, row_idx, block) : std::vector<int>{};
+  m.values.assign(nnz, 0.0);
+  m.patterned = true;
+  const BlockPattern bp = BlockPatternOf(n, col_ptr, row_idx, block);
+  const std::vector<int> bperm = n > 0 ? BlockAmd(bp) : std::vector<int>{};
+  m.perm.resize(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < bperm.size(); ++k) {
+    for (int d = 0; d < block; ++d) m.perm[k * block + d] = bperm[k] * block + d;
+  }
+  m.use_block = m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
+  if (m.use_block) {
+    if (block != 3) throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
+    m.SetBlockPattern(bp, bperm, col_ptr, row_idx);
+    return;
+  }
   std::vector<int> inverse(n);
   for (int k = 0; k < n; ++k) inverse[m.perm[k]] = k;
 
@@ -168,66 +200,76 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
     }
   }
   if (nnz > 0) std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
-  m.values.assign(nnz, 0.0);
   m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
-  m.use_block = m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
-  if (m.use_block) {
-    if (block != 3) throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
-    m.SetBlockPattern();
-  }
 }
 
-void SparseCholesky::Impl::SetBlockPattern() {
-  // A's scalar pattern is made of whole blocks (block AMD keeps a node's unknowns together);
-  // a block is in the pattern when any of its entries is, the diagonal block always.
-  const int nb = n / 3;
-  const int* p = static_cast<const int*>(A->p);
-  const int* rows = static_cast<const int*>(A->i);
-  block_col_ptr.assign(nb + 1, 0);
-  block_row_idx.clear();
-  std::vector<int> seen(nb, -1), slot_of(nb, -1);
-  std::vector<int> column;
+void SparseCholesky::Impl::SetBlockPattern(const BlockPattern& bp, const std::vector<int>& bperm,
+                                           std::span<const int> col_ptr,
+                                           std::span<const int> row_idx) {
+  // Block (R, C) of H moves to (inverse[R], inverse[C]), kept in the upper triangle (as its
+  // transpose when the permutation swaps the two): count per new column, place, sort.
+  const int nb = static_cast<int>(bperm.size());
+  std::vector<int> inverse(static_cast<std::size_t>(nb));
+  for (int k = 0; k < nb; ++k) inverse[bperm[k]] = k;
+  block_col_ptr.assign(static_cast<std::size_t>(nb) + 1, 0);
   for (int cb = 0; cb < nb; ++cb) {
+    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) {
+      ++block_col_ptr[std::max(inverse[bp.row_idx[t]], inverse[cb]) + 1];
+    }
+  }
+  for (int k = 0; k < nb; ++k) block_col_ptr[k + 1] += block_col_ptr[k];
+  const std::size_t nblocks = bp.row_idx.size();
+  block_row_idx.assign(nblocks, 0);
+  std::vector<int> next(block_col_ptr.begin(), block_col_ptr.end() - 1);
+  std::vector<int> source(nblocks);  // which block of bp each permuted block is
+  for (int cb = 0; cb < nb; ++cb) {
+    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) {
+      const int a = inverse[bp.row_idx[t]], b = inverse[cb];
+      const int slot = next[std::max(a, b)]++;
+      block_row_idx[slot] = std::min(a, b);
+      source[slot] = t;
+    }
+  }
+  std::vector<int> slot_of(nblocks);  // bp's block t is permuted block slot_of[t]
+  std::vector<std::pair<int, int>> column;
+  for (int c = 0; c < nb; ++c) {
     column.clear();
-    seen[cb] = cb;
-    column.push_back(cb);
-    for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
-      for (int q = p[c]; q < p[c + 1]; ++q) {
-        const int rb = rows[q] / 3;
-        if (seen[rb] != cb) {
-          seen[rb] = cb;
-          column.push_back(rb);
-        }
-      }
+    for (int q = block_col_ptr[c]; q < block_col_ptr[c + 1]; ++q) {
+      column.emplace_back(block_row_idx[q], source[q]);
     }
     std::sort(column.begin(), column.end());
-    block_row_idx.insert(block_row_idx.end(), column.begin(), column.end());
-    block_col_ptr[cb + 1] = static_cast<int>(block_row_idx.size());
+    for (std::size_t t = 0; t < column.size(); ++t) {
+      const int q = block_col_ptr[c] + static_cast<int>(t);
+      block_row_idx[q] = column[t].first;
+      slot_of[column[t].second] = q;
+    }
   }
-  // Where each entry of A lands: 9 doubles per block, column-major.
-  std::vector<int> entry_block(static_cast<std::size_t>(p[n]));
+  // Where each of the caller's entries lands: 9 doubles per block, column-major.
+  std::vector<int> position(static_cast<std::size_t>(nb), -1);  // block row -> t, per column
+  block_target.resize(values.size());
   for (int cb = 0; cb < nb; ++cb) {
-    for (int t = block_col_ptr[cb]; t < block_col_ptr[cb + 1]; ++t) slot_of[block_row_idx[t]] = t;
+    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) position[bp.row_idx[t]] = t;
     for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
-      for (int q = p[c]; q < p[c + 1]; ++q) {
-        entry_block[q] = 9 * slot_of[rows[q] / 3] + rows[q] % 3 + 3 * (c % 3);
+      for (int k = col_ptr[c]; k < col_ptr[c + 1]; ++k) {
+        const int r = row_idx[k], rb = r / 3;
+        const bool swapped = inverse[rb] > inverse[cb];
+        block_target[k] = 9 * slot_of[position[rb]] +
+                          (swapped ? c % 3 + 3 * (r % 3) : r % 3 + 3 * (c % 3));
       }
     }
   }
-  block_target.resize(target.size());
-  for (std::size_t k = 0; k < target.size(); ++k) block_target[k] = entry_block[target[k]];
-  blocks.assign(9 * block_row_idx.size(), 0.0);
-  work.assign(n, 0.0);
+  blocks.assign(9 * nblocks, 0.0);
+  work.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 std::span<double> SparseCholesky::values() {
-  if (impl_->A == nullptr) return {};
+  if (!impl_->patterned) return {};
   return impl_->values;
 }
 
 bool SparseCholesky::Factorize() {
   Impl& m = *impl_;
-  if (m.A == nullptr) throw Error("SparseCholesky::Factorize before SetPattern");
+  if (!m.patterned) throw Error("SparseCholesky::Factorize before SetPattern");
   if (m.use_block) {
     if (!m.block_analysed) {
       const auto t0 = std::chrono::steady_clock::now();
