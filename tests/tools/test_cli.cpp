@@ -183,6 +183,21 @@ TEST(Cli, OptimizeWritesAGraph) {
   EXPECT_TRUE(fs::exists(dir / "out.g2o"));
   const RunResult missing = RunSlam2d("optimize " + (dir / "none.g2o").string() + " -o " + (dir / "x.g2o").string());
   EXPECT_NE(missing.code, 0);
+  // The default factorisation is the block one; CHOLMOD's reaches the same chi2.
+  EXPECT_NE(r.output.find("block 3x3"), std::string::npos) << r.output;
+  const RunResult cholmod = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " +
+                                      (dir / "out2.g2o").string() + " --factor simplicial");
+  ASSERT_EQ(cholmod.code, 0) << cholmod.output;
+  EXPECT_NE(cholmod.output.find("CHOLMOD simplicial"), std::string::npos) << cholmod.output;
+  const auto final_chi2 = [](const std::string& out) {
+    return std::stod(out.substr(out.find("final chi2 ") + 11));
+  };
+  EXPECT_NEAR(final_chi2(r.output), final_chi2(cholmod.output), 1e-9);
+  const RunResult bad = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " +
+                                  (dir / "out3.g2o").string() + " --factor fast");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("--factor must be"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "out3.g2o"));
 }
 
 }  // namespace
