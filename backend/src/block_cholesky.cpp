@@ -163,6 +163,46 @@ void BlockCholesky3::Solve(std::span<double> x) const {
   }
 }
 
+std::vector<Eigen::Matrix3d> BlockCholesky3::InverseDiagonalBlocks() const {
+  // Z = A^-1 on L's pattern, stored like L. With A = L L^T, Z L = L^-T (upper triangular),
+  // so for i > j: Z_ij = -(sum_{k > j} Z_ik L_kj) L_jj^-1, and
+  // Z_jj = (L_jj^-T - sum_{k > j} Z_jk L_kj) L_jj^-1, the sums over k in column j of L.
+  std::vector<Block> z(l_.size(), Block::Zero());
+  std::vector<Block> acc(static_cast<std::size_t>(nb_), Block::Zero());
+  std::vector<int> in_column(static_cast<std::size_t>(nb_), -1);  // row -> its position in column j
+  for (int j = nb_ - 1; j >= 0; --j) {
+    const int first = l_ptr_[j] + 1, last = l_ptr_[j + 1];
+    for (int p = first; p < last; ++p) in_column[l_row_[p]] = p;
+    // acc[i] = sum_k Z_ik L_kj for i, k in column j: Z_ik is stored in column min(i, k).
+    for (int q = first; q < last; ++q) {
+      const int k = l_row_[q];
+      const Block& lkj = l_[q];
+      acc[k].noalias() += z[l_ptr_[k]] * lkj;  // Z_kk
+      for (int p = l_ptr_[k] + 1; p < l_ptr_[k + 1]; ++p) {
+        const int r = l_row_[p];
+        const int in_j = in_column[r];
+        if (in_j < 0) continue;
+        acc[r].noalias() += z[p] * lkj;                   // Z_rk L_kj (r > k)
+        acc[k].noalias() += z[p].transpose() * l_[in_j];  // Z_kr L_rj = Z_rk^T L_rj
+      }
+    }
+    const Block l_inv = diag_inv_t_[j].transpose();  // L_jj^-1
+    Block zjj = diag_inv_t_[j];                       // L_jj^-T
+    for (int q = first; q < last; ++q) {
+      const int i = l_row_[q];
+      z[q].noalias() = -acc[i] * l_inv;               // Z_ij
+      zjj.noalias() -= z[q].transpose() * l_[q];      // Z_ji L_ij
+      acc[i].setZero();
+      in_column[i] = -1;
+    }
+    const Block d = zjj * l_inv;
+    z[l_ptr_[j]] = 0.5 * (d + d.transpose());
+  }
+  std::vector<Eigen::Matrix3d> out(static_cast<std::size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) out[j] = z[l_ptr_[j]];
+  return out;
+}
+
 long BlockCholesky3::nonzeros() const {
   return 6L * nb_ + 9L * (static_cast<long>(l_row_.size()) - nb_);
 }

@@ -28,6 +28,11 @@ class BlockCholesky3 {
   bool Factorize(std::span<const double> blocks);
   /// Solves L L^T x = b in place (x holds b on entry), 3 nb values.
   void Solve(std::span<double> x) const;
+  /// The 3x3 diagonal blocks of A^-1 from the current factor, by the selected inversion of
+  /// Takahashi, Fagan and Chin (1973): the entries of A^-1 on the pattern of L, from the last
+  /// column back, each from entries already computed (the pattern is closed under the
+  /// recurrence), without forming the dense inverse. About the cost of a factorisation.
+  std::vector<Eigen::Matrix3d> InverseDiagonalBlocks() const;
 
   int block_columns() const { return nb_; }
   /// Scalar nonzeros of L: 6 per diagonal block, 9 per off-diagonal block.

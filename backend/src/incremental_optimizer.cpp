@@ -88,4 +88,13 @@ Eigen::Matrix3d IncrementalOptimizer::MarginalCovariance(NodeId id) {
   return m;
 }
 
+MarginalCovariances IncrementalOptimizer::Covariances(NodeId id) {
+  const std::size_t i = graph_.IndexOf(id);
+  EnsureCore();
+  const int before = core_->analyses();
+  MarginalCovariances c = core_->Covariances(graph_, options_.kernels, i);
+  analyses_ += core_->analyses() - before;
+  return c;
+}
+
 }  // namespace slam2d

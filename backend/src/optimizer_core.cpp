@@ -272,23 +272,51 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   return sum;
 }
 
+void OptimizerCore::EnsureExactFactor(const PoseGraph& graph, const KernelSet& kernels) {
+  if (exact_factor_) return;
+  eq_.Fill(graph, kernels);
+  UpdateDamping(false);
+  if (!FactorWithLambda(0.0)) {
+    throw Error("marginal covariance: H is not positive definite at the current estimate");
+  }
+  exact_factor_ = true;
+}
+
 Eigen::Matrix3d OptimizerCore::Marginal(const PoseGraph& graph, const KernelSet& kernels,
                                         std::size_t i) {
   const int o = eq_.OffsetOf(i);
   if (o < 0) return Eigen::Matrix3d::Zero();
-  if (!exact_factor_) {
-    eq_.Fill(graph, kernels);
-    UpdateDamping(false);
-    if (!FactorWithLambda(0.0)) {
-      throw Error("marginal covariance: H is not positive definite at the current estimate");
-    }
-    exact_factor_ = true;
-  }
+  EnsureExactFactor(graph, kernels);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
   rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
   const Eigen::MatrixXd cols = chol_.Solve(rhs);
   const Eigen::Matrix3d block = cols.block<3, 3>(o, 0);
   return 0.5 * (block + block.transpose());
+}
+
+MarginalCovariances OptimizerCore::Covariances(const PoseGraph& graph, const KernelSet& kernels,
+                                               std::size_t i) {
+  MarginalCovariances out;
+  out.diagonal.assign(graph.numNodes(), Eigen::Matrix3d::Zero());
+  out.with_node.assign(graph.numNodes(), Eigen::Matrix3d::Zero());
+  if (eq_.dimension() == 0) return out;
+  EnsureExactFactor(graph, kernels);
+  const std::vector<Eigen::Matrix3d> blocks = chol_.InverseDiagonalBlocks();
+  const int o = eq_.OffsetOf(i);
+  Eigen::MatrixXd cols;
+  if (o >= 0) {
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
+    rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
+    cols = chol_.Solve(rhs);
+  }
+  for (std::size_t k = 0; k < graph.numNodes(); ++k) {
+    const int ok = eq_.OffsetOf(k);
+    if (ok < 0) continue;
+    out.diagonal[k] = blocks[static_cast<std::size_t>(ok / 3)];
+    if (o >= 0) out.with_node[k] = cols.block<3, 3>(ok, 0);
+  }
+  if (o >= 0) out.with_node[i] = 0.5 * (out.with_node[i] + out.with_node[i].transpose());
+  return out;
 }
 
 }  // namespace slam2d::detail

@@ -19,12 +19,17 @@ class OptimizerCore {
   OptimizationSummary Run(PoseGraph& graph, const OptimizerOptions& options);
   /// 3x3 block of H^-1 of node index i at the graph's current poses (zero when fixed).
   Eigen::Matrix3d Marginal(const PoseGraph& graph, const KernelSet& kernels, std::size_t i);
+  /// Every node's marginal and its cross-covariance with node index i (see
+  /// IncrementalOptimizer::Covariances).
+  MarginalCovariances Covariances(const PoseGraph& graph, const KernelSet& kernels, std::size_t i);
   int analyses() const { return chol_.analyses(); }
   /// Call when poses changed outside Run (invalidates the cached factor for marginals).
   void PosesChanged() { exact_factor_ = false; }
 
  private:
   bool FactorWithLambda(double lambda);
+  /// Factorises the undamped H at the current poses unless the factor already is that.
+  void EnsureExactFactor(const PoseGraph& graph, const KernelSet& kernels);
   /// Solves (H + lambda D) dx = -b into dx_ by PCG preconditioned with the current factor.
   bool SolveWithReusedFactor(double lambda, const PcgOptions& pcg, int& iterations);
   void UpdateDamping(bool scale_by_diagonal);

@@ -353,6 +353,26 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
   return out;
 }
 
+std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
+  Impl& m = *impl_;
+  if (!m.factor_ok) throw Error("SparseCholesky::InverseDiagonalBlocks without a valid factor");
+  if (m.n % 3 != 0) throw Error("SparseCholesky::InverseDiagonalBlocks needs 3x3 blocks");
+  const int nb = m.n / 3;
+  std::vector<Eigen::Matrix3d> out(static_cast<std::size_t>(nb));
+  if (m.use_block) {
+    const std::vector<Eigen::Matrix3d> permuted = m.block.InverseDiagonalBlocks();
+    for (int k = 0; k < nb; ++k) out[m.perm[3 * k] / 3] = permuted[k];
+    return out;
+  }
+  // CHOLMOD: three solves per block (for comparison and small problems).
+  for (int k = 0; k < nb; ++k) {
+    Eigen::MatrixXd e = Eigen::MatrixXd::Zero(m.n, 3);
+    e.block<3, 3>(3 * k, 0).setIdentity();
+    out[k] = Solve(e).block<3, 3>(3 * k, 0);
+  }
+  return out;
+}
+
 int SparseCholesky::dimension() const { return impl_->n; }
 int SparseCholesky::analyses() const { return impl_->analyses; }
 long SparseCholesky::factor_nonzeros() const {

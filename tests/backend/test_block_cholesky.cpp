@@ -3,7 +3,7 @@
 // CHOLMOD on random block-sparse matrices and on pose graphs.
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
+#include <Eigen/Dense>
 #include <limits>
 #include <random>
 #include <set>
@@ -113,6 +113,25 @@ TEST(BlockCholesky, SolvesLikeDenseCholeskyOnRandomBlockMatrices) {
           << c.nb << " blocks, seed " << seed;
       const Eigen::MatrixXd X = chol.Solve(b);  // several right-hand sides
       EXPECT_LT((X - expected).norm(), 1e-10 * expected.norm());
+    }
+  }
+}
+
+TEST(BlockCholesky, SelectedInversionGivesTheDiagonalBlocksOfTheInverse) {
+  for (const int nb : {1, 2, 40, 120}) {
+    const BlockMatrix m = MakeBlockMatrix(nb, RandomPairs(nb, nb / 2, 13), 0.5, 13);
+    const Eigen::MatrixXd inverse = m.dense.inverse();
+    for (FactorMethod method : {FactorMethod::kBlock, FactorMethod::kSimplicial}) {
+      bool ok = false;
+      SparseCholesky chol = Factor(m, method, &ok);
+      ASSERT_TRUE(ok);
+      const std::vector<Eigen::Matrix3d> blocks = chol.InverseDiagonalBlocks();
+      ASSERT_EQ(blocks.size(), static_cast<std::size_t>(nb));
+      for (int k = 0; k < nb; ++k) {
+        const Eigen::Matrix3d expected = inverse.block<3, 3>(3 * k, 3 * k);
+        EXPECT_LT((blocks[k] - expected).norm(), 1e-10 * expected.norm())
+            << chol.method_name() << ", " << nb << " blocks, block " << k;
+      }
     }
   }
 }

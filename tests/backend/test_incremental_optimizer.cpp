@@ -64,6 +64,37 @@ TEST(IncrementalOptimizer, MarginalCovarianceMatchesDenseInverse) {
   EXPECT_GT(inc.MarginalCovariance(NodeId(12)).trace(), inc.MarginalCovariance(NodeId(1)).trace());
 }
 
+TEST(IncrementalOptimizer, AllMarginalsAndCrossCovariancesMatchDenseInverse) {
+  std::mt19937 rng(6);
+  PoseGraph g = testing::MakeLoop(40, 6.0, &rng, 0.05);
+  g.AddEdge({NodeId(5), NodeId(25), g.node(NodeId(5)).pose.between(g.node(NodeId(25)).pose),
+             Eigen::Matrix3d::Identity() * 50.0});  // a chord: fill in the factor
+  for (FactorMethod method : {FactorMethod::kBlock, FactorMethod::kSimplicial}) {
+    OptimizerOptions o;
+    o.factor_method = method;
+    IncrementalOptimizer inc(g, o);
+    inc.Optimize();
+    std::vector<bool> fixed(g.numNodes(), false);
+    fixed[0] = true;
+    NormalEquations eq(inc.graph(), fixed);
+    eq.Fill(inc.graph(), KernelSet{});
+    const Eigen::MatrixXd cov = eq.DenseH().inverse();
+    const MarginalCovariances c = inc.Covariances(NodeId(17));
+    ASSERT_EQ(c.diagonal.size(), g.numNodes());
+    const int oi = eq.OffsetOf(17);
+    EXPECT_TRUE(c.diagonal[0].isZero());
+    EXPECT_TRUE(c.with_node[0].isZero());
+    for (std::size_t k = 1; k < g.numNodes(); ++k) {
+      const int ok = eq.OffsetOf(k);
+      const Eigen::Matrix3d diag = cov.block<3, 3>(ok, ok), cross = cov.block<3, 3>(ok, oi);
+      EXPECT_LT((c.diagonal[k] - diag).norm(), 1e-9 * diag.norm()) << k;
+      EXPECT_LT((c.with_node[k] - cross).norm(), 1e-9 * cov.norm()) << k;
+    }
+    EXPECT_LT((c.diagonal[17] - inc.MarginalCovariance(NodeId(17))).norm(),
+              1e-9 * c.diagonal[17].norm());
+  }
+}
+
 // A chain along x with unit information from a fixed origin: the x variance of node k is k.
 TEST(IncrementalOptimizer, MarginalOfAChainIsAnalytic) {
   IncrementalOptimizer inc;

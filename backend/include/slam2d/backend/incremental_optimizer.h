@@ -16,6 +16,7 @@ namespace detail {
 class OptimizerCore;
 }
 
+
 /// Owns a PoseGraph for a front end that adds nodes and edges as it goes. Optimize() starts
 /// from the current estimate. The sparsity pattern, fill-reducing ordering and symbolic
 /// factorisation are kept while only values change (poses, repeated optimisation, other
@@ -50,6 +51,12 @@ class IncrementalOptimizer {
   /// block of H^-1, from three solves with the sparse factor (no dense inverse). Units m^2,
   /// m rad, rad^2. Zero for a fixed node. Uses the kernels of the current options.
   Eigen::Matrix3d MarginalCovariance(NodeId id);
+  /// Every node's marginal covariance, and every node's cross-covariance with node `id`, at
+  /// the current estimate, from one factorisation: the diagonal blocks of H^-1 by a selected
+  /// inversion of the sparse factor (about one factorisation's cost; three solves per node
+  /// with a CHOLMOD factor), the cross-covariances by three solves. With them the covariance
+  /// of any node relative to `id` follows without another factorisation.
+  MarginalCovariances Covariances(NodeId id);
 
   /// How many symbolic analyses (ordering + symbolic factorisation) have run so far.
   int symbolic_analyses() const { return analyses_; }

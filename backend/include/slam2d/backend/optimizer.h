@@ -105,6 +105,13 @@ struct OptimizationSummary {
   std::vector<IterationStats> history;
 };
 
+/// Marginal covariances of a graph's nodes at one estimate, by node index (PoseGraph order);
+/// zero blocks for fixed nodes. Units m^2, m rad, rad^2 ([x, y, theta], world frame).
+struct MarginalCovariances {
+  std::vector<Eigen::Matrix3d> diagonal;   ///< Sigma_kk
+  std::vector<Eigen::Matrix3d> with_node;  ///< Sigma_k,i: rows of node k, columns of node i
+};
+
 /// Minimises F(x) = sum rho(e_ij^T Omega_ij e_ij) over the free nodes of `graph` (Grisetti
 /// et al. 2010), updating the poses in place (x <- x + dx, angles wrapped). Validates the
 /// graph first (ValidateGraph) and fixes the gauge with ChooseFixedNodes; throws

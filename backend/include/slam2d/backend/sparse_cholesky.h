@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <span>
+#include <vector>
 
 namespace slam2d {
 
@@ -48,6 +49,10 @@ class SparseCholesky {
   void Solve(std::span<const double> rhs, std::span<double> x);
   /// Solves A X = RHS for several right-hand sides.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& rhs);
+  /// The 3x3 diagonal blocks of A^-1 (n a multiple of 3), in the caller's order: with the
+  /// block factorisation by one selected inversion of the factor (about one factorisation's
+  /// cost), with CHOLMOD by three solves per block.
+  std::vector<Eigen::Matrix3d> InverseDiagonalBlocks();
 
   int dimension() const;
   /// Number of symbolic analyses (ordering + symbolic factorisation) run so far.
