@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -55,6 +57,194 @@ TEST(LikelihoodGrid, ValuesFollowTheGaussianAndLevelsBoundFinerOnes) {
   EXPECT_TRUE(BuildLikelihoodGrid({}).empty());
   EXPECT_THROW(BuildLikelihoodGrid({{std::nan(""), 0.0}}), Error);
   EXPECT_THROW(BuildLikelihoodGrid({{0, 0}, {1000, 0}}), Error);
+}
+
+// Brute-force reference of the grid's definition: every cell against every point, every
+// coarse cell as the maximum over its 2^h x 2^h fine cells (cells beyond the grid are 0).
+std::vector<std::vector<int>> ReferenceLevels(const PointCloud2& target, const LikelihoodGrid& g,
+                                              const LikelihoodGridOptions& o) {
+  const double cutoff = o.cutoff_sigmas * o.sigma;
+  std::vector<std::vector<int>> levels(
+      static_cast<std::size_t>(o.levels),
+      std::vector<int>(static_cast<std::size_t>(g.width * g.height)));
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      int v = 0;
+      for (const Eigen::Vector2d& p : target) {
+        const double dx = g.origin.x() + (x + 0.5) * g.resolution - p.x();
+        const double dy = g.origin.y() + (y + 0.5) * g.resolution - p.y();
+        const double d_sq = dx * dx + dy * dy;
+        if (d_sq > cutoff * cutoff) continue;
+        v = std::max<int>(v, static_cast<int>(std::lround(
+                                 255.0 * std::exp(-d_sq * (1.0 / (2.0 * o.sigma * o.sigma))))));
+      }
+      levels[0][static_cast<std::size_t>(y * g.width + x)] = v;
+    }
+  }
+  for (int h = 1; h < o.levels; ++h) {
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        int m = 0;
+        for (int yy = y; yy < std::min(g.height, y + (1 << h)); ++yy)
+          for (int xx = x; xx < std::min(g.width, x + (1 << h)); ++xx)
+            m = std::max(m, levels[0][static_cast<std::size_t>(yy * g.width + xx)]);
+        levels[static_cast<std::size_t>(h)][static_cast<std::size_t>(y * g.width + x)] = m;
+      }
+    }
+  }
+  return levels;
+}
+
+TEST(LikelihoodGrid, EqualsBruteForceReferenceCellForCell) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  struct Case {
+    int points;
+    double resolution, sigma, cutoff_sigmas;
+    int levels;
+  };
+  for (const Case& c :
+       {Case{1, 0.05, 0.1, 3.0, 6}, Case{40, 0.05, 0.1, 3.0, 6}, Case{200, 0.05, 0.1, 3.0, 3},
+        Case{60, 0.03, 0.07, 2.5, 7}, Case{30, 0.1, 0.1, 3.0, 1}, Case{25, 0.05, 0.2, 4.0, 5}}) {
+    PointCloud2 target;
+    for (int i = 0; i < c.points; ++i) {
+      // Half the points on cell corners of the resolution, where rounding is most fragile.
+      Eigen::Vector2d p(u(rng), u(rng));
+      if (i % 2 == 1) p = (p / c.resolution).array().round().matrix() * c.resolution;
+      target.push_back(p);
+    }
+    LikelihoodGridOptions o;
+    o.resolution = c.resolution;
+    o.sigma = c.sigma;
+    o.cutoff_sigmas = c.cutoff_sigmas;
+    o.levels = c.levels;
+    const LikelihoodGrid g = BuildLikelihoodGrid(target, o);
+    ASSERT_EQ(g.levels.size(), static_cast<std::size_t>(c.levels));
+    const auto expected = ReferenceLevels(target, g, o);
+    for (int h = 0; h < c.levels; ++h) {
+      int mismatches = 0, nonzero = 0;
+      for (int y = 0; y < g.height; ++y) {
+        for (int x = 0; x < g.width; ++x) {
+          const int want =
+              expected[static_cast<std::size_t>(h)][static_cast<std::size_t>(y * g.width + x)];
+          mismatches += g.At(h, x, y) != want;
+          nonzero += want != 0;
+        }
+      }
+      EXPECT_EQ(mismatches, 0) << c.points << " points, level " << h;
+      EXPECT_GT(nonzero, 0);
+    }
+  }
+}
+
+// Reference of the search's definition: the source discretised per heading, scores read
+// with bounds checks, the same depth-first branch and bound (children best first, ties in
+// generation order).
+CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid& grid,
+                                 const Pose2& guess, const CorrelativeOptions& o) {
+  struct Cand {
+    int a, x, y;
+    double score;
+  };
+  double max_range = 0.0;
+  for (const auto& p : source) max_range = std::max(max_range, p.norm());
+  const double res = grid.resolution;
+  const double step = std::acos(1.0 - res * res / (2.0 * max_range * max_range));
+  const int n = static_cast<int>(std::ceil(o.angular_window / step));
+  std::vector<std::vector<Eigen::Vector2i>> scans;
+  std::vector<double> headings;
+  for (int k = -n; k <= n; ++k) {
+    const Pose2 T(guess.translation(), guess.theta() + k * step);
+    std::vector<Eigen::Vector2i> cells;
+    for (const auto& p : source) {
+      const Eigen::Vector2d q = (T * p - grid.origin) / res;
+      cells.emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+    }
+    scans.push_back(cells);
+    headings.push_back(guess.theta() + k * step);
+  }
+  const int window = static_cast<int>(std::ceil(o.linear_window / res));
+  std::size_t evaluated = 0;
+  const auto score = [&](int h, const Cand& c) {
+    ++evaluated;
+    long sum = 0;
+    for (const auto& cell : scans[static_cast<std::size_t>(c.a)])
+      sum += grid.At(h, cell.x() + c.x, cell.y() + c.y);
+    return static_cast<double>(sum) / (255.0 * static_cast<double>(source.size()));
+  };
+  const auto by_score = [](const Cand& a, const Cand& b) { return a.score > b.score; };
+  std::function<Cand(const std::vector<Cand>&, int, Cand)> branch =
+      [&](const std::vector<Cand>& cands, int h, Cand best) {
+        for (const Cand& c : cands) {
+          if (c.score <= best.score) break;
+          if (h == 0) return c;
+          const int half = 1 << (h - 1);
+          std::vector<Cand> children;
+          for (int dy : {0, half}) {
+            for (int dx : {0, half}) {
+              Cand child{c.a, c.x + dx, c.y + dy, 0.0};
+              if (child.x > window || child.y > window) continue;
+              child.score = score(h - 1, child);
+              children.push_back(child);
+            }
+          }
+          std::stable_sort(children.begin(), children.end(), by_score);
+          best = branch(children, h - 1, best);
+        }
+        return best;
+      };
+  const int top = static_cast<int>(grid.levels.size()) - 1;
+  std::vector<Cand> cands;
+  for (int a = 0; a < static_cast<int>(scans.size()); ++a)
+    for (int y = -window; y <= window; y += 1 << top)
+      for (int x = -window; x <= window; x += 1 << top) {
+        Cand c{a, x, y, 0.0};
+        c.score = score(top, c);
+        cands.push_back(c);
+      }
+  // Top-level ties are broken as the matcher does (std::sort of the same sequence).
+  std::sort(cands.begin(), cands.end(), by_score);
+  const Cand best = branch(cands, top, Cand{-1, 0, 0, o.min_score});
+  CorrelativeResult r;
+  r.evaluated = evaluated;
+  if (best.a < 0) return r;
+  r.found = true;
+  r.score = best.score;
+  r.T_target_source = Pose2(guess.x() + best.x * res, guess.y() + best.y * res,
+                            headings[static_cast<std::size_t>(best.a)]);
+  return r;
+}
+
+TEST(CorrelativeMatcher, EqualsReferenceSearchExactly) {
+  const Scene s = RoomScene(0.01, 4);
+  const LikelihoodGrid grid = BuildLikelihoodGrid(s.target);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int found = 0;
+  // Windows from small to wider than the matcher's margins (30 m: some points then read with
+  // bounds checks); guesses near the truth, off it and far outside the target.
+  for (const double window : {0.3, 1.0, 3.0, 30.0}) {
+    for (int i = 0; i < (window > 10.0 ? 2 : 8); ++i) {
+      const double far = i == 7 ? 15.0 : 1.0;
+      const Pose2 guess =
+          s.truth * Pose2(far * window * u(rng), far * window * u(rng), 0.3 * u(rng));
+      CorrelativeOptions o;
+      o.linear_window = window;
+      o.angular_window = window > 10.0 ? 2 * kDeg : 10 * kDeg;
+      o.min_score = 0.05;
+      const CorrelativeResult got = MatchCorrelative(s.source, grid, guess, o);
+      const CorrelativeResult want = ReferenceMatch(s.source, grid, guess, o);
+      ASSERT_EQ(got.found, want.found) << window << " " << guess;
+      EXPECT_EQ(got.evaluated, want.evaluated) << window << " " << guess;
+      if (!want.found) continue;
+      ++found;
+      EXPECT_EQ(got.score, want.score);
+      EXPECT_EQ(got.T_target_source.x(), want.T_target_source.x());
+      EXPECT_EQ(got.T_target_source.y(), want.T_target_source.y());
+      EXPECT_EQ(got.T_target_source.theta(), want.T_target_source.theta());
+    }
+  }
+  EXPECT_GT(found, 10);
 }
 
 TEST(CorrelativeMatcher, BranchAndBoundEqualsExhaustiveSearch) {
