@@ -165,6 +165,7 @@ void Run(const RunArgs& a) {
                         {"rejected_by_icp", s.loop_rejected_icp},
                         {"rejected_degenerate", s.loop_rejected_degenerate},
                         {"degenerate_kept_partial", s.loop_degenerate_partial},
+                        {"ambiguous_kept_partial", s.loop_ambiguous_partial},
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},
                    {"degenerate_matches", s.degenerate_matches},

@@ -90,6 +90,8 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"loop_closure", "min_angular_window", &lc.min_angular_window, "rad; smallest heading window (half width)", 0, 3.2},
       {"loop_closure", "max_angular_window", &lc.max_angular_window, "rad; largest heading window (half width)", 0, 3.2},
       {"loop_closure", "min_correlative_score", &lc.min_correlative_score, "accept a correlative match above this score", 0, 1},
+      {"loop_closure", "ambiguity_distance", &lc.ambiguity_distance, "m; a second correlative peak this far from the best makes the match ambiguous (0 = no test)", 0, 100},
+      {"loop_closure", "ambiguity_ratio", &lc.ambiguity_ratio, "the second peak is ambiguous at this fraction of the best score", 0, 1},
       {"loop_closure", "grid_resolution", &lc.grid.resolution, "m; likelihood field cell of the correlative search", 0.005, 1},
       {"loop_closure", "grid_sigma", &lc.grid.sigma, "m; likelihood field blur", 0.005, 1},
       {"loop_closure", "refine_radius", &lc.refine_radius, "m; dense ICP refinement radius after the online pass (0 = off)", 0, 100},

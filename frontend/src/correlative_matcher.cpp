@@ -134,6 +134,19 @@ struct Search {
   int window = 0;     // cells
   double norm = 1.0;  // 255 * number of source points
   std::size_t evaluated = 0;
+  // Offsets within `exclude_radius` cells of (exclude_x, exclude_y) are skipped (< 0: none).
+  double exclude_radius = -1.0;
+  int exclude_x = 0, exclude_y = 0;
+
+  /// Every offset a level-h candidate covers ([x, x + 2^h) x [y, y + 2^h)) is excluded: its
+  /// farthest corner lies within the disc.
+  bool Excluded(const Candidate& c, int h) const {
+    if (exclude_radius < 0.0) return false;
+    const int extent = (1 << h) - 1;
+    const double dx = std::max(std::abs(c.x - exclude_x), std::abs(c.x + extent - exclude_x));
+    const double dy = std::max(std::abs(c.y - exclude_y), std::abs(c.y + extent - exclude_y));
+    return dx * dx + dy * dy <= exclude_radius * exclude_radius;
+  }
 
   std::ptrdiff_t Offset(int x, int y) const {
     return static_cast<std::ptrdiff_t>(y) * padded.width + x;
@@ -183,6 +196,7 @@ struct Search {
     for (const Candidate* it = first; it != last; ++it) {
       const Candidate& c = *it;
       if (c.score <= best.score) break;  // sorted: no later candidate can win either
+      if (Excluded(c, h)) continue;
       if (h == 0) return c;              // exact score, the best of a sorted list
       const int half = 1 << (h - 1);
       unsigned sums[4];
@@ -367,6 +381,23 @@ CorrelativeResult MatchCorrelative(const PointCloud2& source, const LikelihoodGr
     if (grid.At(0, cell.x() + best.x, cell.y() + best.y) >= hit_value) ++hits;
   }
   r.hit_fraction = static_cast<double>(hits) / static_cast<double>(source.size());
+  if (o.ambiguity_distance > 0.0) {
+    search.exclude_radius = o.ambiguity_distance / res;
+    search.exclude_x = best.x;
+    search.exclude_y = best.y;
+    Candidate floor;
+    floor.score = std::max(o.min_score, o.ambiguity_ratio * best.score);
+    floor.angle = -1;
+    const Candidate second =
+        search.Branch(candidates.data(), candidates.data() + candidates.size(), top, floor);
+    r.evaluated = search.evaluated;
+    if (second.angle >= 0) {
+      r.ambiguous = true;
+      r.second_score = second.score;
+      r.second = Pose2(guess.x() + second.x * res, guess.y() + second.y * res,
+                       headings[static_cast<std::size_t>(second.angle)]);
+    }
+  }
   return r;
 }
 

@@ -30,6 +30,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
 
   Pose2 start = guess;
   double score = 1.0;
+  Eigen::Vector2d ambiguity = Eigen::Vector2d::Zero();  // best to second peak, candidate frame
   const bool search = sigma_xy > lc.icp_only_sigma || sigma_theta > lc.icp_only_sigma_theta;
   if (search) {
     CorrelativeOptions co;
@@ -38,6 +39,8 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     co.angular_window =
         std::clamp(lc.window_sigmas * sigma_theta, lc.min_angular_window, lc.max_angular_window);
     co.min_score = lc.min_correlative_score;
+    co.ambiguity_distance = lc.ambiguity_distance;
+    co.ambiguity_ratio = lc.ambiguity_ratio;
     const LikelihoodGrid grid = BuildLikelihoodGrid(submap, lc.grid);
     const CorrelativeResult cr = MatchCorrelative(keyframes[cur].points, grid, guess, co);
     if (!cr.found) {
@@ -46,6 +49,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     }
     start = cr.T_target_source;
     score = cr.score;
+    if (cr.ambiguous) ambiguity = cr.second.translation() - cr.T_target_source.translation();
   }
   const KdTree2 target(std::move(submap));
   const IcpResult best = Align(keyframes[cur].points, target, start, config.loop_icp);
@@ -65,6 +69,18 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
       return false;
     }
     const Eigen::Vector2d w = best.degeneracy.weakest_translation.normalized();
+    measured = pipeline::RemoveDegenerateMotion(guess, measured, w);
+    meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
+  }
+  // An ambiguous match (the scan also fits elsewhere, e.g. one door along a corridor) keeps
+  // only what it does not confuse: without the direction between the two placements.
+  const bool ambiguous = !best.degeneracy.degenerate && ambiguity.norm() > 0.0;
+  if (ambiguous) {
+    if (!lc.accept_degenerate) {
+      ++stats.loop_rejected_degenerate;
+      return false;
+    }
+    const Eigen::Vector2d w = (measured.rotation().transpose() * ambiguity).normalized();
     measured = pipeline::RemoveDegenerateMotion(guess, measured, w);
     meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
   }
@@ -95,6 +111,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   closures.push_back({e.from, e.to, best.inlier_ratio, best.rmse, chi2});
   ++stats.loop_closures;
   if (best.degeneracy.degenerate) ++stats.loop_degenerate_partial;
+  if (ambiguous) ++stats.loop_ambiguous_partial;
   return true;
 }
 

@@ -281,6 +281,107 @@ TEST(CorrelativeMatcher, RecoversLargeInitialErrors) {
   }
 }
 
+// The best score over every lattice placement (every heading and offset of the search) whose
+// offset lies farther than `radius` cells from (bx, by): exhaustive, bounds-checked reads.
+double ExhaustiveBestOutside(const PointCloud2& source, const LikelihoodGrid& grid,
+                             const Pose2& guess, const CorrelativeOptions& o, int bx, int by,
+                             double radius) {
+  double max_range = 0.0;
+  for (const auto& p : source) max_range = std::max(max_range, p.norm());
+  const double res = grid.resolution;
+  const double step = std::acos(1.0 - res * res / (2.0 * max_range * max_range));
+  const int n = static_cast<int>(std::ceil(o.angular_window / step));
+  const int window = static_cast<int>(std::ceil(o.linear_window / res));
+  double best = 0.0;
+  for (int k = -n; k <= n; ++k) {
+    const Pose2 T(guess.translation(), guess.theta() + k * step);
+    std::vector<Eigen::Vector2i> cells;
+    for (const auto& p : source) {
+      const Eigen::Vector2d q = (T * p - grid.origin) / res;
+      cells.emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+    }
+    for (int y = -window; y <= window; ++y) {
+      for (int x = -window; x <= window; ++x) {
+        if ((x - bx) * (x - bx) + (y - by) * (y - by) <= radius * radius) continue;
+        long sum = 0;
+        for (const auto& c : cells) sum += grid.At(0, c.x() + x, c.y() + y);
+        best = std::max(best, static_cast<double>(sum) / (255.0 * static_cast<double>(source.size())));
+      }
+    }
+  }
+  return best;
+}
+
+// A corridor 2 m wide whose walls have a door every 2 m, seen from a robot in it: the scan
+// fits the corridor at its true place and one door period either way.
+Scene DoorCorridorScene() {
+  const auto wall = [](double y, double x0, double x1, PointCloud2& out) {
+    for (double x = x0; x <= x1; x += 0.05) {
+      const double phase = std::fmod(x + 100.0, 2.0);
+      if (phase > 0.6 && phase < 1.4) continue;  // a door
+      out.emplace_back(x, y);
+    }
+  };
+  Scene s;
+  wall(-1.0, -12.0, 12.0, s.target);
+  wall(1.0, -12.0, 12.0, s.target);
+  for (double y = -0.95; y < 1.0; y += 0.05) s.target.emplace_back(12.0, y);  // an end wall
+  s.truth = Pose2(0.3, 0.1, 0.0);
+  for (const auto& p : s.target) {
+    const Eigen::Vector2d q = s.truth.inverse() * p;
+    if (q.norm() < 4.0) s.source.push_back(q);  // what the robot sees of it
+  }
+  return s;
+}
+
+TEST(CorrelativeMatcher, AmbiguityTestFindsTheBestPlacementOutsideTheDisc) {
+  LikelihoodGridOptions flat;
+  flat.levels = 1;  // the exhaustive reference scores the fine level
+  struct Case {
+    Scene scene;
+    Pose2 offset;
+    bool ambiguous;
+  };
+  const Case cases[] = {{DoorCorridorScene(), Pose2(0.4, -0.1, 0.02), true},
+                        {RoomScene(0.0, 5), Pose2(0.3, -0.2, 0.05), false}};
+  for (const Case& c : cases) {
+    CorrelativeOptions o;
+    o.linear_window = 2.5;
+    o.angular_window = 5 * kDeg;
+    o.ambiguity_distance = 0.5;
+    o.ambiguity_ratio = 0.8;
+    for (const LikelihoodGridOptions& g : {flat, LikelihoodGridOptions{}}) {
+      const LikelihoodGrid grid = BuildLikelihoodGrid(c.scene.target, g);
+      const Pose2 guess = c.scene.truth * c.offset;
+      const CorrelativeResult r = MatchCorrelative(c.scene.source, grid, guess, o);
+      ASSERT_TRUE(r.found);
+      EXPECT_EQ(r.ambiguous, c.ambiguous) << r.second_score << " vs best " << r.score;
+      const int bx = static_cast<int>(std::lround((r.T_target_source.x() - guess.x()) / grid.resolution));
+      const int by = static_cast<int>(std::lround((r.T_target_source.y() - guess.y()) / grid.resolution));
+      const double outside = ExhaustiveBestOutside(c.scene.source, grid, guess, o, bx, by,
+                                                   o.ambiguity_distance / grid.resolution);
+      if (r.ambiguous) {
+        EXPECT_DOUBLE_EQ(r.second_score, outside);
+        EXPECT_GT((r.second.translation() - r.T_target_source.translation()).norm(), 0.5);
+      } else {
+        EXPECT_LT(outside, o.ambiguity_ratio * r.score);
+      }
+    }
+    if (c.ambiguous) {
+      // The best placement is the truth or one door period (2 m) along the corridor from it;
+      // the second is another of them.
+      const CorrelativeResult r =
+          MatchCorrelative(c.scene.source, BuildLikelihoodGrid(c.scene.target), c.scene.truth * c.offset, o);
+      for (const Pose2& p : {r.T_target_source, r.second}) {
+        const Pose2 e = c.scene.truth.between(p);
+        const double periods = e.x() / 2.0;
+        EXPECT_LT(std::abs(periods - std::round(periods)) * 2.0, 0.1) << p;
+        EXPECT_LT(std::abs(e.y()), 0.1) << p;
+      }
+    }
+  }
+}
+
 TEST(CorrelativeMatcher, BadInputFailsWithReason) {
   const Scene s = RoomScene(0.0, 3);
   const LikelihoodGrid grid = BuildLikelihoodGrid(s.target);

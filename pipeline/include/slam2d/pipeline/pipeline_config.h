@@ -61,8 +61,8 @@ struct LoopClosureOptions {
   /// drift over long loops; the search radius, windows and gate use the covariance scaled
   /// by this (4 = twice the standard deviation).
   double uncertainty_scale = 4.0;
-  /// Keep degenerate (corridor) closures as partial constraints without their axis; false
-  /// rejects them.
+  /// Keep degenerate (corridor) and ambiguous closures as partial constraints without their
+  /// axis; false rejects them.
   bool accept_degenerate = true;
   double sigma_scale = 3.0;
   double max_radius = 8.0;         ///< m
@@ -90,6 +90,16 @@ struct LoopClosureOptions {
   double min_angular_window = 0.1;     ///< rad
   double max_angular_window = 0.5;     ///< rad
   double min_correlative_score = 0.3;  ///< mean likelihood of the source points in [0, 1]
+  /// Ambiguity: when the correlative search also finds a placement farther than
+  /// ambiguity_distance from its best one scoring at least ambiguity_ratio of it (a corridor
+  /// with a row of identical doors), the scan fits in two places and the best may be the
+  /// wrong one: the closure is kept without the direction between them, as a degenerate
+  /// one is without its axis (0 = no test). Off by default: with 0.5 m / 0.9 ACES improved
+  /// (relations 0.124 -> 0.049 m) and Intel slightly (0.0183 -> 0.0179 m), but the simulated
+  /// worlds lost information from correct closures (office ATE 0.043 -> 0.064 m, corridor
+  /// 0.146 -> 0.163 m), and 0.95 or 1 m sent ACES to 0.39-0.40 m (bench/RESULTS.md).
+  double ambiguity_distance = 0.0;     ///< m
+  double ambiguity_ratio = 0.9;
   LikelihoodGridOptions grid;          ///< the candidate submap's likelihood field
   /// Dense refinement after the online pass: ICP-only closures between keyframes within
   /// refine_radius of each other in the closed-loop estimate (0 = off), every refine_stride-th
