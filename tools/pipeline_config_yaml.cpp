@@ -16,7 +16,22 @@
 namespace slam2d::tools {
 namespace {
 
-using Value = std::variant<double*, int*, bool*, std::size_t*, RobustKernel*, Solver*>;
+using Value =
+    std::variant<double*, int*, bool*, std::size_t*, RobustKernel*, Solver*, FactorMethod*>;
+
+const char* FactorName(FactorMethod m) {
+  switch (m) {
+    case FactorMethod::kBlock:
+      return "block";
+    case FactorMethod::kSimplicial:
+      return "simplicial";
+    case FactorMethod::kSupernodal:
+      return "supernodal";
+    case FactorMethod::kAuto:
+      break;
+  }
+  return "auto";
+}
 
 struct Entry {
   std::string section;
@@ -103,6 +118,8 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"optimizer", "max_iterations", &o.max_iterations, "iterations per re-optimisation", 1, 1000},
       {"optimizer", "relative_chi2_tolerance", &o.relative_chi2_tolerance, "stop on this relative decrease", 0, 1},
       {"optimizer", "step_tolerance", &o.step_tolerance, "stop on a step below this", 0, 1},
+      {"optimizer", "factor", &o.factor_method, "auto|block|simplicial|supernodal: the sparse Cholesky (block: slam2d's 3x3-block one; the others CHOLMOD's)"},
+      {"optimizer", "reuse_factor_below_step", &o.reuse_factor_below_step, "after a step below this, solve by PCG on the previous factor first (0 = never)", 0, 1e6},
       {"optimizer", "final_iterations", &c.final_iterations, "LM iterations of the final optimisation", 0, 1000},
   };
   // The ICP sections print after local_map, as before.
@@ -126,6 +143,8 @@ std::string Format(const Value& v) {
           os << ToString(*p);
         } else if constexpr (std::is_same_v<T, Solver>) {
           os << (*p == Solver::kGaussNewton ? "gn" : "lm");
+        } else if constexpr (std::is_same_v<T, FactorMethod>) {
+          os << FactorName(*p);
         } else {
           os << *p;
         }
@@ -175,6 +194,19 @@ void Assign(const Entry& e, const YAML::Node& node, const std::string& path) {
             *p = Solver::kLevenbergMarquardt;
           } else {
             throw ParseError(path, line, name + ": '" + text + "' is not gn or lm");
+          }
+        } else if constexpr (std::is_same_v<T, FactorMethod>) {
+          bool known = false;
+          for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
+                                 FactorMethod::kSupernodal}) {
+            if (text == FactorName(m)) {
+              *p = m;
+              known = true;
+            }
+          }
+          if (!known) {
+            throw ParseError(path, line,
+                             name + ": '" + text + "' is not auto, block, simplicial or supernodal");
           }
         } else if constexpr (std::is_same_v<T, double>) {
           *p = number();

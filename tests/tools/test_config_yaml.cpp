@@ -60,6 +60,19 @@ void ExpectError(const std::string& name, const std::string& text, std::size_t l
   }
 }
 
+TEST(ConfigYaml, FactorisationAndAmbiguityAreKeys) {
+  const PipelineConfig c = ReadPipelineConfig(Write(
+      "factor.yaml",
+      "optimizer:\n  factor: simplicial\n  reuse_factor_below_step: 0.1\n"
+      "loop_closure:\n  ambiguity_distance: 0.5\n  ambiguity_ratio: 0.85\n"));
+  EXPECT_EQ(c.optimizer.factor_method, FactorMethod::kSimplicial);
+  EXPECT_DOUBLE_EQ(c.optimizer.reuse_factor_below_step, 0.1);
+  EXPECT_DOUBLE_EQ(c.loop_closure.ambiguity_distance, 0.5);
+  EXPECT_DOUBLE_EQ(c.loop_closure.ambiguity_ratio, 0.85);
+  EXPECT_EQ(DefaultPipelineConfig().optimizer.factor_method, FactorMethod::kAuto);
+  ExpectError("bad_factor.yaml", "optimizer:\n  factor: fast\n", 2, "is not auto, block, simplicial or supernodal");
+}
+
 TEST(ConfigYaml, BadFilesNameTheLine) {
   ExpectError("unknown_section.yaml", "keyframes:\n  min_translation: 0.5\nbogus:\n  a: 1\n", 3, "unknown section 'bogus'");
   ExpectError("unknown_key.yaml", "keyframes:\n  min_translation: 0.5\n  wrong: 1\n", 3, "unknown key 'wrong'");
