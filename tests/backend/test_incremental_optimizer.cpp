@@ -42,16 +42,22 @@ TEST(IncrementalOptimizer, ReusesTheAnalysisUntilTheStructureChanges) {
   }
 }
 
+// The normal equations at the graph's poses with node 0 holding the gauge, as the optimiser's.
+NormalEquations NodeZeroFixed(const PoseGraph& g) {
+  std::vector<bool> fixed(g.numNodes(), false);
+  fixed[0] = true;
+  NormalEquations eq(g, fixed);
+  eq.Fill(g, KernelSet{});
+  return eq;
+}
+
 TEST(IncrementalOptimizer, MarginalCovarianceMatchesDenseInverse) {
   std::mt19937 rng(4);
   PoseGraph g = testing::MakeLoop(25, 5.0, &rng, 0.05);
   g.edges()[3].information << 80, 5, 2, 5, 60, 1, 2, 1, 500;
   IncrementalOptimizer inc(g);
   inc.Optimize();
-  std::vector<bool> fixed(g.numNodes(), false);
-  fixed[0] = true;
-  NormalEquations eq(inc.graph(), fixed);
-  eq.Fill(inc.graph(), KernelSet{});
+  const NormalEquations eq = NodeZeroFixed(inc.graph());
   const Eigen::MatrixXd cov = eq.DenseH().inverse();
   for (int id : {1, 7, 12, 24}) {
     const Eigen::Matrix3d m = inc.MarginalCovariance(NodeId(id));
@@ -74,10 +80,7 @@ TEST(IncrementalOptimizer, AllMarginalsAndCrossCovariancesMatchDenseInverse) {
     o.factor_method = method;
     IncrementalOptimizer inc(g, o);
     inc.Optimize();
-    std::vector<bool> fixed(g.numNodes(), false);
-    fixed[0] = true;
-    NormalEquations eq(inc.graph(), fixed);
-    eq.Fill(inc.graph(), KernelSet{});
+    const NormalEquations eq = NodeZeroFixed(inc.graph());
     const Eigen::MatrixXd cov = eq.DenseH().inverse();
     const MarginalCovariances c = inc.Covariances(NodeId(17));
     ASSERT_EQ(c.diagonal.size(), g.numNodes());

@@ -137,6 +137,32 @@ TEST(LikelihoodGrid, EqualsBruteForceReferenceCellForCell) {
   }
 }
 
+// The source's grid cells at every heading of the search (the matcher's angular step rule).
+struct Discretised {
+  std::vector<std::vector<Eigen::Vector2i>> scans;
+  std::vector<double> headings;
+};
+Discretised Discretise(const PointCloud2& source, const LikelihoodGrid& grid, const Pose2& guess,
+                       const CorrelativeOptions& o) {
+  double max_range = 0.0;
+  for (const auto& p : source) max_range = std::max(max_range, p.norm());
+  const double res = grid.resolution;
+  const double step = std::acos(1.0 - res * res / (2.0 * max_range * max_range));
+  const int n = static_cast<int>(std::ceil(o.angular_window / step));
+  Discretised d;
+  for (int k = -n; k <= n; ++k) {
+    const Pose2 T(guess.translation(), guess.theta() + k * step);
+    std::vector<Eigen::Vector2i> cells;
+    for (const auto& p : source) {
+      const Eigen::Vector2d q = (T * p - grid.origin) / res;
+      cells.emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+    }
+    d.scans.push_back(cells);
+    d.headings.push_back(guess.theta() + k * step);
+  }
+  return d;
+}
+
 // Reference of the search's definition: the source discretised per heading, scores read
 // with bounds checks, the same depth-first branch and bound (children best first, ties in
 // generation order).
@@ -146,23 +172,8 @@ CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid
     int a, x, y;
     double score;
   };
-  double max_range = 0.0;
-  for (const auto& p : source) max_range = std::max(max_range, p.norm());
   const double res = grid.resolution;
-  const double step = std::acos(1.0 - res * res / (2.0 * max_range * max_range));
-  const int n = static_cast<int>(std::ceil(o.angular_window / step));
-  std::vector<std::vector<Eigen::Vector2i>> scans;
-  std::vector<double> headings;
-  for (int k = -n; k <= n; ++k) {
-    const Pose2 T(guess.translation(), guess.theta() + k * step);
-    std::vector<Eigen::Vector2i> cells;
-    for (const auto& p : source) {
-      const Eigen::Vector2d q = (T * p - grid.origin) / res;
-      cells.emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
-    }
-    scans.push_back(cells);
-    headings.push_back(guess.theta() + k * step);
-  }
+  const auto [scans, headings] = Discretise(source, grid, guess, o);
   const int window = static_cast<int>(std::ceil(o.linear_window / res));
   std::size_t evaluated = 0;
   const auto score = [&](int h, const Cand& c) {
@@ -286,20 +297,9 @@ TEST(CorrelativeMatcher, RecoversLargeInitialErrors) {
 double ExhaustiveBestOutside(const PointCloud2& source, const LikelihoodGrid& grid,
                              const Pose2& guess, const CorrelativeOptions& o, int bx, int by,
                              double radius) {
-  double max_range = 0.0;
-  for (const auto& p : source) max_range = std::max(max_range, p.norm());
-  const double res = grid.resolution;
-  const double step = std::acos(1.0 - res * res / (2.0 * max_range * max_range));
-  const int n = static_cast<int>(std::ceil(o.angular_window / step));
-  const int window = static_cast<int>(std::ceil(o.linear_window / res));
+  const int window = static_cast<int>(std::ceil(o.linear_window / grid.resolution));
   double best = 0.0;
-  for (int k = -n; k <= n; ++k) {
-    const Pose2 T(guess.translation(), guess.theta() + k * step);
-    std::vector<Eigen::Vector2i> cells;
-    for (const auto& p : source) {
-      const Eigen::Vector2d q = (T * p - grid.origin) / res;
-      cells.emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
-    }
+  for (const std::vector<Eigen::Vector2i>& cells : Discretise(source, grid, guess, o).scans) {
     for (int y = -window; y <= window; ++y) {
       for (int x = -window; x <= window; ++x) {
         if ((x - bx) * (x - bx) + (y - by) * (y - by) <= radius * radius) continue;
