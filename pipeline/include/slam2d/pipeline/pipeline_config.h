@@ -94,11 +94,13 @@ struct LoopClosureOptions {
   /// ambiguity_distance from its best one scoring at least ambiguity_ratio of it (a corridor
   /// with a row of identical doors), the scan fits in two places and the best may be the
   /// wrong one: the closure is kept without the direction between them, as a degenerate
-  /// one is without its axis (0 = no test). Off by default: with 0.5 m / 0.9 ACES improved
-  /// (relations 0.124 -> 0.049 m) and Intel slightly (0.0183 -> 0.0179 m), but the simulated
-  /// worlds lost information from correct closures (office ATE 0.043 -> 0.064 m, corridor
-  /// 0.146 -> 0.163 m), and 0.95 or 1 m sent ACES to 0.39-0.40 m (bench/RESULTS.md).
-  double ambiguity_distance = 0.0;     ///< m
+  /// one is without its axis (0 = no test). Over five draws of the keyframe threshold
+  /// (0.245-0.255 m, bench/RESULTS.md) this kept ACES out of its failure mode (relations mean
+  /// 0.055 m, worst 0.077 m; without the test 0.079 m, worst 0.124 m) and Intel at 0.0183 m;
+  /// on the simulated worlds the relations error was no worse (office 0.0155 vs 0.0167 m,
+  /// building 0.0183 vs 0.0188, corridor 0.0529 vs 0.0515) and the ATE 0.004-0.007 m worse
+  /// in the mean, within the draws' spread: it only ever drops information.
+  double ambiguity_distance = 0.5;     ///< m
   double ambiguity_ratio = 0.9;
   LikelihoodGridOptions grid;          ///< the candidate submap's likelihood field
   /// Dense refinement after the online pass: ICP-only closures between keyframes within
