@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// A pose graph that grows and is re-optimised, keeping CHOLMOD's analysis between runs.
+// A pose graph that grows and is re-optimised, keeping the symbolic analysis between runs.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Sparse pose-graph optimisation: Gauss-Newton and Levenberg-Marquardt on CHOLMOD.
+// Sparse pose-graph optimisation: Gauss-Newton and Levenberg-Marquardt on a sparse Cholesky
+// factorisation (slam2d's 3x3-block one by default, CHOLMOD's as an option).
 #pragma once
 
 #include <functional>
@@ -98,7 +99,7 @@ struct OptimizationSummary {
   const char* factorization = "";  ///< SparseCholesky::method_name()
   bool reused_analysis = false;    ///< the symbolic factorisation was reused from before
   /// setup_s: validation, sparsity pattern and fill-reducing ordering (once per structure);
-  /// analysis_s: CHOLMOD's symbolic factorisation (once per structure). total_s includes both.
+  /// analysis_s: the symbolic factorisation (once per structure). total_s includes both.
   double setup_s = 0.0;
   double analysis_s = 0.0, linearize_s = 0.0, assemble_s = 0.0, factor_s = 0.0, solve_s = 0.0;
   double total_s = 0.0;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Sparse Cholesky factorisation of a symmetric positive-definite matrix, on CHOLMOD.
+// Sparse Cholesky factorisation of a symmetric positive-definite matrix: slam2d's 3x3-block
+// one (pose graphs) or CHOLMOD's.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +11,7 @@
 namespace slam2d {
 
 /// Which factorisation to use. kBlock: slam2d's up-looking Cholesky on 3x3 blocks
-/// (backend/src/block_cholesky.h), 2-3x faster than CHOLMOD's simplicial LDL^T on pose graphs
+/// (backend/src/block_cholesky.h), 3-4x faster than CHOLMOD's simplicial LDL^T on pose graphs
 /// here (bench/RESULTS.md); the ordering is SuiteSparse's AMD either way. Debian's supernodal
 /// CHOLMOD opens a hard-coded 4-thread OpenMP region per supernode and calls the generic ATLAS
 /// BLAS on tiny supernodes, which costs more than it gains on 2-D graphs. kAuto: kBlock when
@@ -20,13 +21,13 @@ enum class FactorMethod { kAuto, kSimplicial, kSupernodal, kBlock };
 /// Dimension from which kAuto chooses the supernodal factorisation.
 inline constexpr int kSupernodalMinDimension = 1 << 30;
 
-/// A CHOLMOD factorisation of an n x n symmetric matrix given by its upper triangle in
+/// A sparse Cholesky factorisation of an n x n symmetric matrix given by its upper triangle in
 /// compressed-column form. The fill-reducing ordering and symbolic analysis run once per
 /// pattern (on the first Factorize after SetPattern) and are reused for every refactorisation
 /// with new values. The ordering is AMD on the graph of `block`-sized blocks (so each node's
 /// unknowns stay together), expanded to the scalar unknowns, and applied to the pattern once
-/// (CHOLMOD then factorises in its natural order, without copying the matrix each time).
-/// CHOLMOD types stay in the .cpp.
+/// (the block factorisation, or CHOLMOD in its natural order, then factorises without copying
+/// the matrix each time). CHOLMOD types stay in the .cpp.
 class SparseCholesky {
  public:
   explicit SparseCholesky(FactorMethod method = FactorMethod::kAuto);
