@@ -144,21 +144,26 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
       row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
     throw Error("SparseCholesky::SetPattern: inconsistent pattern");
   }
+  const bool use_block =
+      m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
+  if (use_block && block != 3) {
+    throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
+  }
   m.FreeAll();
+  m.patterned = false;
   m.n = n;
   const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
   m.values.assign(nnz, 0.0);
-  m.patterned = true;
   const BlockPattern bp = BlockPatternOf(n, col_ptr, row_idx, block);
   const std::vector<int> bperm = n > 0 ? BlockAmd(bp) : std::vector<int>{};
   m.perm.resize(static_cast<std::size_t>(n));
   for (std::size_t k = 0; k < bperm.size(); ++k) {
     for (int d = 0; d < block; ++d) m.perm[k * block + d] = bperm[k] * block + d;
   }
-  m.use_block = m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
+  m.use_block = use_block;
   if (m.use_block) {
-    if (block != 3) throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
     m.SetBlockPattern(bp, bperm, col_ptr, row_idx);
+    m.patterned = true;
     return;
   }
   std::vector<int> inverse(n);
@@ -201,6 +206,7 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
   }
   if (nnz > 0) std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
   m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
+  m.patterned = true;
 }
 
 void SparseCholesky::Impl::SetBlockPattern(const BlockPattern& bp, const std::vector<int>& bperm,

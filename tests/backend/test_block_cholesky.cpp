@@ -179,6 +179,8 @@ TEST(BlockCholesky, NeedsThreeByThreeBlocks) {
   const BlockMatrix m = MakeBlockMatrix(5, RandomPairs(5, 2, 1), 0.5, 1);
   SparseCholesky block(FactorMethod::kBlock);
   EXPECT_THROW(block.SetPattern(m.n, m.col_ptr, m.row_idx, 1), Error);
+  EXPECT_THROW(block.Factorize(), Error);  // no pattern was taken
+  EXPECT_TRUE(block.values().empty());
   // kAuto falls back to CHOLMOD for other block sizes.
   SparseCholesky automatic(FactorMethod::kAuto);
   automatic.SetPattern(m.n, m.col_ptr, m.row_idx, 1);
