@@ -44,14 +44,10 @@ void Run(const OptimizeArgs& a) {
   if (!a.robust_loops.empty()) {
     opt.SetKernel(EdgeKind::kLoopClosure, ParseRobustKernel(a.robust_loops));
   }
-  if (a.factor == "simplicial") {
-    opt.factor_method = FactorMethod::kSimplicial;
-  } else if (a.factor == "supernodal") {
-    opt.factor_method = FactorMethod::kSupernodal;
-  } else if (a.factor == "block") {
-    opt.factor_method = FactorMethod::kBlock;
-  } else if (a.factor != "auto") {
-    throw Error("--factor must be auto, block, simplicial or supernodal");
+  try {
+    opt.factor_method = ParseFactorMethod(a.factor);
+  } catch (const Error& e) {
+    throw Error(std::string("--factor: ") + e.what());
   }
   opt.anchor_components = a.anchor_components;
   if (!(a.reuse_factor_below >= 0.0)) throw Error("--reuse-factor-below must be >= 0");

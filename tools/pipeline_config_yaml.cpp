@@ -19,20 +19,6 @@ namespace {
 using Value =
     std::variant<double*, int*, bool*, std::size_t*, RobustKernel*, Solver*, FactorMethod*>;
 
-const char* FactorName(FactorMethod m) {
-  switch (m) {
-    case FactorMethod::kBlock:
-      return "block";
-    case FactorMethod::kSimplicial:
-      return "simplicial";
-    case FactorMethod::kSupernodal:
-      return "supernodal";
-    case FactorMethod::kAuto:
-      break;
-  }
-  return "auto";
-}
-
 struct Entry {
   std::string section;
   std::string key;
@@ -139,12 +125,10 @@ std::string Format(const Value& v) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, bool>) {
           os << (*p ? "true" : "false");
-        } else if constexpr (std::is_same_v<T, RobustKernel>) {
+        } else if constexpr (std::is_same_v<T, RobustKernel> || std::is_same_v<T, FactorMethod>) {
           os << ToString(*p);
         } else if constexpr (std::is_same_v<T, Solver>) {
           os << (*p == Solver::kGaussNewton ? "gn" : "lm");
-        } else if constexpr (std::is_same_v<T, FactorMethod>) {
-          os << FactorName(*p);
         } else {
           os << *p;
         }
@@ -196,17 +180,10 @@ void Assign(const Entry& e, const YAML::Node& node, const std::string& path) {
             throw ParseError(path, line, name + ": '" + text + "' is not gn or lm");
           }
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
-          bool known = false;
-          for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
-                                 FactorMethod::kSupernodal}) {
-            if (text == FactorName(m)) {
-              *p = m;
-              known = true;
-            }
-          }
-          if (!known) {
-            throw ParseError(path, line,
-                             name + ": '" + text + "' is not auto, block, simplicial or supernodal");
+          try {
+            *p = ParseFactorMethod(text);
+          } catch (const Error& err) {
+            throw ParseError(path, line, name + ": " + err.what());
           }
         } else if constexpr (std::is_same_v<T, double>) {
           *p = number();

@@ -189,6 +189,15 @@ TEST(BlockCholesky, NeedsThreeByThreeBlocks) {
   EXPECT_STREQ(automatic.method_name(), "CHOLMOD simplicial");
 }
 
+TEST(BlockCholesky, FactorMethodNamesRoundTrip) {
+  for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
+                         FactorMethod::kSupernodal}) {
+    EXPECT_EQ(ParseFactorMethod(ToString(m)), m);
+  }
+  EXPECT_THROW(ParseFactorMethod("Block"), Error);
+  EXPECT_THROW(ParseFactorMethod(""), Error);
+}
+
 TEST(BlockCholesky, OptimisesLikeCholmod) {
   std::mt19937 rng(21);
   PoseGraph start = testing::MakeLoop(120, 15.0, &rng, 0.05);

@@ -196,7 +196,7 @@ TEST(Cli, OptimizeWritesAGraph) {
   const RunResult bad = RunSlam2d("optimize " + (dir / "loop.g2o").string() + " -o " +
                                   (dir / "out3.g2o").string() + " --factor fast");
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.output.find("--factor must be"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("--factor: 'fast' is not auto, block"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir / "out3.g2o"));
 }
 

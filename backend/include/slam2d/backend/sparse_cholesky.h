@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace slam2d {
@@ -17,6 +18,11 @@ namespace slam2d {
 /// BLAS on tiny supernodes, which costs more than it gains on 2-D graphs. kAuto: kBlock when
 /// the blocks are 3x3 (pose graphs), else CHOLMOD simplicial below `kSupernodalMinDimension`.
 enum class FactorMethod { kAuto, kSimplicial, kSupernodal, kBlock };
+
+/// "auto", "block", "simplicial" or "supernodal".
+const char* ToString(FactorMethod method);
+/// The inverse of ToString; throws slam2d::Error naming the choices on anything else.
+FactorMethod ParseFactorMethod(std::string_view text);
 
 /// Dimension from which kAuto chooses the supernodal factorisation.
 inline constexpr int kSupernodalMinDimension = 1 << 30;
