@@ -4,6 +4,7 @@
 find_package(CHOLMOD REQUIRED)
 add_library(slam2d_backend STATIC
   src/block_cholesky.cpp
+  src/factor_method.cpp
   src/graph_check.cpp
   src/incremental_optimizer.cpp
   src/normal_equations.cpp

@@ -41,6 +41,7 @@ add_subdirectory(${SLAM2D_ROOT}/sim sim)
 add_library(slam2d_fuzz_config STATIC
   ${SLAM2D_ROOT}/tools/pipeline_config_yaml.cpp
   ${SLAM2D_ROOT}/backend/src/robust_kernel.cpp
+  ${SLAM2D_ROOT}/backend/src/factor_method.cpp
   ${SLAM2D_ROOT}/pipeline/src/pipeline_config.cpp)
 target_include_directories(slam2d_fuzz_config PUBLIC
   ${SLAM2D_ROOT}/tools ${SLAM2D_ROOT}/pipeline/include ${SLAM2D_ROOT}/backend/include

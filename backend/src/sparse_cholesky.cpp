@@ -86,28 +86,6 @@ struct SparseCholesky::Impl {
                        std::span<const int> col_ptr, std::span<const int> row_idx);
 };
 
-const char* ToString(FactorMethod method) {
-  switch (method) {
-    case FactorMethod::kBlock:
-      return "block";
-    case FactorMethod::kSimplicial:
-      return "simplicial";
-    case FactorMethod::kSupernodal:
-      return "supernodal";
-    case FactorMethod::kAuto:
-      break;
-  }
-  return "auto";
-}
-
-FactorMethod ParseFactorMethod(std::string_view text) {
-  for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
-                         FactorMethod::kSupernodal}) {
-    if (text == ToString(m)) return m;
-  }
-  throw Error("'" + std::string(text) + "' is not auto, block, simplicial or supernodal");
-}
-
 SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
 SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
