@@ -31,7 +31,8 @@ class BlockCholesky3 {
   /// The 3x3 diagonal blocks of A^-1 from the current factor, by the selected inversion of
   /// Takahashi, Fagan and Chin (1973): the entries of A^-1 on the pattern of L, from the last
   /// column back, each from entries already computed (the pattern is closed under the
-  /// recurrence), without forming the dense inverse. About the cost of a factorisation.
+  /// recurrence), without forming the dense inverse. Costs 1-2.5 factorisations (M3500 2.0 ms,
+  /// city10000 26 ms: bench/RESULTS.md).
   std::vector<Eigen::Matrix3d> InverseDiagonalBlocks() const;
 
   int block_columns() const { return nb_; }

@@ -272,6 +272,12 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   return sum;
 }
 
+Eigen::MatrixXd OptimizerCore::InverseColumns(int o) {
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
+  rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
+  return chol_.Solve(rhs);
+}
+
 void OptimizerCore::EnsureExactFactor(const PoseGraph& graph, const KernelSet& kernels) {
   if (exact_factor_) return;
   eq_.Fill(graph, kernels);
@@ -287,10 +293,7 @@ Eigen::Matrix3d OptimizerCore::Marginal(const PoseGraph& graph, const KernelSet&
   const int o = eq_.OffsetOf(i);
   if (o < 0) return Eigen::Matrix3d::Zero();
   EnsureExactFactor(graph, kernels);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
-  rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
-  const Eigen::MatrixXd cols = chol_.Solve(rhs);
-  const Eigen::Matrix3d block = cols.block<3, 3>(o, 0);
+  const Eigen::Matrix3d block = InverseColumns(o).block<3, 3>(o, 0);
   return 0.5 * (block + block.transpose());
 }
 
@@ -303,12 +306,7 @@ MarginalCovariances OptimizerCore::Covariances(const PoseGraph& graph, const Ker
   EnsureExactFactor(graph, kernels);
   const std::vector<Eigen::Matrix3d> blocks = chol_.InverseDiagonalBlocks();
   const int o = eq_.OffsetOf(i);
-  Eigen::MatrixXd cols;
-  if (o >= 0) {
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
-    rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
-    cols = chol_.Solve(rhs);
-  }
+  const Eigen::MatrixXd cols = o >= 0 ? InverseColumns(o) : Eigen::MatrixXd();
   for (std::size_t k = 0; k < graph.numNodes(); ++k) {
     const int ok = eq_.OffsetOf(k);
     if (ok < 0) continue;

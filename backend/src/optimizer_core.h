@@ -30,6 +30,8 @@ class OptimizerCore {
   bool FactorWithLambda(double lambda);
   /// Factorises the undamped H at the current poses unless the factor already is that.
   void EnsureExactFactor(const PoseGraph& graph, const KernelSet& kernels);
+  /// The three columns of H^-1 of the unknowns at offset o (three solves with the factor).
+  Eigen::MatrixXd InverseColumns(int o);
   /// Solves (H + lambda D) dx = -b into dx_ by PCG preconditioned with the current factor.
   bool SolveWithReusedFactor(double lambda, const PcgOptions& pcg, int& iterations);
   void UpdateDamping(bool scale_by_diagonal);

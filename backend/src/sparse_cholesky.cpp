@@ -47,7 +47,7 @@ struct SparseCholesky::Impl {
   std::vector<int> block_target;                  // values[k] goes to blocks[block_target[k]]
   std::vector<double> blocks;                     // 9 per block of the pattern
   bool block_analysed = false;
-  mutable std::vector<double> work;
+  std::vector<double> work;  // a right-hand side in the permuted order
   bool patterned = false;  // SetPattern was called
 
   explicit Impl(FactorMethod m) : method(m) {

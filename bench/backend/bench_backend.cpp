@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ceres_baseline.h"
+#include "slam2d/backend/incremental_optimizer.h"
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/spanning_tree.h"
 #include "slam2d/core/graph_io.h"
@@ -90,6 +91,31 @@ Run RunCeres(const PoseGraph& start, int repeats) {
   return r;
 }
 
+// Marginals at the optimum, ms (medians): one node's (linearise + factorise + 3 solves), and
+// then every node's plus the cross-covariances with that node (IncrementalOptimizer::
+// Covariances: the selected inversion of the same factor + 3 solves).
+std::pair<double, double> TimeMarginals(const PoseGraph& start, int repeats) {
+  PoseGraph g = start;
+  OptimizerOptions opt;
+  opt.solver = Solver::kGaussNewton;
+  Optimize(g, opt);
+  IncrementalOptimizer inc(g, opt);
+  const NodeId last = g.nodes().back().id;
+  std::vector<double> one, all;
+  for (int k = -1; k < repeats; ++k) {
+    inc.SetPose(last, inc.pose(last));  // invalidates the cached factor
+    const auto t0 = std::chrono::steady_clock::now();
+    inc.MarginalCovariance(last);
+    const auto t1 = std::chrono::steady_clock::now();
+    inc.Covariances(last);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (k < 0) continue;
+    one.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    all.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+  return {Median(one), Median(all)};
+}
+
 std::string Cell(const Run& r) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.1f ms (%d it, χ² %.6f%s)", r.ms, r.iterations, r.chi2,
@@ -119,6 +145,7 @@ int main(int argc, char** argv) {
               "CHOLMOD |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::pair<std::string, OptimizationSummary>> splits;
+  std::vector<std::pair<std::string, std::pair<double, double>>> marginals;
   for (const Dataset& d : kDatasets) {
     if (!only.empty() && std::string(d.file).find(only) == std::string::npos) continue;
     const auto path = data / "posegraphs" / d.file;
@@ -141,6 +168,7 @@ int main(int argc, char** argv) {
                 Cell(ce).c_str(), ce.ms / gn.ms, ce.ms / lm.ms, per_factor(gn), per_factor(gns));
     std::fflush(stdout);
     splits.emplace_back(d.file, gn.summary);
+    marginals.emplace_back(d.file, TimeMarginals(read.graph, repeats));
   }
   std::printf("\nPer-iteration split of GN (block factorisation), ms: linearise / assemble / factor / "
               "solve (once per structure: setup = validation + pattern + ordering, analysis = symbolic "
@@ -153,6 +181,12 @@ int main(int argc, char** argv) {
                   st.assemble_s * 1e3, st.factor_s * 1e3, st.solve_s * 1e3);
     }
     std::printf("; total %.2f ms\n", s.total_s * 1e3);
+  }
+  std::printf("\nMarginal covariances at the optimum (block factorisation), ms: one node's "
+              "(linearise + factorise + 3 solves) / then every node's and their cross-covariances "
+              "with it (selected inversion + 3 solves)\n\n");
+  for (const auto& [file, t] : marginals) {
+    std::printf("- %s: %.2f / %.2f\n", file.c_str(), t.first, t.second);
   }
   return 0;
 }

@@ -58,31 +58,23 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     return false;
   }
   // A degenerate match (a corridor seen from inside) fixes nothing along the corridor's
-  // axis, and ICP slides there to wherever the submap ends: keep only what it observes
-  // (the lateral offset and the heading), with the estimate's value and no information
-  // along the axis.
+  // axis, and ICP slides there to wherever the submap ends; an ambiguous one (the scan also
+  // fits elsewhere, e.g. one door along a corridor) may have picked the wrong of two
+  // placements. Either keeps only what it observes: the estimate's value and no information
+  // along that direction (`unobserved`, in the current keyframe's frame).
   Pose2 measured = best.T_target_source;
   Eigen::Matrix3d meas_cov = pipeline::MatchCovariance(best.information, config.match_noise);
-  if (best.degeneracy.degenerate) {
-    if (!lc.accept_degenerate) {
-      ++stats.loop_rejected_degenerate;
-      return false;
-    }
-    const Eigen::Vector2d w = best.degeneracy.weakest_translation.normalized();
-    measured = pipeline::RemoveDegenerateMotion(guess, measured, w);
-    meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
-  }
-  // An ambiguous match (the scan also fits elsewhere, e.g. one door along a corridor) keeps
-  // only what it does not confuse: without the direction between the two placements.
   const bool ambiguous = !best.degeneracy.degenerate && ambiguity.norm() > 0.0;
-  if (ambiguous) {
+  if (best.degeneracy.degenerate || ambiguous) {
     if (!lc.accept_degenerate) {
       ++stats.loop_rejected_degenerate;
       return false;
     }
-    const Eigen::Vector2d w = (measured.rotation().transpose() * ambiguity).normalized();
-    measured = pipeline::RemoveDegenerateMotion(guess, measured, w);
-    meas_cov.topLeftCorner<2, 2>() += 1e4 * w * w.transpose();
+    const Eigen::Vector2d unobserved =
+        best.degeneracy.degenerate ? best.degeneracy.weakest_translation.normalized()
+                                   : (measured.rotation().transpose() * ambiguity).normalized();
+    measured = pipeline::RemoveDegenerateMotion(guess, measured, unobserved);
+    meas_cov.topLeftCorner<2, 2>() += 1e4 * unobserved * unobserved.transpose();
   }
   // Consistency with the graph: the measured relative pose against the current estimate,
   // with the current pose's uncertainty and the match's, in the current keyframe's frame.

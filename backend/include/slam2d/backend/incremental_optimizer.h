@@ -53,7 +53,7 @@ class IncrementalOptimizer {
   Eigen::Matrix3d MarginalCovariance(NodeId id);
   /// Every node's marginal covariance, and every node's cross-covariance with node `id`, at
   /// the current estimate, from one factorisation: the diagonal blocks of H^-1 by a selected
-  /// inversion of the sparse factor (about one factorisation's cost; three solves per node
+  /// inversion of the sparse factor (1-2.5 factorisations' cost; three solves per node
   /// with a CHOLMOD factor), the cross-covariances by three solves. With them the covariance
   /// of any node relative to `id` follows without another factorisation.
   MarginalCovariances Covariances(NodeId id);

@@ -57,7 +57,7 @@ class SparseCholesky {
   /// Solves A X = RHS for several right-hand sides.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& rhs);
   /// The 3x3 diagonal blocks of A^-1 (n a multiple of 3), in the caller's order: with the
-  /// block factorisation by one selected inversion of the factor (about one factorisation's
+  /// block factorisation by one selected inversion of the factor (1-2.5 factorisations'
   /// cost), with CHOLMOD by three solves per block.
   std::vector<Eigen::Matrix3d> InverseDiagonalBlocks();
 
