@@ -32,8 +32,8 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   double score = 1.0;
   Eigen::Vector2d ambiguity = Eigen::Vector2d::Zero();  // best to second peak, candidate frame
   const bool search = sigma_xy > lc.icp_only_sigma || sigma_theta > lc.icp_only_sigma_theta;
+  CorrelativeOptions co;
   if (search) {
-    CorrelativeOptions co;
     co.linear_window =
         std::clamp(lc.window_sigmas * sigma_xy, lc.min_linear_window, lc.max_linear_window);
     co.angular_window =
@@ -76,6 +76,19 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     measured = pipeline::RemoveDegenerateMotion(guess, measured, unobserved);
     meas_cov.topLeftCorner<2, 2>() += 1e4 * unobserved * unobserved.transpose();
   }
+  // The correlative search looked for the closure within its window (window_sigmas of the
+  // uncertainty, clamped) and no farther: a match that ICP carries out of it (what it observes
+  // of it: the unobserved direction is the estimate's) had its best fit at the window's edge,
+  // so the real optimum was never compared with it. On ACES these are a corridor's door
+  // period away from the true placement, with chi2 inside the gate.
+  if (search) {
+    const Eigen::Vector2d d = measured.translation() - guess.translation();  // candidate frame
+    if (std::abs(d.x()) > co.linear_window || std::abs(d.y()) > co.linear_window ||
+        std::abs(NormalizeAngle(measured.theta() - guess.theta())) > co.angular_window) {
+      ++stats.loop_rejected_outside_window;
+      return false;
+    }
+  }
   // Consistency with the graph: the measured relative pose against the current estimate,
   // with the current pose's uncertainty and the match's, in the current keyframe's frame.
   const double chi2 = pipeline::LoopClosureChi2(guess, measured, T_cur, cov_last_keyframe,
@@ -83,9 +96,11 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   if (debug) {
     const Eigen::Vector3d r = guess.between(measured).vector();  // as LoopClosureChi2's
     std::fprintf(stderr,
-                 "loop cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f r=[%.3f %.3f %.3f] "
+                 "loop t=%.1f/%.1f cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f r=[%.3f %.3f %.3f] "
                  "inl=%.2f rmse=%.3f chi2=%.1f\n",
-                 cur, c, sigma_xy, sigma_theta, search, score, r.x(), r.y(), NormalizeAngle(r.z()),
+                 stats.last_timestamp - stats.first_timestamp,
+                 scans[keyframes[c].scan_index].timestamp - stats.first_timestamp, cur, c, sigma_xy,
+                 sigma_theta, search, score, r.x(), r.y(), NormalizeAngle(r.z()),
                  best.inlier_ratio, best.rmse, chi2);
   }
   if (!(chi2 <= lc.chi2_gate)) {
