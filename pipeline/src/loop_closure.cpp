@@ -81,13 +81,9 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   // of it: the unobserved direction is the estimate's) had its best fit at the window's edge,
   // so the real optimum was never compared with it. On ACES these are a corridor's door
   // period away from the true placement, with chi2 inside the gate.
-  if (search) {
-    const Eigen::Vector2d d = measured.translation() - guess.translation();  // candidate frame
-    if (std::abs(d.x()) > co.linear_window || std::abs(d.y()) > co.linear_window ||
-        std::abs(NormalizeAngle(measured.theta() - guess.theta())) > co.angular_window) {
-      ++stats.loop_rejected_outside_window;
-      return false;
-    }
+  if (search && !pipeline::InsideSearchWindow(guess, measured, co.linear_window, co.angular_window)) {
+    ++stats.loop_rejected_outside_window;
+    return false;
   }
   // Consistency with the graph: the measured relative pose against the current estimate,
   // with the current pose's uncertainty and the match's, in the current keyframe's frame.

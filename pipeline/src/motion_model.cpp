@@ -73,4 +73,11 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
   return r.dot(SafeInverse(cov) * r);
 }
 
+bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear_window,
+                        double angular_window) {
+  const Eigen::Vector2d d = measured.translation() - guess.translation();
+  return std::abs(d.x()) <= linear_window && std::abs(d.y()) <= linear_window &&
+         std::abs(NormalizeAngle(measured.theta() - guess.theta())) <= angular_window;
+}
+
 }  // namespace slam2d::pipeline

@@ -43,4 +43,10 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
                        const Eigen::Matrix3d& current_cov_world, double state_scale,
                        const Eigen::Matrix3d& match_cov);
 
+/// Whether `measured` lies inside the correlative search's window around `guess` (both
+/// T_candidate_current): translation within +-linear_window on each axis of the candidate's
+/// frame (the search's grid) and heading within +-angular_window, wrapped.
+bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear_window,
+                        double angular_window);
+
 }  // namespace slam2d::pipeline

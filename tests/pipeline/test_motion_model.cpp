@@ -6,6 +6,7 @@
 #include <random>
 
 #include "motion_model.h"
+#include "slam2d/frontend/correlative_matcher.h"
 
 namespace slam2d::pipeline {
 namespace {
@@ -119,6 +120,63 @@ TEST(LoopClosureGate, ResidualAndCovariancesAreInTheCurrentKeyframesFrame) {
   EXPECT_GT(LoopClosureChi2(guess, guess * Pose2(0.0, 0.5, 0.0), T_world_current, state_world,
                             1.0, tight),
             1000.0);
+}
+
+TEST(SearchWindow, PerAxisInTheCandidatesFrameAndHeadingWrapped) {
+  // The guess is turned by 90 degrees: the window's axes stay the candidate frame's x and y
+  // (the correlative search shifts the translation on the candidate's grid).
+  const Pose2 guess(2.0, 1.0, 1.5707963267948966);
+  EXPECT_TRUE(InsideSearchWindow(guess, Pose2(2.9, 1.9, 1.6), 1.0, 0.1));
+  EXPECT_FALSE(InsideSearchWindow(guess, Pose2(3.1, 1.0, 1.57), 1.0, 0.1));   // x out
+  EXPECT_FALSE(InsideSearchWindow(guess, Pose2(2.0, -0.1, 1.57), 1.0, 0.1));  // y out
+  EXPECT_FALSE(InsideSearchWindow(guess, Pose2(2.0, 1.0, 1.8), 1.0, 0.1));    // heading out
+  // Headings near +-pi: 3.1 and -3.1 are 0.083 rad apart, not 6.2.
+  EXPECT_TRUE(InsideSearchWindow(Pose2(0.0, 0.0, 3.1), Pose2(0.0, 0.0, -3.1), 0.5, 0.1));
+  EXPECT_FALSE(InsideSearchWindow(Pose2(0.0, 0.0, 3.1), Pose2(0.0, 0.0, -3.1), 0.5, 0.05));
+}
+
+TEST(SearchWindow, HoldsEveryPlacementTheCorrelativeSearchReports) {
+  // A room (walls every 1 cm) matched from guesses offset by up to twice the window: every
+  // placement the search reports lies inside the window grown by its own discretisation (one
+  // cell, one heading step), and a truth inside the window is found there.
+  PointCloud2 room;
+  for (int i = 0; i <= 400; ++i) {
+    const double s = 0.01 * i;
+    room.emplace_back(s, 0.0);
+    room.emplace_back(s, 3.0);
+    if (i <= 300) {
+      room.emplace_back(0.0, s);
+      room.emplace_back(4.0, s);
+    }
+  }
+  for (int i = 0; i <= 50; ++i) room.emplace_back(1.5 + 0.01 * i, 1.2);  // breaks the symmetry
+  const LikelihoodGrid grid = BuildLikelihoodGrid(room, {});
+  const Pose2 truth(0.3, -0.2, 0.05);
+  PointCloud2 source;
+  for (const auto& p : room) source.push_back(truth.inverse() * p);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  CorrelativeOptions o;
+  o.linear_window = 0.4;
+  o.angular_window = 0.1;
+  o.min_score = 0.0;
+  int found_inside = 0, inside = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Pose2 guess = truth * Pose2(0.8 * u(rng), 0.8 * u(rng), 0.2 * u(rng));
+    const CorrelativeResult r = MatchCorrelative(source, grid, guess, o);
+    ASSERT_TRUE(r.found);
+    const double step = 0.02;  // > the search's heading step for a 5 m scan at 5 cm cells
+    EXPECT_TRUE(InsideSearchWindow(guess, r.T_target_source, o.linear_window + grid.resolution,
+                                   o.angular_window + step));
+    if (InsideSearchWindow(guess, truth, o.linear_window - grid.resolution,
+                           o.angular_window - step)) {
+      ++inside;
+      const Pose2 d = truth.between(r.T_target_source);
+      found_inside += d.translation().norm() < 0.1 && std::abs(d.theta()) < 0.03;
+    }
+  }
+  EXPECT_GT(inside, 3);
+  EXPECT_EQ(found_inside, inside);
 }
 
 }  // namespace
