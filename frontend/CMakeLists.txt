@@ -8,6 +8,7 @@ add_library(slam2d_frontend STATIC
   src/correlative_matcher.cpp
   src/icp.cpp
   src/icp_information.cpp
+  src/icp_point_to_line.cpp
   src/kd_tree.cpp
   src/point_cloud.cpp
   src/preprocess.cpp

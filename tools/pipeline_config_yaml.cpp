@@ -39,6 +39,8 @@ std::vector<Entry> IcpEntries(const std::string& section, IcpOptions& i) {
       {section, "min_inlier_ratio", &i.min_inlier_ratio, "below this overlap a match counts as failed", 0, 1},
       {section, "degeneracy_ratio", &i.degeneracy_ratio, "translation information ratio above which a match is degenerate", 1, 1e12},
       {section, "min_residual_std", &i.min_residual_std, "m; floor of the residual std scaling the information", 1e-5, 1},
+      {section, "point_to_line_iterations", &i.point_to_line_iterations, "point-to-line Gauss-Newton iterations polishing the converged pose (0 = off)", 0, 1000},
+      {section, "point_to_point_weight", &i.point_to_point_weight, "weight of the point-to-point error in that polish (holds the pose along walls)", 0, 1e6},
   };
 }
 

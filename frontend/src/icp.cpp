@@ -232,6 +232,17 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
     gate = new_gate;
   }
 
+  if (result.converged && options.point_to_line_iterations > 0) {
+    T = RefinePointToLine(source, target, T, result.final_gate, options.point_to_line_iterations,
+                          options);
+    pairs = TrimCorrespondences(search.Find(T, result.final_gate), options.trim_fraction);
+    if (pairs.size() < min_pairs) {
+      result.T_target_source = T;
+      return Fail(result, IcpStatus::kTooFewCorrespondences,
+                  std::to_string(pairs.size()) + " correspondences within " +
+                      std::to_string(result.final_gate) + " m after the point-to-line polish");
+    }
+  }
   result.T_target_source = T;
   result.inliers = pairs.size();
   result.inlier_ratio = static_cast<double>(pairs.size()) / static_cast<double>(source.size());

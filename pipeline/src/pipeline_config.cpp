@@ -16,6 +16,12 @@ PipelineConfig DefaultPipelineConfig() {
   c.loop_icp.max_correspondence_distance = 0.6;
   c.loop_icp.max_iterations = 40;
   c.loop_icp.degeneracy_ratio = 25.0;
+  // Tracking polishes each converged match on the point-to-line error (loop closures stay
+  // point-to-point: their acceptance thresholds were set on it). Ten draws of the keyframe
+  // threshold (bench/RESULTS.md): Intel relations 0.0186 -> 0.0157 m, rotation 0.29 -> 0.23
+  // deg; office 0.0155 -> 0.0082 m; building 0.018 -> 0.013 m; ACES and corridor no worse.
+  c.tracking_icp.point_to_line_iterations = 10;
+  c.tracking_icp.point_to_point_weight = 0.3;
   c.optimizer.solver = Solver::kGaussNewton;
   c.optimizer.max_iterations = 6;
   c.optimizer.relative_chi2_tolerance = 1e-5;

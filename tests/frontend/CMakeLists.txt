@@ -3,6 +3,7 @@ slam2d_add_tests(slam2d_frontend_tests
   test_correlative_matcher.cpp
   test_icp.cpp
   test_icp_intel.cpp
+  test_icp_point_to_line.cpp
   test_kd_tree.cpp
   test_preprocess.cpp
 )

@@ -54,6 +54,16 @@ struct IcpOptions {
   /// The match counts as degenerate when the marginal translation information's eigenvalue
   /// ratio exceeds this (see Degeneracy).
   double degeneracy_ratio = 25.0;
+  /// After the point-to-point iterations converge, at most this many Gauss-Newton iterations
+  /// of the point-to-line error (Censi 2008) on the same correspondence gate polish the pose
+  /// (0 = pure point-to-point). Point-to-point pairs a source point with the nearest target
+  /// sample, which lies up to half the sample spacing along the wall from the true
+  /// correspondence; point-to-line measures only the distance across the wall.
+  int point_to_line_iterations = 0;
+  /// Weight of the point-to-point error in that polish, relative to the point-to-line error:
+  /// along a wall (a corridor's axis) point-to-line observes nothing, and this keeps the
+  /// point-to-point answer there instead of letting the pose slide.
+  double point_to_point_weight = 0.3;
 };
 
 /// What the information matrix says about the match's weakest direction.
@@ -176,6 +186,14 @@ Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2&
 
 /// Eigen-analysis of an information matrix (see Degeneracy).
 Degeneracy AnalyzeDegeneracy(const Eigen::Matrix3d& information, double degeneracy_ratio);
+
+/// Gauss-Newton on sum w [(n . e)^2 + point_to_point_weight |e|^2], e = T p - y, from T (the
+/// pairs' target normals from EstimateNormal; pairs without one are skipped; w the kernel's
+/// weight of |n . e|), re-pairing within `gate` each iteration, at most `iterations` times;
+/// stops on a step below the options' epsilons. Returns T unchanged when fewer than
+/// min_correspondences pairs have a normal.
+Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const Pose2& T,
+                        double gate, int iterations, const IcpOptions& options);
 
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
 /// and may be shared by many calls. No state is kept between calls.

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// The point-to-line polish of an ICP pose against exact geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "slam2d/frontend/icp.h"
+
+namespace slam2d {
+namespace {
+
+/// Points every `spacing` m along the segment a-b, the first `offset` m from a.
+void Sample(PointCloud2& out, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double spacing,
+            double offset) {
+  const double length = (b - a).norm();
+  const Eigen::Vector2d u = (b - a) / length;
+  for (double s = offset; s <= length + 1e-9; s += spacing) out.push_back(a + s * u);
+}
+
+/// A 6 x 4 m room with a 1.5 m wall stub inside (it breaks the room's symmetry), sampled
+/// every 10 cm starting `offset` m from each corner, in the frame T_world_frame.
+PointCloud2 Room(double offset, const Pose2& T_world_frame) {
+  const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> walls = {
+      {{0, 0}, {6, 0}}, {{6, 0}, {6, 4}}, {{6, 4}, {0, 4}}, {{0, 4}, {0, 0}}, {{2, 1}, {3.5, 1}}};
+  PointCloud2 world;
+  for (const auto& [a, b] : walls) Sample(world, a, b, 0.1, offset);
+  PointCloud2 out;
+  const Pose2 T_frame_world = T_world_frame.inverse();
+  for (const auto& p : world) out.push_back(T_frame_world * p);
+  return out;
+}
+
+double TranslationError(const Pose2& a, const Pose2& b) {
+  return (a.translation() - b.translation()).norm();
+}
+
+TEST(PointToLine, RecoversThePoseWherePointToPointIsBiasedBySampling) {
+  // Source and target sample the same walls 5 cm apart along them: no source point has a
+  // target point at its true place, which biases point-to-point but not point-to-line.
+  const Pose2 T_world_target(2.9, 2.1, 0.1), T_world_source(3.2, 1.9, 0.25);
+  const PointCloud2 target = Room(0.0, T_world_target);
+  const PointCloud2 source = Room(0.05, T_world_source);
+  const Pose2 truth = T_world_target.between(T_world_source);
+  const KdTree2 tree(target);
+  IcpOptions o;
+  const IcpResult p2p = Align(source, tree, truth * Pose2(0.1, -0.05, 0.03), o);
+  ASSERT_TRUE(p2p.converged) << p2p;
+  o.point_to_point_weight = 0.0;
+  const Pose2 pure = RefinePointToLine(source, tree, p2p.T_target_source, 0.2, 20, o);
+  EXPECT_LT(TranslationError(pure, truth), 2e-4) << "p2p error "
+                                                 << TranslationError(p2p.T_target_source, truth);
+  // Heading: the normals of samples next to a corner lean a little towards the other wall.
+  EXPECT_LT(std::abs(NormalizeAngle(pure.theta() - truth.theta())), 5e-4)
+      << "p2p " << std::abs(NormalizeAngle(p2p.T_target_source.theta() - truth.theta()));
+  EXPECT_LT(TranslationError(pure, truth), 0.2 * TranslationError(p2p.T_target_source, truth));
+  std::printf("translation error: point-to-point %.2e m, point-to-line %.2e m\n",
+              TranslationError(p2p.T_target_source, truth), TranslationError(pure, truth));
+  // With the point-to-point term the answer lies between the two, nearer point-to-line.
+  o.point_to_point_weight = 0.3;
+  const Pose2 mixed = RefinePointToLine(source, tree, p2p.T_target_source, 0.2, 20, o);
+  EXPECT_LT(TranslationError(mixed, truth), 0.5 * TranslationError(p2p.T_target_source, truth));
+}
+
+TEST(PointToLine, AlignPolishesItsConvergedPose) {
+  const Pose2 T_world_target(2.9, 2.1, 0.1), T_world_source(3.2, 1.9, 0.25);
+  const PointCloud2 target = Room(0.0, T_world_target);
+  const PointCloud2 source = Room(0.05, T_world_source);
+  const Pose2 truth = T_world_target.between(T_world_source);
+  const KdTree2 tree(target);
+  IcpOptions o;
+  const IcpResult plain = Align(source, tree, truth, o);
+  o.point_to_line_iterations = 10;
+  const IcpResult polished = Align(source, tree, truth, o);
+  ASSERT_TRUE(plain.converged && polished.converged) << plain << polished;
+  EXPECT_LT(TranslationError(polished.T_target_source, truth),
+            0.5 * TranslationError(plain.T_target_source, truth));
+  EXPECT_GT(polished.inlier_ratio, 0.95);
+  EXPECT_LT(polished.rmse, 0.06);  // point-to-point RMSE: half the 10 cm sample spacing at most
+}
+
+TEST(PointToLine, HoldsTheCorridorAxisWherePointToLineSeesNothing) {
+  // Two parallel 30 m walls: point-to-line has no information along them. The polish must
+  // fix the lateral offset and heading and leave the along-axis position where it was.
+  PointCloud2 target, source;
+  Sample(target, {-15, -1}, {15, -1}, 0.1, 0.0);
+  Sample(target, {-15, 1}, {15, 1}, 0.1, 0.0);
+  const Pose2 truth(0.3, 0.02, 0.01);
+  for (const auto& p : target) source.push_back(truth.inverse() * (p + Eigen::Vector2d(0.05, 0)));
+  const KdTree2 tree(target);
+  const Pose2 start = truth * Pose2(0.02, 0.03, 0.004);
+  IcpOptions o;
+  const Pose2 r = RefinePointToLine(source, tree, start, 0.2, 20, o);
+  const Pose2 shifted_truth = Pose2(-0.05, 0.0, 0.0) * truth;  // the samples' shift
+  EXPECT_LT(std::abs(r.y() - shifted_truth.y()), 2e-3) << r;
+  EXPECT_LT(std::abs(NormalizeAngle(r.theta() - truth.theta())), 1e-4) << r;
+  EXPECT_LT(std::abs(r.x() - start.x()), 0.06) << r;  // no slide along the walls
+}
+
+TEST(PointToLine, TooFewNormalsLeavesThePose) {
+  PointCloud2 blob;
+  for (int i = 0; i < 4; ++i) blob.emplace_back(0.01 * (i % 2), 0.01 * (i / 2));
+  const KdTree2 tree(blob);
+  const Pose2 start(0.001, 0.0, 0.0);
+  const Pose2 r = RefinePointToLine(blob, tree, start, 0.5, 10, IcpOptions{});
+  EXPECT_EQ(r.x(), start.x());
+  EXPECT_EQ(r.y(), start.y());
+  EXPECT_EQ(r.theta(), start.theta());
+}
+
+}  // namespace
+}  // namespace slam2d
