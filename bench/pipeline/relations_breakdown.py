@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Where a relations error comes from: the Kuemmerle et al. relations metric of a trajectory
+split by the time between a relation's two scans, next to the same metric for the log's raw
+odometry, and how the ground-truth relations differ from odometry (their resolution).
+
+Usage: relations_breakdown.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum
+
+The error of one relation is the translation of E = (p1^-1 p2) rel^-1, as `slam2d eval` and
+Cartographer's compute_relations_metrics define it; the means it prints over all relations
+equal `slam2d eval`'s.
+"""
+import collections
+import gzip
+import math
+import statistics
+import sys
+
+
+def read_odometry(path):
+    """FLASER ipc timestamp -> odometry pose (x, y, theta) stored with the scan."""
+    opener = gzip.open if path.endswith(".gz") else open
+    odom = {}
+    with opener(path, "rt") as f:
+        for line in f:
+            fields = line.split()
+            if not fields or fields[0] != "FLASER":
+                continue
+            rest = fields[2 + int(fields[1]):]
+            odom[float(rest[6])] = (float(rest[3]), float(rest[4]), float(rest[5]))
+    return odom
+
+
+def read_tum(path):
+    poses = {}
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            v = [float(x) for x in line.split()]
+            poses[v[0]] = (v[1], v[2], 2.0 * math.atan2(v[6], v[7]))
+    return poses
+
+
+def between(a, b):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return (c * dx + s * dy, -s * dx + c * dy, b[2] - a[2])
+
+
+def error(est, rel):
+    """Translation (m) and rotation (deg) of E = est * rel^-1."""
+    dth = est[2] - rel[2]
+    c, s = math.cos(dth), math.sin(dth)
+    t = math.hypot(est[0] - (c * rel[0] - s * rel[1]), est[1] - (s * rel[0] + c * rel[1]))
+    return t, abs(math.degrees(math.atan2(math.sin(dth), math.cos(dth))))
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    odom = read_odometry(sys.argv[1])
+    traj = read_tum(sys.argv[3])
+    rows = []
+    with open(sys.argv[2]) as f:
+        for n, line in enumerate(f, 1):
+            v = line.split()
+            if len(v) < 8:
+                continue
+            t1, t2 = float(v[0]), float(v[1])
+            rel = (float(v[2]), float(v[3]), float(v[7]))
+            if t1 not in traj or t2 not in traj or t1 not in odom or t2 not in odom:
+                sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
+            e = error(between(traj[t1], traj[t2]), rel)
+            o = error(between(odom[t1], odom[t2]), rel)
+            go = between(odom[t1], odom[t2])
+            rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]), math.degrees(rel[2] - go[2])))
+    n = len(rows)
+    print(f"{n} relations: trajectory {statistics.mean(r[1][0] for r in rows):.4f} m / "
+          f"{statistics.mean(r[1][1] for r in rows):.3f} deg, raw odometry "
+          f"{statistics.mean(r[2][0] for r in rows):.4f} m / {statistics.mean(r[2][1] for r in rows):.3f} deg")
+    print("| scans apart | relations | trajectory m (median) | its share of the mean m | trajectory deg | raw odometry m |")
+    print("|---|---|---|---|---|---|")
+    for lo, hi in [(0, 2), (2, 20), (20, 100), (100, math.inf)]:
+        sel = [r for r in rows if lo <= r[0] < hi]
+        if not sel:
+            continue
+        print(f"| {lo}-{hi} s | {len(sel)} | {statistics.mean(r[1][0] for r in sel):.4f} "
+              f"({statistics.median(r[1][0] for r in sel):.4f}) | {sum(r[1][0] for r in sel) / n:.4f} | "
+              f"{statistics.mean(r[1][1] for r in sel):.3f} | {statistics.mean(r[2][0] for r in sel):.4f} |")
+    # Ground truth minus odometry on the short relations: a matcher's grid shows as a few
+    # exact values (0, one cell, sqrt(2) cells, ...).
+    short = [r for r in rows if r[0] < 2]
+    d = collections.Counter(round(math.hypot(*r[3]), 3) for r in short)
+    print(f"ground truth - odometry on the {len(short)} relations < 2 s apart, most frequent "
+          "|translation| (m): " + ", ".join(f"{k:g} x{c}" for k, c in d.most_common(8)))
+    h = collections.Counter(round(r[4], 2) for r in short)
+    print("... and rotation (deg): " + ", ".join(f"{k:g} x{c}" for k, c in h.most_common(8)))
+
+
+if __name__ == "__main__":
+    main()
