@@ -4,8 +4,9 @@
 # of a dataset is one sample: this runs Intel, ACES and the shipped simulated datasets with the
 # keyframe distance threshold at 0.245, 0.2475, 0.25, 0.2525 and 0.255 m (±2 % of the default)
 # and prints, per dataset, the mean, median and worst relations error and the mean ATE.
-# Usage: bench/pipeline/draws.sh [SLAM2D_BINARY] [OUTDIR] [EXTRA_CONFIG_YAML]
+# Usage: [DRAWS="0.235 0.24 ..."] bench/pipeline/draws.sh [SLAM2D_BINARY] [OUTDIR] [EXTRA_CONFIG_YAML]
 #   EXTRA_CONFIG_YAML: more config sections to apply to every draw (not `keyframes`).
+#   DRAWS: other keyframe thresholds (m) instead of the five above (a second, independent set).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 slam2d="${1:-$root/build/tools/slam2d}"
@@ -21,7 +22,7 @@ run() {  # draw name log relations [groundtruth]
   [ -n "$gt" ] && args+=(--gt "$gt")
   "$slam2d" eval "$dir" "${args[@]}" --json > "$dir/eval.json"
 }
-for draw in 0.245 0.2475 0.25 0.2525 0.255; do
+for draw in ${DRAWS:-0.245 0.2475 0.25 0.2525 0.255}; do
   { printf 'keyframes:\n  min_translation: %s\n' "$draw"; [ -n "$extra" ] && cat "$extra"; } \
     > "$out/$draw.yaml"
   run "$draw" intel "$shared/carmen/intel.clf.gz" "$shared/carmen/intel.relations"
