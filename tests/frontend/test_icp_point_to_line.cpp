@@ -36,14 +36,20 @@ double TranslationError(const Pose2& a, const Pose2& b) {
   return (a.translation() - b.translation()).norm();
 }
 
+/// Source and target sample the same walls 5 cm apart along them: no source point has a
+/// target point at its true place, which biases point-to-point but not point-to-line.
+struct InterleavedRoom {
+  Pose2 T_world_target{2.9, 2.1, 0.1}, T_world_source{3.2, 1.9, 0.25};
+  PointCloud2 target = Room(0.0, T_world_target);
+  PointCloud2 source = Room(0.05, T_world_source);
+  Pose2 truth = T_world_target.between(T_world_source);
+};
+
 TEST(PointToLine, RecoversThePoseWherePointToPointIsBiasedBySampling) {
-  // Source and target sample the same walls 5 cm apart along them: no source point has a
-  // target point at its true place, which biases point-to-point but not point-to-line.
-  const Pose2 T_world_target(2.9, 2.1, 0.1), T_world_source(3.2, 1.9, 0.25);
-  const PointCloud2 target = Room(0.0, T_world_target);
-  const PointCloud2 source = Room(0.05, T_world_source);
-  const Pose2 truth = T_world_target.between(T_world_source);
-  const KdTree2 tree(target);
+  const InterleavedRoom room;
+  const PointCloud2& source = room.source;
+  const Pose2& truth = room.truth;
+  const KdTree2 tree(room.target);
   IcpOptions o;
   const IcpResult p2p = Align(source, tree, truth * Pose2(0.1, -0.05, 0.03), o);
   ASSERT_TRUE(p2p.converged) << p2p;
@@ -64,11 +70,10 @@ TEST(PointToLine, RecoversThePoseWherePointToPointIsBiasedBySampling) {
 }
 
 TEST(PointToLine, AlignPolishesItsConvergedPose) {
-  const Pose2 T_world_target(2.9, 2.1, 0.1), T_world_source(3.2, 1.9, 0.25);
-  const PointCloud2 target = Room(0.0, T_world_target);
-  const PointCloud2 source = Room(0.05, T_world_source);
-  const Pose2 truth = T_world_target.between(T_world_source);
-  const KdTree2 tree(target);
+  const InterleavedRoom room;
+  const PointCloud2& source = room.source;
+  const Pose2& truth = room.truth;
+  const KdTree2 tree(room.target);
   IcpOptions o;
   const IcpResult plain = Align(source, tree, truth, o);
   o.point_to_line_iterations = 10;
