@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <ostream>
 
 namespace slam2d {
@@ -169,7 +170,7 @@ IcpResult Fail(IcpResult r, IcpStatus status, std::string message) {
 }  // namespace
 
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
-                const IcpOptions& options) {
+                const IcpOptions& options, TargetNormals* shared_normals) {
   IcpResult result;
   result.T_target_source = guess;
   if (!guess.vector().allFinite()) {
@@ -232,9 +233,13 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
     gate = new_gate;
   }
 
+  std::optional<TargetNormals> own_normals;
+  if (shared_normals == nullptr || !shared_normals->Serves(target, options)) {
+    shared_normals = &own_normals.emplace(target, options.normal_neighbors, options.normal_radius);
+  }
   if (result.converged && options.point_to_line_iterations > 0) {
     T = RefinePointToLine(source, target, T, result.final_gate, options.point_to_line_iterations,
-                          options);
+                          options, shared_normals);
     pairs = TrimCorrespondences(search.Find(T, result.final_gate), options.trim_fraction);
     if (pairs.size() < min_pairs) {
       result.T_target_source = T;
@@ -254,7 +259,7 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
       sum_sq += (R * source[c.source] + t - target.points()[c.target]).squaredNorm();
     result.rmse = std::sqrt(sum_sq / static_cast<double>(pairs.size()));
   }
-  result.information = PointToLineInformation(source, target, T, pairs, options);
+  result.information = PointToLineInformation(source, target, T, pairs, options, *shared_normals);
   result.degeneracy = AnalyzeDegeneracy(result.information, options.degeneracy_ratio);
 
   if (!result.converged) {

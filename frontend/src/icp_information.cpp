@@ -46,22 +46,46 @@ Eigen::Vector2d EstimateNormal(const KdTree2& target, std::size_t index, std::si
   return {-std::sin(phi), std::cos(phi)};
 }
 
+TargetNormals::TargetNormals(const KdTree2& target, std::size_t neighbors, double radius)
+    : target_(&target),
+      neighbors_(neighbors),
+      radius_(radius),
+      normals_(target.size()),
+      fitted_(target.size(), 0) {}
+
+const Eigen::Vector2d& TargetNormals::operator[](std::size_t index) {
+  if (!fitted_[index]) {
+    normals_[index] = EstimateNormal(*target_, index, neighbors_, radius_);
+    fitted_[index] = 1;
+  }
+  return normals_[index];
+}
+
+bool TargetNormals::Serves(const KdTree2& target, const IcpOptions& options) const {
+  return target_ == &target && normals_.size() == target.size() &&
+         neighbors_ == options.normal_neighbors && radius_ == options.normal_radius;
+}
+
 Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2& target,
                                        const Pose2& T_target_source,
                                        const std::vector<Correspondence>& pairs,
                                        const IcpOptions& options) {
+  TargetNormals normals(target, options.normal_neighbors, options.normal_radius);
+  return PointToLineInformation(source, target, T_target_source, pairs, options, normals);
+}
+
+Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2& target,
+                                       const Pose2& T_target_source,
+                                       const std::vector<Correspondence>& pairs,
+                                       const IcpOptions& options, TargetNormals& normals) {
   const Eigen::Matrix2d R = T_target_source.rotation();
   const Eigen::Vector2d t = T_target_source.translation();
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   double sum_r2 = 0.0;
   int n = 0;
-  // Several source points often share a target point: fit each target normal once.
-  std::vector<Eigen::Vector2d> normals(target.size(),
-                                       Eigen::Vector2d::Constant(2.0));  // 2 = not yet fitted
+  // Several source points often share a target point: each target normal is fitted once.
   for (const Correspondence& c : pairs) {
-    Eigen::Vector2d& normal = normals[c.target];
-    if (normal.x() == 2.0)
-      normal = EstimateNormal(target, c.target, options.normal_neighbors, options.normal_radius);
+    const Eigen::Vector2d& normal = normals[c.target];
     if (normal.isZero()) continue;
     const Eigen::Vector2d& p = source[c.source];
     const double r = normal.dot(R * p + t - target.points()[c.target]);

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "slam2d/frontend/icp.h"
@@ -12,10 +13,14 @@
 namespace slam2d {
 
 Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const Pose2& T_start,
-                        double gate, int iterations, const IcpOptions& options) {
+                        double gate, int iterations, const IcpOptions& options,
+                        TargetNormals* shared) {
   // Target normals, fitted on first use (the pairs touch a fraction of the target).
-  std::vector<Eigen::Vector2d> normals(target.size());
-  std::vector<char> fitted(target.size(), 0);
+  std::optional<TargetNormals> own;
+  if (shared == nullptr || !shared->Serves(target, options)) {
+    shared = &own.emplace(target, options.normal_neighbors, options.normal_radius);
+  }
+  TargetNormals& normals = *shared;
   CorrespondenceSearch search(source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   Pose2 T = T_start;
@@ -27,11 +32,6 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     std::size_t used = 0;
     for (const Correspondence& c : search.Find(T, gate)) {
-      if (!fitted[c.target]) {
-        normals[c.target] =
-            EstimateNormal(target, c.target, options.normal_neighbors, options.normal_radius);
-        fitted[c.target] = 1;
-      }
       const Eigen::Vector2d& n = normals[c.target];
       if (n.isZero()) continue;
       const Eigen::Vector2d q = T * source[c.source];

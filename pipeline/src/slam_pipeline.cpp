@@ -32,7 +32,10 @@ void SlamPipeline::Impl::RebuildLocalMap() {
   const std::size_t n = keyframes.size();
   const std::size_t window = static_cast<std::size_t>(config.local_map.keyframes);
   const std::size_t first = n > window ? n - window : 0;
+  local_map_normals.reset();  // refers to the tree replaced next
   local_map.emplace(MergeKeyframes(first, n - 1, Pose2(), std::numeric_limits<double>::infinity()));
+  local_map_normals.emplace(*local_map, config.tracking_icp.normal_neighbors,
+                            config.tracking_icp.normal_radius);
 }
 
 void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
@@ -151,7 +154,7 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   Pose2 T_world = guess;
   last_match_usable = false;
   if (enough) {
-    const IcpResult r = Align(points, *local_map, guess, config.tracking_icp);
+    const IcpResult r = Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals);
     if (UsableMatch(r)) {
       const Eigen::Matrix3d odo_info =
           pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));

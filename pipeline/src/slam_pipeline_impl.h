@@ -15,6 +15,7 @@
 
 #include "motion_model.h"
 #include "slam2d/backend/incremental_optimizer.h"
+#include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/kd_tree.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 
@@ -73,6 +74,7 @@ struct SlamPipeline::Impl {
   double path_distance = 0.0;
   Pose2 T_world_last_scan_for_path;
   std::optional<KdTree2> local_map;                             ///< world frame
+  std::optional<TargetNormals> local_map_normals;               ///< shared by its matches
   Eigen::Matrix3d cov_last_keyframe = Eigen::Matrix3d::Zero();  ///< marginal, world frame
   std::size_t last_beams = 0;
   double last_timestamp = -INFINITY;

@@ -103,6 +103,33 @@ TEST(PointToLine, HoldsTheCorridorAxisWherePointToLineSeesNothing) {
   EXPECT_LT(std::abs(r.x() - start.x()), 0.06) << r;  // no slide along the walls
 }
 
+TEST(TargetNormals, SharedNormalsChangeNothing) {
+  const InterleavedRoom room;
+  const KdTree2 tree(room.target);
+  IcpOptions o;
+  o.point_to_line_iterations = 10;
+  TargetNormals normals(tree, o.normal_neighbors, o.normal_radius);
+  for (const Pose2& d : {Pose2(), Pose2(0.1, 0.05, 0.02), Pose2(-0.08, 0.1, -0.03)}) {
+    const IcpResult fresh = Align(room.source, tree, room.truth * d, o);
+    const IcpResult shared = Align(room.source, tree, room.truth * d, o, &normals);
+    EXPECT_EQ(fresh.T_target_source.vector(), shared.T_target_source.vector());
+    EXPECT_EQ(fresh.information, shared.information);
+    EXPECT_EQ(fresh.inliers, shared.inliers);
+  }
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    EXPECT_EQ(normals[i], EstimateNormal(tree, i, o.normal_neighbors, o.normal_radius)) << i;
+  }
+  // Normals of another tree, or of another neighbourhood, are not used.
+  const KdTree2 other(room.source);
+  EXPECT_TRUE(normals.Serves(tree, o));
+  EXPECT_FALSE(normals.Serves(other, o));
+  IcpOptions wider = o;
+  wider.normal_radius = 0.5;
+  EXPECT_FALSE(normals.Serves(tree, wider));
+  EXPECT_EQ(Align(room.source, tree, room.truth, wider, &normals).information,
+            Align(room.source, tree, room.truth, wider).information);
+}
+
 TEST(PointToLine, TooFewNormalsLeavesThePose) {
   PointCloud2 blob;
   for (int i = 0; i < 4; ++i) blob.emplace_back(0.01 * (i % 2), 0.01 * (i / 2));

@@ -178,11 +178,35 @@ Pose2 SolveRigid(const PairMoments& moments);
 Eigen::Vector2d EstimateNormal(const KdTree2& target, std::size_t index, std::size_t neighbors,
                                double radius);
 
+/// A target's normals (EstimateNormal with one neighbourhood), fitted on first use and kept:
+/// the matches against one target share them (tracking matches every scan between two
+/// keyframes against the same local map). It refers to the tree, which must outlive it.
+class TargetNormals {
+ public:
+  TargetNormals(const KdTree2& target, std::size_t neighbors, double radius);
+  /// The normal at target point `index` (zero where no line fits).
+  const Eigen::Vector2d& operator[](std::size_t index);
+  /// Whether these are `target`'s normals with the options' neighbourhood.
+  bool Serves(const KdTree2& target, const IcpOptions& options) const;
+
+ private:
+  const KdTree2* target_;
+  std::size_t neighbors_;
+  double radius_;
+  std::vector<Eigen::Vector2d> normals_;
+  std::vector<char> fitted_;
+};
+
 /// Point-to-line information of the match (see IcpResult::information).
 Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2& target,
                                        const Pose2& T_target_source,
                                        const std::vector<Correspondence>& pairs,
                                        const IcpOptions& options);
+/// The same with the target's normals from (and into) `normals`.
+Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2& target,
+                                       const Pose2& T_target_source,
+                                       const std::vector<Correspondence>& pairs,
+                                       const IcpOptions& options, TargetNormals& normals);
 
 /// Eigen-analysis of an information matrix (see Degeneracy).
 Degeneracy AnalyzeDegeneracy(const Eigen::Matrix3d& information, double degeneracy_ratio);
@@ -193,11 +217,14 @@ Degeneracy AnalyzeDegeneracy(const Eigen::Matrix3d& information, double degenera
 /// stops on a step below the options' epsilons. Returns T unchanged when fewer than
 /// min_correspondences pairs have a normal.
 Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const Pose2& T,
-                        double gate, int iterations, const IcpOptions& options);
+                        double gate, int iterations, const IcpOptions& options,
+                        TargetNormals* normals = nullptr);
 
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
-/// and may be shared by many calls. No state is kept between calls.
+/// and may be shared by many calls. No state is kept between calls, except the target's
+/// normals in `normals` when given (they must serve `target` and the options' neighbourhood;
+/// otherwise they are not used); the result is the same with or without them.
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
-                const IcpOptions& options = {});
+                const IcpOptions& options = {}, TargetNormals* normals = nullptr);
 
 }  // namespace slam2d
