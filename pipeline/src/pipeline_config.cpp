@@ -19,7 +19,8 @@ PipelineConfig DefaultPipelineConfig() {
   // Tracking polishes each converged match on the point-to-line error (loop closures stay
   // point-to-point: their acceptance thresholds were set on it). Ten draws of the keyframe
   // threshold (bench/RESULTS.md): Intel relations 0.0186 -> 0.0157 m, rotation 0.29 -> 0.23
-  // deg; office 0.0155 -> 0.0082 m; building 0.018 -> 0.013 m; ACES and corridor no worse.
+  // deg; office 0.0155 -> 0.0082 m; building 0.018 -> 0.013 m; corridor 0.058 -> 0.049 m
+  // (ATE 0.160 -> 0.176 m on one set of five, 0.202 -> 0.190 on the other); ACES no worse.
   c.tracking_icp.point_to_line_iterations = 10;
   c.tracking_icp.point_to_point_weight = 0.3;
   c.optimizer.solver = Solver::kGaussNewton;

@@ -19,7 +19,7 @@ void Sample(PointCloud2& out, const Eigen::Vector2d& a, const Eigen::Vector2d& b
   for (double s = offset; s <= length + 1e-9; s += spacing) out.push_back(a + s * u);
 }
 
-/// A 6 x 4 m room with a 1.5 m wall stub inside (it breaks the room's symmetry), sampled
+/// A 6 x 4 m room with a 1.5 m inner wall (it breaks the room's symmetry), sampled
 /// every 10 cm starting `offset` m from each corner, in the frame T_world_frame.
 PointCloud2 Room(double offset, const Pose2& T_world_frame) {
   const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> walls = {
