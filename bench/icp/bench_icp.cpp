@@ -74,6 +74,7 @@ struct Method {
   Stats time;
   int converged = 0, success = 0, consistent = 0, runs = 0;
   std::vector<double> consistency_cm;
+  std::vector<double> error_mm;  ///< simulated: translation error of converged matches
 };
 
 bool Consistent(const Pose2& forward, const Pose2& backward, double* err_cm) {
@@ -154,7 +155,10 @@ void Print(const char* set, const Method& m, bool simulated) {
       set, m.name.c_str(), m.time.Quantile(0.5), m.time.Quantile(0.99), m.time.CpuQuantile(0.5),
       m.time.CpuQuantile(0.99), static_cast<double>(m.converged) / m.runs);
   if (simulated) {
-    std::printf(" success=%.3f\n", static_cast<double>(m.success) / m.runs);
+    std::vector<double> e = m.error_mm;
+    std::sort(e.begin(), e.end());
+    std::printf(" success=%.3f median_err_mm=%.2f\n", static_cast<double>(m.success) / m.runs,
+                e.empty() ? 0.0 : e[e.size() / 2]);
   } else {
     std::vector<double> c = m.consistency_cm;
     std::sort(c.begin(), c.end());
@@ -205,9 +209,13 @@ int Main(int argc, char** argv) {
         pcl_grid.CpuQuantile(0.5));
   }
 
-  Method intel_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}},
-      intel_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}},
-      intel_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}};
+  // The pipeline's tracking setting: the same ICP, then the point-to-line polish.
+  IcpOptions ours_p2l = ours;
+  ours_p2l.point_to_line_iterations = 10;
+  Method intel_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}, {}},
+      intel_p2l{"slam2d_icp+p2l", {}, 0, 0, 0, 0, {}, {}},
+      intel_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}, {}},
+      intel_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}, {}};
   std::size_t points = 0;
   if (!std::filesystem::exists(path)) {
     std::printf("intel: %s not found, skipped\n", path.c_str());
@@ -217,15 +225,17 @@ int Main(int argc, char** argv) {
       points += p.source.size();
       double err = 0.0;
       // Forward (source -> target) and backward, both from odometry.
-      const IcpResult f =
-          Timed(intel_ours.time, [&] { return Align(p.source, KdTree2(p.target), p.guess, ours); });
-      const IcpResult b = Timed(intel_ours.time, [&] {
-        return Align(p.target, KdTree2(p.source), p.guess.inverse(), ours);
-      });
-      intel_ours.converged += f.converged + b.converged;
-      intel_ours.runs += 2;
-      intel_ours.consistent += Consistent(f.T_target_source, b.T_target_source, &err);
-      intel_ours.consistency_cm.push_back(err);
+      for (auto [m, o] : {std::pair{&intel_ours, &ours}, std::pair{&intel_p2l, &ours_p2l}}) {
+        const IcpResult f =
+            Timed(m->time, [&] { return Align(p.source, KdTree2(p.target), p.guess, *o); });
+        const IcpResult b = Timed(m->time, [&] {
+          return Align(p.target, KdTree2(p.source), p.guess.inverse(), *o);
+        });
+        m->converged += f.converged + b.converged;
+        m->runs += 2;
+        m->consistent += Consistent(f.T_target_source, b.T_target_source, &err);
+        m->consistency_cm.push_back(err);
+      }
       for (auto* m : {&intel_pcl, &intel_pcl_nano}) {
         PclIcp& icp = m == &intel_pcl ? pcl_stock : pcl_no_omp;
         const auto pf = Timed(m->time, [&] { return icp.Align(p.source, p.target, p.guess); });
@@ -240,11 +250,18 @@ int Main(int argc, char** argv) {
     std::printf(
         "intel: %zu consecutive pairs, %.1f points per scan after preprocessing\n", pairs.size(),
         pairs.empty() ? 0.0 : static_cast<double>(points) / static_cast<double>(pairs.size()));
-    for (const Method* m : {&intel_ours, &intel_pcl, &intel_pcl_nano}) Print("intel", *m, false);
+    for (const Method* m : {&intel_ours, &intel_p2l, &intel_pcl, &intel_pcl_nano}) {
+      Print("intel", *m, false);
+    }
   }
 
-  Method sim_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}}, sim_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}},
-      sim_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}};
+  Method sim_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}, {}},
+      sim_p2l{"slam2d_icp+p2l", {}, 0, 0, 0, 0, {}, {}},
+      sim_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}, {}},
+      sim_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}, {}};
+  const auto error_mm = [](const Pose2& estimate, const Pose2& truth) {
+    return 1e3 * (estimate.translation() - truth.translation()).norm();
+  };
   const auto sim = SimulatedPairs(count, pre);
   std::map<std::string, int> sim_status;
   int accurate_not_converged = 0;
@@ -256,19 +273,27 @@ int Main(int argc, char** argv) {
     sim_ours.runs++;
     sim_ours.converged += r.converged;
     sim_ours.success += r.converged && Success(r.T_target_source, p.truth);
+    if (r.converged) sim_ours.error_mm.push_back(error_mm(r.T_target_source, p.truth));
+    const IcpResult q = Timed(sim_p2l.time,
+                              [&] { return Align(p.source, KdTree2(p.target), p.guess, ours_p2l); });
+    sim_p2l.runs++;
+    sim_p2l.converged += q.converged;
+    sim_p2l.success += q.converged && Success(q.T_target_source, p.truth);
+    if (q.converged) sim_p2l.error_mm.push_back(error_mm(q.T_target_source, p.truth));
     for (auto* m : {&sim_pcl, &sim_pcl_nano}) {
       PclIcp& icp = m == &sim_pcl ? pcl_stock : pcl_no_omp;
       const auto o = Timed(m->time, [&] { return icp.Align(p.source, p.target, p.guess); });
       m->runs++;
       m->converged += o.converged;
       m->success += o.converged && Success(o.T_target_source, p.truth);
+      if (o.converged) m->error_mm.push_back(error_mm(o.T_target_source, p.truth));
     }
   }
   std::printf(
       "sim: %zu room pairs, 180 beams, noise 1 cm, 2%% outliers, guess error U(+-0.3 m, +-10 deg); "
       "success = converged and within 5 cm, 1 deg\n",
       sim.size());
-  for (const Method* m : {&sim_ours, &sim_pcl, &sim_pcl_nano}) Print("sim", *m, true);
+  for (const Method* m : {&sim_ours, &sim_p2l, &sim_pcl, &sim_pcl_nano}) Print("sim", *m, true);
   std::printf("sim slam2d_icp status:");
   for (const auto& [name, n] : sim_status) std::printf(" %s=%d", name.c_str(), n);
   std::printf(" (accurate but not converged: %d)\n", accurate_not_converged);
