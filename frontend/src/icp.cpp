@@ -234,12 +234,10 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
   }
 
   std::optional<TargetNormals> own_normals;
-  if (shared_normals == nullptr || !shared_normals->Serves(target, options)) {
-    shared_normals = &own_normals.emplace(target, options.normal_neighbors, options.normal_radius);
-  }
+  TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
   if (result.converged && options.point_to_line_iterations > 0) {
     T = RefinePointToLine(source, target, T, result.final_gate, options.point_to_line_iterations,
-                          options, shared_normals);
+                          options, &normals, &search);
     pairs = TrimCorrespondences(search.Find(T, result.final_gate), options.trim_fraction);
     if (pairs.size() < min_pairs) {
       result.T_target_source = T;
@@ -259,7 +257,7 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
       sum_sq += (R * source[c.source] + t - target.points()[c.target]).squaredNorm();
     result.rmse = std::sqrt(sum_sq / static_cast<double>(pairs.size()));
   }
-  result.information = PointToLineInformation(source, target, T, pairs, options, *shared_normals);
+  result.information = PointToLineInformation(source, target, T, pairs, options, normals);
   result.degeneracy = AnalyzeDegeneracy(result.information, options.degeneracy_ratio);
 
   if (!result.converged) {

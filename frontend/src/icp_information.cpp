@@ -66,6 +66,13 @@ bool TargetNormals::Serves(const KdTree2& target, const IcpOptions& options) con
          neighbors_ == options.normal_neighbors && radius_ == options.normal_radius;
 }
 
+TargetNormals& TargetNormals::SharedOrOwn(TargetNormals* shared,
+                                          std::optional<TargetNormals>& own,
+                                          const KdTree2& target, const IcpOptions& options) {
+  if (shared != nullptr && shared->Serves(target, options)) return *shared;
+  return own.emplace(target, options.normal_neighbors, options.normal_radius);
+}
+
 Eigen::Matrix3d PointToLineInformation(const PointCloud2& source, const KdTree2& target,
                                        const Pose2& T_target_source,
                                        const std::vector<Correspondence>& pairs,

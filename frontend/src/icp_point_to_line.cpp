@@ -14,14 +14,13 @@ namespace slam2d {
 
 Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const Pose2& T_start,
                         double gate, int iterations, const IcpOptions& options,
-                        TargetNormals* shared) {
+                        TargetNormals* shared_normals, CorrespondenceSearch* shared_search) {
   // Target normals, fitted on first use (the pairs touch a fraction of the target).
-  std::optional<TargetNormals> own;
-  if (shared == nullptr || !shared->Serves(target, options)) {
-    shared = &own.emplace(target, options.normal_neighbors, options.normal_radius);
-  }
-  TargetNormals& normals = *shared;
-  CorrespondenceSearch search(source, target);
+  std::optional<TargetNormals> own_normals;
+  TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
+  std::optional<CorrespondenceSearch> own_search;
+  CorrespondenceSearch& search =
+      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   Pose2 T = T_start;
   const double eps = options.point_to_point_weight;
@@ -35,7 +34,8 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
       const Eigen::Vector2d& n = normals[c.target];
       if (n.isZero()) continue;
       const Eigen::Vector2d q = T * source[c.source];
-      const double r = n.dot(q - target.points()[c.target]);
+      const Eigen::Vector2d e = q - target.points()[c.target];
+      const double r = n.dot(e);
       const double w = KernelWeight(options.kernel, options.kernel_scale, std::abs(r));
       const Eigen::Vector3d J(n.x(), n.y(), n.y() * q.x() - n.x() * q.y());
       H.noalias() += w * J * J.transpose();
@@ -43,7 +43,6 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
       if (eps > 0.0) {
         Eigen::Matrix<double, 2, 3> Jp;
         Jp << 1.0, 0.0, -q.y(), 0.0, 1.0, q.x();
-        const Eigen::Vector2d e = q - target.points()[c.target];
         H.noalias() += eps * w * Jp.transpose() * Jp;
         g.noalias() += eps * w * Jp.transpose() * e;
       }

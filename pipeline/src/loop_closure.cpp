@@ -81,7 +81,8 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   // of it: the unobserved direction is the estimate's) had its best fit at the window's edge,
   // so the real optimum was never compared with it. On ACES these are a corridor's door
   // period away from the true placement, with chi2 inside the gate.
-  if (search && !pipeline::InsideSearchWindow(guess, measured, co.linear_window, co.angular_window)) {
+  if (search &&
+      !pipeline::InsideSearchWindow(guess, measured, co.linear_window, co.angular_window)) {
     ++stats.loop_rejected_outside_window;
     return false;
   }
@@ -92,8 +93,8 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   if (debug) {
     const Eigen::Vector3d r = guess.between(measured).vector();  // as LoopClosureChi2's
     std::fprintf(stderr,
-                 "loop t=%.1f/%.1f cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f r=[%.3f %.3f %.3f] "
-                 "inl=%.2f rmse=%.3f chi2=%.1f\n",
+                 "loop t=%.1f/%.1f cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f "
+                 "r=[%.3f %.3f %.3f] inl=%.2f rmse=%.3f chi2=%.1f\n",
                  stats.last_timestamp - stats.first_timestamp,
                  scans[keyframes[c].scan_index].timestamp - stats.first_timestamp, cur, c, sigma_xy,
                  sigma_theta, search, score, r.x(), r.y(), NormalizeAngle(r.z()),

@@ -55,8 +55,8 @@ TEST(PointToLine, RecoversThePoseWherePointToPointIsBiasedBySampling) {
   ASSERT_TRUE(p2p.converged) << p2p;
   o.point_to_point_weight = 0.0;
   const Pose2 pure = RefinePointToLine(source, tree, p2p.T_target_source, 0.2, 20, o);
-  EXPECT_LT(TranslationError(pure, truth), 2e-4) << "p2p error "
-                                                 << TranslationError(p2p.T_target_source, truth);
+  EXPECT_LT(TranslationError(pure, truth), 2e-4)
+      << "p2p error " << TranslationError(p2p.T_target_source, truth);
   // Heading: the normals of samples next to a corner lean a little towards the other wall.
   EXPECT_LT(std::abs(NormalizeAngle(pure.theta() - truth.theta())), 5e-4)
       << "p2p " << std::abs(NormalizeAngle(p2p.T_target_source.theta() - truth.theta()));

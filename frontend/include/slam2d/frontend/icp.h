@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -188,6 +189,9 @@ class TargetNormals {
   const Eigen::Vector2d& operator[](std::size_t index);
   /// Whether these are `target`'s normals with the options' neighbourhood.
   bool Serves(const KdTree2& target, const IcpOptions& options) const;
+  /// `shared` when it serves `target` and the options, else a fresh set made in `own`.
+  static TargetNormals& SharedOrOwn(TargetNormals* shared, std::optional<TargetNormals>& own,
+                                    const KdTree2& target, const IcpOptions& options);
 
  private:
   const KdTree2* target_;
@@ -215,10 +219,11 @@ Degeneracy AnalyzeDegeneracy(const Eigen::Matrix3d& information, double degenera
 /// pairs' target normals from EstimateNormal; pairs without one are skipped; w the kernel's
 /// weight of |n . e|), re-pairing within `gate` each iteration, at most `iterations` times;
 /// stops on a step below the options' epsilons. Returns T unchanged when fewer than
-/// min_correspondences pairs have a normal.
+/// min_correspondences pairs have a normal. `normals` and `search` (over this source and
+/// target) may carry what an earlier match against the target already found.
 Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const Pose2& T,
                         double gate, int iterations, const IcpOptions& options,
-                        TargetNormals* normals = nullptr);
+                        TargetNormals* normals = nullptr, CorrespondenceSearch* search = nullptr);
 
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
 /// and may be shared by many calls. No state is kept between calls, except the target's
