@@ -169,6 +169,8 @@ void Run(const RunArgs& a) {
                         {"rejected_outside_search_window", s.loop_rejected_outside_window},
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},
+                   {"poor_matches_searched_again", s.tracking_researched},
+                   {"recovered_by_the_search", s.tracking_recovered},
                    {"degenerate_matches", s.degenerate_matches},
                    {"scans_with_too_few_points", s.empty_scans},
                    {"scans_with_few_returns", s.sparse_scans}};

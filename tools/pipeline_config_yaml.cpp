@@ -110,10 +110,21 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"optimizer", "reuse_factor_below_step", &o.reuse_factor_below_step, "after a step below this, solve by PCG on the previous factor first (0 = never)", 0, 1e6},
       {"optimizer", "final_iterations", &c.final_iterations, "LM iterations of the final optimisation", 0, 1000},
   };
-  // The ICP sections print after local_map, as before.
+  // The ICP sections (and tracking's re-search) print after local_map, as before.
   const auto at = std::find_if(entries.begin(), entries.end(), [](const Entry& e) { return e.section == "odometry_noise"; });
   const std::ptrdiff_t pos = at - entries.begin();
   std::vector<Entry> icp = IcpEntries("tracking_icp", c.tracking_icp);
+  auto& tr = c.tracking_recovery;
+  const std::vector<Entry> recovery = {
+      {"tracking_recovery", "enabled", &tr.enabled, "search a poor tracking match again with the correlative matcher"},
+      {"tracking_recovery", "max_rmse", &tr.max_rmse, "m; a tracking match above this ICP RMSE (or a failed one) is searched again", 0, 10},
+      {"tracking_recovery", "linear_window", &tr.linear_window, "m; half width of that search around odometry's guess", 0, 100},
+      {"tracking_recovery", "angular_window", &tr.angular_window, "rad; half width of its heading window", 0, 3.2},
+      {"tracking_recovery", "map_radius", &tr.map_radius, "m; local-map points within this of the newest keyframe are searched", 0.5, 1e3},
+      {"tracking_recovery", "grid_resolution", &tr.grid.resolution, "m; likelihood field cell of that search", 0.005, 1},
+      {"tracking_recovery", "grid_sigma", &tr.grid.sigma, "m; likelihood field blur", 0.005, 1},
+  };
+  icp.insert(icp.end(), recovery.begin(), recovery.end());
   const std::vector<Entry> loop = IcpEntries("loop_icp", c.loop_icp);
   icp.insert(icp.end(), loop.begin(), loop.end());
   entries.insert(entries.begin() + pos, icp.begin(), icp.end());

@@ -27,6 +27,12 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   const Pose2 guess = T_c.between(T_cur);
   PointCloud2 submap = Submap(c);
   ++stats.loop_candidates;
+  auto reject_debug = [&](const char* why, const Pose2& at, double rmse) {
+    const Eigen::Vector3d r = guess.between(at).vector();
+    std::fprintf(stderr, "reject %s t=%.1f cur=%zu cand=%zu r=[%.3f %.3f %.3f] rmse=%.3f\n", why,
+                 stats.last_timestamp - stats.first_timestamp, cur, c, r.x(), r.y(),
+                 NormalizeAngle(r.z()), rmse);
+  };
 
   Pose2 start = guess;
   double score = 1.0;
@@ -44,6 +50,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     const LikelihoodGrid grid = BuildLikelihoodGrid(submap, lc.grid);
     const CorrelativeResult cr = MatchCorrelative(keyframes[cur].points, grid, guess, co);
     if (!cr.found) {
+      if (debug) reject_debug("correlative", guess, 0.0);
       ++stats.loop_rejected_icp;
       return false;
     }
@@ -54,6 +61,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   const KdTree2 target(std::move(submap));
   const IcpResult best = Align(keyframes[cur].points, target, start, config.loop_icp);
   if (!UsableMatch(best) || best.inlier_ratio < lc.min_inlier_ratio || best.rmse > lc.max_rmse) {
+    if (debug) reject_debug("icp", best.T_target_source, best.rmse);
     ++stats.loop_rejected_icp;
     return false;
   }
@@ -83,6 +91,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
   // period away from the true placement, with chi2 inside the gate.
   if (search &&
       !pipeline::InsideSearchWindow(guess, measured, co.linear_window, co.angular_window)) {
+    if (debug) reject_debug("outside window", measured, best.rmse);
     ++stats.loop_rejected_outside_window;
     return false;
   }
@@ -94,11 +103,12 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     const Eigen::Vector3d r = guess.between(measured).vector();  // as LoopClosureChi2's
     std::fprintf(stderr,
                  "loop t=%.1f/%.1f cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f "
-                 "r=[%.3f %.3f %.3f] inl=%.2f rmse=%.3f chi2=%.1f\n",
+                 "r=[%.3f %.3f %.3f] inl=%.2f rmse=%.3f chi2=%.1f win=%.2f amb=%.2f deg=%d\n",
                  stats.last_timestamp - stats.first_timestamp,
                  scans[keyframes[c].scan_index].timestamp - stats.first_timestamp, cur, c, sigma_xy,
                  sigma_theta, search, score, r.x(), r.y(), NormalizeAngle(r.z()),
-                 best.inlier_ratio, best.rmse, chi2);
+                 best.inlier_ratio, best.rmse, chi2, search ? co.linear_window : 0.0,
+                 ambiguity.norm(), static_cast<int>(best.degeneracy.degenerate));
   }
   if (!(chi2 <= lc.chi2_gate)) {
     ++stats.loop_rejected_gate;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "slam2d/core/error.h"
 #include "slam_pipeline_impl.h"
@@ -33,9 +34,55 @@ void SlamPipeline::Impl::RebuildLocalMap() {
   const std::size_t window = static_cast<std::size_t>(config.local_map.keyframes);
   const std::size_t first = n > window ? n - window : 0;
   local_map_normals.reset();  // refers to the tree replaced next
+  local_map_grid.reset();
   local_map.emplace(MergeKeyframes(first, n - 1, Pose2(), std::numeric_limits<double>::infinity()));
   local_map_normals.emplace(*local_map, config.tracking_icp.normal_neighbors,
                             config.tracking_icp.normal_radius);
+}
+
+IcpResult SlamPipeline::Impl::TrackScan(const PointCloud2& points, const Pose2& guess,
+                                        double timestamp) {
+  IcpResult r = Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals);
+  const TrackingRecoveryOptions& ro = config.tracking_recovery;
+  const bool poor = !UsableMatch(r) || r.rmse > ro.max_rmse;
+  if (debug_tracking) {
+    const Eigen::Vector3d d = guess.between(r.T_target_source).vector();
+    std::fprintf(stderr, "track t=%.2f usable=%d it=%d inl=%.2f rmse=%.3f d=[%.3f %.3f %.3f]\n",
+                 timestamp - stats.first_timestamp, static_cast<int>(UsableMatch(r)),
+                 r.iterations, r.inlier_ratio, r.rmse, d.x(), d.y(), d.z());
+  }
+  if (!ro.enabled || !poor) return r;
+  ++stats.tracking_researched;
+  if (!local_map_grid) {
+    // The local map near the newest keyframe (the scan is within a keyframe step of it).
+    const Eigen::Vector2d c = KeyframePose(keyframes.size() - 1).translation();
+    PointCloud2 near;
+    for (const auto& p : local_map->points()) {
+      if ((p - c).squaredNorm() <= ro.map_radius * ro.map_radius) near.push_back(p);
+    }
+    local_map_grid = BuildLikelihoodGrid(near, ro.grid);
+  }
+  CorrelativeOptions co;
+  co.linear_window = ro.linear_window;
+  co.angular_window = ro.angular_window;
+  const CorrelativeResult cr = MatchCorrelative(points, *local_map_grid, guess, co);
+  if (!cr.found) return r;
+  const IcpResult alt =
+      Align(points, *local_map, cr.T_target_source, config.tracking_icp, &*local_map_normals);
+  if (debug_tracking) {
+    const Eigen::Vector3d d = guess.between(alt.T_target_source).vector();
+    std::fprintf(stderr, "  research score=%.2f usable=%d inl=%.2f rmse=%.3f d=[%.3f %.3f %.3f]\n",
+                 cr.score, static_cast<int>(UsableMatch(alt)), alt.inlier_ratio, alt.rmse, d.x(),
+                 d.y(), d.z());
+  }
+  // Only a good match replaces a poor one: a slightly better poor one is as likely the same
+  // ambiguity (a corridor's axis) placed elsewhere.
+  if (UsableMatch(alt) && alt.rmse <= ro.max_rmse &&
+      (!UsableMatch(r) || alt.inlier_ratio >= r.inlier_ratio)) {
+    ++stats.tracking_recovered;
+    return alt;
+  }
+  return r;
 }
 
 void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
@@ -154,7 +201,7 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   Pose2 T_world = guess;
   last_match_usable = false;
   if (enough) {
-    const IcpResult r = Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals);
+    const IcpResult r = TrackScan(points, guess, scan.timestamp);
     if (UsableMatch(r)) {
       const Eigen::Matrix3d odo_info =
           pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "motion_model.h"
+#include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/backend/incremental_optimizer.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/kd_tree.h"
@@ -62,6 +63,7 @@ struct SlamPipeline::Impl {
   PipelineConfig config;
   IncrementalOptimizer optimizer;
   bool debug = std::getenv("SLAM2D_DEBUG_LOOPS") != nullptr;
+  bool debug_tracking = std::getenv("SLAM2D_DEBUG_TRACKING") != nullptr;
   std::vector<Keyframe> keyframes;
   std::vector<ScanPlacement> scans;
   std::vector<LoopClosure> closures;
@@ -75,6 +77,7 @@ struct SlamPipeline::Impl {
   Pose2 T_world_last_scan_for_path;
   std::optional<KdTree2> local_map;                             ///< world frame
   std::optional<TargetNormals> local_map_normals;               ///< shared by its matches
+  std::optional<LikelihoodGrid> local_map_grid;  ///< for tracking re-searches, built on demand
   Eigen::Matrix3d cov_last_keyframe = Eigen::Matrix3d::Zero();  ///< marginal, world frame
   std::size_t last_beams = 0;
   double last_timestamp = -INFINITY;
@@ -89,6 +92,10 @@ struct SlamPipeline::Impl {
                              double radius) const;
 
   void RebuildLocalMap();
+
+  /// Tracking's match of `points` against the local map from `guess`, re-searched by the
+  /// correlative matcher when poor (TrackingRecoveryOptions).
+  IcpResult TrackScan(const PointCloud2& points, const Pose2& guess, double timestamp);
 
   void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
                    const Pose2& T_world);

@@ -177,6 +177,45 @@ INSTANTIATE_TEST_SUITE_P(Office, PipelineSpin,
                                            SpinCase{"corridor", 12.0, 10.0, 0.7, 2.5, 0.10, 0.09}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+/// Odometry that glitches during a fast spin (one scan's heading step off, the next one's
+/// catching up, as on ACES's corner spins) starts ICP outside its basin. Tracking searches
+/// such a poor match again with the correlative matcher (TrackingRecoveryOptions) and keeps the
+/// heading; without the re-search the error stays in the trajectory. In this small room ICP's
+/// basin is wider than in ACES's hall (0.3 rad there): the glitch is 0.45 rad. Measured
+/// 2026-12-13: +0.45 rad 0.032 rad with the re-search, 0.105 without; -0.45 rad 0.007 / 0.32.
+TEST(PipelineSpinGlitch, PoorMatchIsSearchedAgainAndTheHeadingKept) {
+  Sequence seq = LogAlong(sim::BuiltinWorld("office"),
+                          SpinOnTheSpot(Pose2(4.2, 5.0, 0.3), 2.0, 1.0), 11);
+  const std::size_t glitch = 20;
+  for (double offset : {0.45, -0.45}) {
+    Sequence s = seq;
+    s.scans[glitch].odometry = s.scans[glitch].odometry * Pose2(0.0, 0.0, offset);
+    s.scans[glitch].pose = s.scans[glitch].odometry;
+    auto max_heading_error = [&](const RunResult& run) {
+      double e = 0.0;
+      for (std::size_t i = 0; i < s.scans.size(); ++i) {
+        e = std::max(e, HeadingError(run.trajectory[i].pose, s.truth[i].pose));
+      }
+      return e;
+    };
+    PipelineConfig config = DefaultPipelineConfig();
+    const RunResult with = RunPipeline(s.scans, config);
+    config.tracking_recovery.enabled = false;
+    const RunResult without = RunPipeline(s.scans, config);
+    ExpectOneFinitePosePerScan(with, s.scans);
+    std::cout << "glitch " << offset << " rad: max heading error " << max_heading_error(with)
+              << " rad with the re-search (" << with.stats.tracking_researched << " searched, "
+              << with.stats.tracking_recovered << " recovered), " << max_heading_error(without)
+              << " without\n";
+    EXPECT_GE(with.stats.tracking_recovered, 1u) << offset;
+    EXPECT_EQ(without.stats.tracking_researched, 0u) << offset;
+    // The same bound as the undisturbed fast spin (room_fast above), and the premise: without
+    // the re-search the glitch is outside ICP's basin and a large error remains.
+    EXPECT_LT(max_heading_error(with), 0.05) << offset;
+    EXPECT_GT(max_heading_error(without), 0.08) << offset;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // (b) Most beams at max range, as in an open hall, for a stretch of the log.
 

@@ -49,6 +49,18 @@ TEST(ConfigYaml, InputChecksAreKeys) {
   EXPECT_DOUBLE_EQ(c.input.min_return_fraction, 0.1);
 }
 
+TEST(ConfigYaml, TrackingRecoveryAreKeys) {
+  const PipelineConfig c = ReadPipelineConfig(Write(
+      "recovery.yaml",
+      "tracking_recovery:\n  enabled: false\n  max_rmse: 0.1\n  angular_window: 0.3\n  grid_sigma: 0.2\n"));
+  EXPECT_FALSE(c.tracking_recovery.enabled);
+  EXPECT_DOUBLE_EQ(c.tracking_recovery.max_rmse, 0.1);
+  EXPECT_DOUBLE_EQ(c.tracking_recovery.angular_window, 0.3);
+  EXPECT_DOUBLE_EQ(c.tracking_recovery.grid.sigma, 0.2);
+  EXPECT_DOUBLE_EQ(c.tracking_recovery.linear_window,
+                   DefaultPipelineConfig().tracking_recovery.linear_window);
+}
+
 void ExpectError(const std::string& name, const std::string& text, std::size_t line, const std::string& needle) {
   const std::string path = Write(name, text);
   try {

@@ -33,6 +33,22 @@ struct LocalMapOptions {
   double voxel_size = 0.05;  ///< m, voxel filter of the merged local map
 };
 
+/// Re-search of a poor tracking match. ICP's basin is a few tenths of a radian wide and
+/// odometry that lags a fast spin can start it outside (on ACES's corner spins odometry's
+/// heading step is 0.29 rad off in one scan; ICP then settles 0.2 rad wrong at an RMSE of
+/// 0.19 m, six times its usual, and tracking keeps the error). A match that failed, or
+/// converged with an RMSE above max_rmse, is searched again by the correlative matcher over
+/// these windows around odometry's guess against the local map, and ICP from the best
+/// placement replaces it when it fits better (lower RMSE, no fewer inliers).
+struct TrackingRecoveryOptions {
+  bool enabled = true;
+  double max_rmse = 0.08;        ///< m
+  double linear_window = 0.5;    ///< m, half width
+  double angular_window = 0.5;   ///< rad, half width
+  double map_radius = 15.0;      ///< m; local-map points within this of the newest keyframe
+  LikelihoodGridOptions grid;    ///< the local map's likelihood field
+};
+
 /// Noise of the wheel odometry between two poses, used where ICP is degenerate or fails:
 /// sigma_xy = translation_noise * distance + floor, sigma_theta = rotation_noise * |angle| +
 /// translation_rotation_noise * distance + floor.
@@ -120,6 +136,7 @@ struct PipelineConfig {
   KeyframeOptions keyframes;
   LocalMapOptions local_map;
   IcpOptions tracking_icp;
+  TrackingRecoveryOptions tracking_recovery;
   IcpOptions loop_icp;
   OdometryNoise odometry_noise;
   MatchNoiseFloor match_noise;
