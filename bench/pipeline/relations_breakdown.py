@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 """Where a relations error comes from: the Kuemmerle et al. relations metric of a trajectory
 split by the time between a relation's two scans, next to the same metric for the log's raw
-odometry, and how the ground-truth relations differ from odometry (their resolution).
+odometry, and how the ground-truth relations differ from odometry (their resolution), with the
+error of the short relations grouped by that difference.
 
 Usage: relations_breakdown.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum
 
@@ -96,6 +97,21 @@ def main():
           "|translation| (m): " + ", ".join(f"{k:g} x{c}" for k, c in d.most_common(8)))
     h = collections.Counter(round(r[4], 2) for r in short)
     print("... and rotation (deg): " + ", ".join(f"{k:g} x{c}" for k, c in h.most_common(8)))
+    # Against a ground truth finer than the estimate's error, the error does not depend on how
+    # far the truth lies from odometry (Intel); against one made on a coarse grid it grows with
+    # that distance, since a relation whose true correction is below one cell is stored as
+    # odometry (error: the estimate's distance from odometry) or as a whole cell away.
+    print("| ground truth - odometry, m (short relations) | relations | trajectory m | raw odometry m |")
+    print("|---|---|---|---|")
+    groups = collections.defaultdict(list)
+    for r in short:
+        groups[round(math.hypot(*r[3]), 2)].append(r)
+    for g in sorted(groups):
+        sel = groups[g]
+        if len(sel) < max(5, len(short) // 100):
+            continue
+        print(f"| {g:.2f} | {len(sel)} | {statistics.mean(r[1][0] for r in sel):.4f} | "
+              f"{statistics.mean(r[2][0] for r in sel):.4f} |")
 
 
 if __name__ == "__main__":

@@ -45,8 +45,10 @@ struct TrackingRecoveryOptions {
   double max_rmse = 0.08;        ///< m
   double linear_window = 0.5;    ///< m, half width
   double angular_window = 0.5;   ///< rad, half width
-  double map_radius = 15.0;      ///< m; local-map points within this of the newest keyframe
-  LikelihoodGridOptions grid;    ///< the local map's likelihood field
+  double map_radius = 10.0;      ///< m; local-map points within this of the newest keyframe
+  /// The local map's likelihood field; four levels (a 0.4 m coarsest cell) suffice for
+  /// the small window.
+  LikelihoodGridOptions grid{.levels = 4};
 };
 
 /// Noise of the wheel odometry between two poses, used where ICP is degenerate or fails:
