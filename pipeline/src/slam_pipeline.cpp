@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 
 #include <cstdio>
-#include <cstdlib>
 
 #include "slam2d/core/error.h"
 #include "slam_pipeline_impl.h"

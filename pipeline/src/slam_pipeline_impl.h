@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "motion_model.h"
-#include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/backend/incremental_optimizer.h"
+#include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/kd_tree.h"
 #include "slam2d/pipeline/slam_pipeline.h"

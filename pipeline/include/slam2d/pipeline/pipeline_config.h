@@ -39,7 +39,8 @@ struct LocalMapOptions {
 /// 0.19 m, six times its usual, and tracking keeps the error). A match that failed, or
 /// converged with an RMSE above max_rmse, is searched again by the correlative matcher over
 /// these windows around odometry's guess against the local map, and ICP from the best
-/// placement replaces it when it fits better (lower RMSE, no fewer inliers).
+/// placement replaces it when that is a good match (RMSE at most max_rmse, no fewer inliers):
+/// a slightly better poor match is as likely the same ambiguity placed elsewhere.
 struct TrackingRecoveryOptions {
   bool enabled = true;
   double max_rmse = 0.08;        ///< m
