@@ -166,6 +166,7 @@ void Run(const RunArgs& a) {
                         {"rejected_degenerate", s.loop_rejected_degenerate},
                         {"degenerate_kept_partial", s.loop_degenerate_partial},
                         {"ambiguous_kept_partial", s.loop_ambiguous_partial},
+                        {"rejected_ambiguous_beyond_half_period", s.loop_rejected_alias},
                         {"rejected_outside_search_window", s.loop_rejected_outside_window},
                         {"rejected_by_chi2_gate", s.loop_rejected_gate}};
   j["tracking"] = {{"icp_failures_placed_by_odometry", s.tracking_icp_failures},

@@ -84,6 +84,14 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     measured = pipeline::RemoveDegenerateMotion(guess, measured, unobserved);
     meas_cov.topLeftCorner<2, 2>() += 1e4 * unobserved * unobserved.transpose();
   }
+  // An ambiguous match that corrects the estimate by half its alias period or more is
+  // likelier one of the repeats of what it aliases with (the building world's identical
+  // rooms) than the truth.
+  if (pipeline::BeyondHalfAliasPeriod(guess, measured, ambiguity)) {
+    if (debug) reject_debug("alias", measured, best.rmse);
+    ++stats.loop_rejected_alias;
+    return false;
+  }
   // The correlative search looked for the closure within its window (window_sigmas of the
   // uncertainty, clamped) and no farther: a match that ICP carries out of it (what it observes
   // of it: the unobserved direction is the estimate's) had its best fit at the window's edge,

@@ -80,4 +80,9 @@ bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear
          std::abs(NormalizeAngle(measured.theta() - guess.theta())) <= angular_window;
 }
 
+bool BeyondHalfAliasPeriod(const Pose2& guess, const Pose2& measured, const Eigen::Vector2d& alias) {
+  const double period = alias.norm();
+  return period > 0.0 && (measured.translation() - guess.translation()).norm() >= 0.5 * period;
+}
+
 }  // namespace slam2d::pipeline

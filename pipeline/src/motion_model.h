@@ -49,4 +49,11 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
 bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear_window,
                         double angular_window);
 
+/// Whether an ambiguous closure corrects the estimate by half its alias period or more. Its
+/// scan fits in two places `alias` apart (the correlative search's best and second peaks,
+/// any frame), and what it aliases with may repeat, in that direction or another (a row of
+/// doors, a block of identical rooms): a correction that large is likelier one of the repeats
+/// than the truth. Not ambiguous (`alias` zero): false.
+bool BeyondHalfAliasPeriod(const Pose2& guess, const Pose2& measured, const Eigen::Vector2d& alias);
+
 }  // namespace slam2d::pipeline

@@ -135,6 +135,17 @@ TEST(SearchWindow, PerAxisInTheCandidatesFrameAndHeadingWrapped) {
   EXPECT_FALSE(InsideSearchWindow(Pose2(0.0, 0.0, 3.1), Pose2(0.0, 0.0, -3.1), 0.5, 0.05));
 }
 
+TEST(AliasPeriod, CorrectionsFromHalfThePeriodOnAreRejectedInAnyDirection) {
+  const Pose2 guess(2.0, 1.0, 0.3);
+  const Eigen::Vector2d alias(2.5, 0.0);  // second peak 2.5 m from the best, along x
+  EXPECT_FALSE(BeyondHalfAliasPeriod(guess, guess, alias));
+  EXPECT_FALSE(BeyondHalfAliasPeriod(guess, Pose2(3.0, 1.5, 0.3), alias));  // 1.118 m < 1.25
+  EXPECT_TRUE(BeyondHalfAliasPeriod(guess, Pose2(3.25, 1.0, 0.3), alias));  // 1.25 m, along it
+  EXPECT_TRUE(BeyondHalfAliasPeriod(guess, Pose2(2.0, 2.3, 0.3), alias));   // 1.3 m, across it
+  EXPECT_FALSE(BeyondHalfAliasPeriod(guess, Pose2(2.0, 1.0, 0.3 + 3.0), alias));  // heading only
+  EXPECT_FALSE(BeyondHalfAliasPeriod(guess, Pose2(9.0, 9.0, 0.3), Eigen::Vector2d::Zero()));
+}
+
 TEST(SearchWindow, HoldsEveryPlacementTheCorrelativeSearchReports) {
   // A room (walls every 1 cm) matched from guesses offset by up to twice the window: every
   // placement the search reports lies inside the window grown by its own discretisation (one

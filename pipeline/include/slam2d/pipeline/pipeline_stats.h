@@ -27,6 +27,7 @@ struct PipelineStats {
   std::size_t loop_rejected_degenerate = 0;  ///< the match was degenerate (a corridor)
   std::size_t loop_degenerate_partial = 0;   ///< degenerate closures kept without their axis
   std::size_t loop_ambiguous_partial = 0;    ///< ambiguous closures kept without that direction
+  std::size_t loop_rejected_alias = 0;  ///< ambiguous, correcting by half its alias period or more
   std::size_t loop_rejected_outside_window = 0;  ///< ICP carried the match out of the search window
   std::size_t loop_rejected_gate = 0;       ///< inconsistent with the graph (chi2 gate)
   std::size_t refined_closures = 0;         ///< added by the dense refinement after the online pass
