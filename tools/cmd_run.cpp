@@ -162,6 +162,8 @@ void Run(const RunArgs& a) {
   j["loop_closures"] = {{"candidates_verified", s.loop_candidates},
                         {"accepted", s.loop_closures},
                         {"added_by_refinement", s.refined_closures},
+                        {"refinement_degenerate_kept_partial", s.refined_degenerate_partial},
+                        {"gated_with_the_chain_covariance", s.loop_chain_gated},
                         {"rejected_by_icp", s.loop_rejected_icp},
                         {"rejected_degenerate", s.loop_rejected_degenerate},
                         {"degenerate_kept_partial", s.loop_degenerate_partial},

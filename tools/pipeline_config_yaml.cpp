@@ -75,6 +75,7 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"loop_closure", "base_radius", &lc.base_radius, "m; search radius with no uncertainty", 0, 1e3},
       {"loop_closure", "uncertainty_scale", &lc.uncertainty_scale, "scale of the marginal covariance used for search and gating", 0.01, 1e4},
       {"loop_closure", "accept_degenerate", &lc.accept_degenerate, "keep corridor closures without their axis (false: reject them)"},
+      {"loop_closure", "chain_gate", &lc.chain_gate, "gate a candidate with the keyframe chain's covariance from it where smaller than the marginal"},
       {"loop_closure", "sigma_scale", &lc.sigma_scale, "radius grows by this many position sigmas", 0, 100},
       {"loop_closure", "max_radius", &lc.max_radius, "m; upper bound of the search radius", 0, 1e3},
       {"loop_closure", "min_path_distance", &lc.min_path_distance, "m along the path: closer keyframes are the recent chain", 0, 1e4},

@@ -20,7 +20,8 @@ PointCloud2 SlamPipeline::Impl::Submap(std::size_t center) const {
   return MergeKeyframes(lo, hi, KeyframePose(center).inverse(), config.loop_closure.submap_radius);
 }
 
-bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double sigma_theta) {
+bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double sigma_theta,
+                                        const Eigen::Matrix3d& gate_cov) {
   const LoopClosureOptions& lc = config.loop_closure;
   const std::size_t cur = keyframes.size() - 1;
   const Pose2 T_c = KeyframePose(c), T_cur = KeyframePose(cur);
@@ -81,8 +82,7 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     const Eigen::Vector2d unobserved =
         best.degeneracy.degenerate ? best.degeneracy.weakest_translation.normalized()
                                    : (measured.rotation().transpose() * ambiguity).normalized();
-    measured = pipeline::RemoveDegenerateMotion(guess, measured, unobserved);
-    meas_cov.topLeftCorner<2, 2>() += 1e4 * unobserved * unobserved.transpose();
+    pipeline::KeepObserved(guess, unobserved, measured, meas_cov);
   }
   // An ambiguous match that corrects the estimate by half its alias period or more is
   // likelier one of the repeats of what it aliases with (the building world's identical
@@ -104,9 +104,10 @@ bool SlamPipeline::Impl::TryLoopClosure(std::size_t c, double sigma_xy, double s
     return false;
   }
   // Consistency with the graph: the measured relative pose against the current estimate,
-  // with the current pose's uncertainty and the match's, in the current keyframe's frame.
-  const double chi2 = pipeline::LoopClosureChi2(guess, measured, T_cur, cov_last_keyframe,
-                                                lc.uncertainty_scale, meas_cov);
+  // with the current pose's uncertainty relative to the candidate and the match's, in the
+  // current keyframe's frame.
+  const double chi2 =
+      pipeline::LoopClosureChi2(guess, measured, T_cur, gate_cov, lc.uncertainty_scale, meas_cov);
   if (debug) {
     const Eigen::Vector3d r = guess.between(measured).vector();  // as LoopClosureChi2's
     std::fprintf(stderr,
@@ -143,10 +144,8 @@ void SlamPipeline::Impl::SearchLoopClosures() {
   const auto t0 = Clock::now();
   const std::size_t cur = keyframes.size() - 1;
   const Pose2 T_cur = KeyframePose(cur);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov_last_keyframe.topLeftCorner<2, 2>());
-  const double scale = std::sqrt(lc.uncertainty_scale);
-  const double sigma = scale * std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
-  const double sigma_theta = scale * std::sqrt(std::max(0.0, cov_last_keyframe(2, 2)));
+  const double sigma = pipeline::ScaledPositionSigma(cov_last_keyframe, lc.uncertainty_scale);
+  const double sigma_theta = std::sqrt(lc.uncertainty_scale * std::max(0.0, cov_last_keyframe(2, 2)));
   const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
   std::vector<std::pair<double, std::size_t>> candidates;
   for (std::size_t k = 0; k < cur; ++k) {
@@ -182,10 +181,24 @@ void SlamPipeline::Impl::SearchLoopClosures() {
     }
     if (!recently_closed) chosen.push_back(k);
   }
+  const std::vector<Eigen::Matrix3d> gate_covs = GateCovariances(chosen);
   bool accepted = false;
-  for (std::size_t k : chosen) accepted |= TryLoopClosure(k, sigma, sigma_theta);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    if (gate_covs[i] != cov_last_keyframe) ++stats.loop_chain_gated;
+    accepted |= TryLoopClosure(chosen[i], sigma, sigma_theta, gate_covs[i]);
+  }
   stats.loop_search_s += Seconds(t0);
   if (accepted) Reoptimize();
+}
+
+std::vector<Eigen::Matrix3d> SlamPipeline::Impl::GateCovariances(
+    const std::vector<std::size_t>& chosen) const {
+  if (!config.loop_closure.chain_gate) {
+    return std::vector<Eigen::Matrix3d>(chosen.size(), cov_last_keyframe);
+  }
+  return pipeline::ChainGateCovariances(
+      keyframes.size() - 1, [&](std::size_t k) { return KeyframePose(k); },
+      [&](std::size_t k) { return keyframes[k].edge_cov; }, cov_last_keyframe, chosen);
 }
 
 void SlamPipeline::Impl::Reoptimize() {
@@ -255,8 +268,14 @@ std::size_t SlamPipeline::Impl::RefineClosures() {
       e.from = keyframes[c].id;
       e.to = keyframes[cur].id;
       e.measurement = r.T_target_source;
-      e.information =
-          pipeline::SafeInverse(pipeline::MatchCovariance(r.information, config.match_noise));
+      Eigen::Matrix3d cov = pipeline::MatchCovariance(r.information, config.match_noise);
+      // As online: a degenerate match keeps the estimate along the axis it does not observe.
+      if (r.degeneracy.degenerate) {
+        pipeline::KeepObserved(guess, r.degeneracy.weakest_translation.normalized(), e.measurement,
+                               cov);
+        ++stats.refined_degenerate_partial;
+      }
+      e.information = pipeline::SafeInverse(cov);
       e.information = 0.5 * (e.information + e.information.transpose());
       e.kind = EdgeKind::kLoopClosure;
       new_edges.push_back(e);

@@ -50,6 +50,12 @@ Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Ei
   return guess * Pose2(t, d.theta());
 }
 
+void KeepObserved(const Pose2& guess, const Eigen::Vector2d& unobserved, Pose2& measured,
+                  Eigen::Matrix3d& cov) {
+  measured = RemoveDegenerateMotion(guess, measured, unobserved);
+  cov.topLeftCorner<2, 2>() += 1e4 * unobserved * unobserved.transpose();
+}
+
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
                                     const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov) {
   const Pose2 T_world_b = T_world_a * T_a_b;
@@ -60,6 +66,45 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
   Eigen::Matrix3d J2 = Eigen::Matrix3d::Identity();
   J2.topLeftCorner<2, 2>() = T_world_b.rotation();
   return J1 * cov_a * J1.transpose() + J2 * increment_cov * J2.transpose();
+}
+
+double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov.topLeftCorner<2, 2>());
+  return std::sqrt(scale * std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+Eigen::Matrix3d ChainStepCovariance(const Pose2& T_world_to, const Pose2& T_world_last,
+                                    const Eigen::Matrix3d& edge_cov) {
+  // A perturbation (dt, dtheta) of the node moves the last pose by R dt + dtheta * perp(lever).
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  J.topLeftCorner<2, 2>() = T_world_to.rotation();
+  J(0, 2) = -(T_world_last.y() - T_world_to.y());
+  J(1, 2) = T_world_last.x() - T_world_to.x();
+  return J * edge_cov * J.transpose();
+}
+
+std::vector<Eigen::Matrix3d> ChainGateCovariances(
+    std::size_t last, const std::function<Pose2(std::size_t)>& pose,
+    const std::function<Eigen::Matrix3d(std::size_t)>& edge_cov, const Eigen::Matrix3d& marginal,
+    const std::vector<std::size_t>& candidates) {
+  std::vector<Eigen::Matrix3d> covs(candidates.size(), marginal);
+  const double marginal_sigma = ScaledPositionSigma(marginal, 1.0);
+  std::vector<std::size_t> order(candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return candidates[a] > candidates[b]; });
+  const Pose2 T_last = pose(last);
+  Eigen::Matrix3d chain = Eigen::Matrix3d::Zero();
+  std::size_t next = last;  // chain sums what the edges into keyframes (next, last] add
+  for (const std::size_t i : order) {
+    while (next > candidates[i]) {
+      chain += ChainStepCovariance(pose(next), T_last, edge_cov(next));
+      --next;
+    }
+    if (ScaledPositionSigma(chain, 1.0) >= marginal_sigma) break;  // and for all older ones
+    covs[i] = chain;
+  }
+  return covs;
 }
 
 double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T_world_current,

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <functional>
+#include <vector>
 
 #include "slam2d/core/pose2.h"
 #include "slam2d/pipeline/pipeline_config.h"
@@ -29,10 +32,40 @@ Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_informa
 /// vector in the robot frame), the direction a degenerate match does not observe.
 Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Eigen::Vector2d& weak_axis);
 
+/// Keeps of a loop-closure match only what it observes: `measured` (T_candidate_current) takes
+/// the estimate `guess`'s value along `unobserved` (a unit vector in the current keyframe's
+/// frame: a corridor's axis, the direction between two placements of an ambiguous match),
+/// and its covariance `cov` a 100 m sigma there.
+void KeepObserved(const Pose2& guess, const Eigen::Vector2d& unobserved, Pose2& measured,
+                  Eigen::Matrix3d& cov);
+
 /// Propagates the covariance of T_world_a to T_world_b = T_world_a * T_a_b, where the
 /// increment has covariance `increment_cov` in frame b (first-order, world-frame Jacobians).
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
                                     const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov);
+
+/// sqrt(scale * largest eigenvalue of cov's position block): the largest position sigma.
+double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale);
+
+/// What the edge into node `T_world_to` (covariance `edge_cov`, in that node's frame, as the
+/// back end's edge error) adds to the world-frame covariance of a later pose `T_world_last`
+/// rigidly chained to it. Summed over the edges from node k to the last, it is the last
+/// pose's covariance with node k held fixed (= PropagateCovariance along the chain from 0).
+Eigen::Matrix3d ChainStepCovariance(const Pose2& T_world_to, const Pose2& T_world_last,
+                                    const Eigen::Matrix3d& edge_cov);
+
+/// The covariance each candidate keyframe in `candidates` is chi2-gated with against keyframe
+/// `last`: `marginal` (last's world-frame marginal: its uncertainty relative to the first
+/// keyframe), or, where its largest position sigma is smaller, last's covariance with the
+/// candidate held fixed, summed along the keyframe chain (ChainStepCovariance) from the
+/// keyframes' poses `pose(k)` and the covariances of the chain edges into them `edge_cov(k)`.
+/// The chain is an upper bound on their relative uncertainty (other edges only shrink it);
+/// the marginal is the tighter one for a candidate far back along the chain. The walk stops
+/// where the chain's sigma reaches the marginal's, so it costs what the nearest candidates need.
+std::vector<Eigen::Matrix3d> ChainGateCovariances(
+    std::size_t last, const std::function<Pose2(std::size_t)>& pose,
+    const std::function<Eigen::Matrix3d(std::size_t)>& edge_cov, const Eigen::Matrix3d& marginal,
+    const std::vector<std::size_t>& candidates);
 
 /// Chi-square of a loop-closure match against the graph's estimate. Both relative poses are
 /// T_candidate_current; the residual guess^-1 * measured is in the current keyframe's frame,

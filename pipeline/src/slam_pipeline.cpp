@@ -110,8 +110,9 @@ void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, double timestamp, P
     e.information = 0.5 * (e.information + e.information.transpose());
     e.kind = last_match_usable ? EdgeKind::kScanMatch : EdgeKind::kOdometry;
     optimizer.AddEdge(e);
-    cov_last_keyframe = pipeline::PropagateCovariance(cov_last_keyframe, T_prev, e.measurement,
-                                                      pipeline::SafeInverse(e.information));
+    kf.edge_cov = pipeline::SafeInverse(e.information);
+    cov_last_keyframe =
+        pipeline::PropagateCovariance(cov_last_keyframe, T_prev, e.measurement, kf.edge_cov);
   }
   keyframes.push_back(std::move(kf));
   ++stats.keyframes;

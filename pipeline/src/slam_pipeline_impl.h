@@ -34,6 +34,8 @@ struct Keyframe {
   std::size_t scan_index = 0;
   PointCloud2 points;          ///< robot frame, preprocessed
   double path_distance = 0.0;  ///< m travelled up to this keyframe
+  /// Covariance of the chain edge into this keyframe (its frame; zero for the first).
+  Eigen::Matrix3d edge_cov = Eigen::Matrix3d::Zero();
 };
 
 /// Where a scan sits: relative to the keyframe it was tracked after.
@@ -104,9 +106,18 @@ struct SlamPipeline::Impl {
   PointCloud2 Submap(std::size_t center) const;
 
   /// Verifies candidate keyframe `c` against the newest keyframe; adds the edge when accepted.
-  /// Within a small uncertainty ICP from the estimate suffices; otherwise a correlative
-  /// branch-and-bound search over the uncertainty window brings ICP into its basin.
-  bool TryLoopClosure(std::size_t c, double sigma_xy, double sigma_theta);
+  /// Within a small uncertainty (the scaled position and heading sigmas of the newest
+  /// keyframe's marginal) ICP from the estimate suffices; otherwise a correlative
+  /// branch-and-bound search over the uncertainty window brings ICP into its basin. The chi2
+  /// gate uses `gate_cov`, the newest keyframe's uncertainty relative to the candidate (world
+  /// frame, before uncertainty_scale).
+  bool TryLoopClosure(std::size_t c, double sigma_xy, double sigma_theta,
+                      const Eigen::Matrix3d& gate_cov);
+
+  /// The uncertainty each candidate in `chosen` is gated with: the newest keyframe's
+  /// marginal, or where smaller (loop_closure.chain_gate) the covariance accumulated along
+  /// the keyframe chain from the candidate.
+  std::vector<Eigen::Matrix3d> GateCovariances(const std::vector<std::size_t>& chosen) const;
 
   void SearchLoopClosures();
 

@@ -70,6 +70,75 @@ TEST(MotionModel, PropagatedCovarianceMatchesMonteCarlo) {
       << "sample\n" << sample << "\npredicted\n" << predicted;
 }
 
+TEST(MotionModel, ChainStepsSumToTheCovariancePropagatedAlongTheChain) {
+  // A chain of keyframes with random edges: the last pose's covariance with keyframe k held
+  // fixed, propagated edge by edge from k (PropagateCovariance, checked by Monte Carlo above),
+  // equals the sum of what each edge after k adds (ChainStepCovariance), for every k.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Pose2> poses{Pose2(0.5, -1.0, 0.3)};
+  std::vector<Pose2> edges{Pose2()};
+  std::vector<Eigen::Matrix3d> covs{Eigen::Matrix3d::Zero()};
+  for (int i = 1; i < 12; ++i) {
+    edges.emplace_back(0.3 + 0.2 * u(rng), 0.1 * u(rng), 0.4 * u(rng));
+    poses.push_back(poses.back() * edges.back());
+    Eigen::Matrix3d a = Eigen::Matrix3d::NullaryExpr([&] { return u(rng); });
+    covs.push_back(1e-3 * (a * a.transpose() + Eigen::Matrix3d::Identity()));
+  }
+  const std::size_t last = poses.size() - 1;
+  for (std::size_t k = 0; k < last; ++k) {
+    Eigen::Matrix3d propagated = Eigen::Matrix3d::Zero();
+    for (std::size_t i = k + 1; i <= last; ++i) {
+      propagated = PropagateCovariance(propagated, poses[i - 1], edges[i], covs[i]);
+    }
+    Eigen::Matrix3d summed = Eigen::Matrix3d::Zero();
+    for (std::size_t i = k + 1; i <= last; ++i) {
+      summed += ChainStepCovariance(poses[i], poses[last], covs[i]);
+    }
+    EXPECT_LT((summed - propagated).cwiseAbs().maxCoeff(), 1e-12 + 1e-9 * propagated.norm())
+        << "k=" << k << "\nsummed\n" << summed << "\npropagated\n" << propagated;
+  }
+  EXPECT_NEAR(ScaledPositionSigma(Eigen::Vector3d(4.0, 9.0, 1.0).asDiagonal(), 4.0), 6.0, 1e-12);
+}
+
+TEST(LoopClosureGate, ACandidateAFewKeyframesBackIsGatedWithTheChainNotTheMarginal) {
+  // A long straight pass along x, keyframes 0.25 m apart: its first ten edges rest on odometry
+  // alone (1 m sigma), the rest are scan matches (1 cm, 0.001 rad). After the pass the
+  // marginal is 2 m: as found in the campus world (bench/pipeline/campus.sh) at t = 2470 s.
+  const std::size_t n = 60, last = n - 1;
+  std::vector<Pose2> poses;
+  std::vector<Eigen::Matrix3d> edge_covs;
+  for (std::size_t k = 0; k < n; ++k) {
+    poses.emplace_back(0.25 * static_cast<double>(k), 0.0, 0.0);
+    const double s = k == 0 ? 0.0 : k <= 10 ? 1.0 : 0.01, st = k <= 10 ? 0.05 : 0.001;
+    edge_covs.push_back(Eigen::Vector3d(s * s, s * s, k == 0 ? 0.0 : st * st).asDiagonal());
+  }
+  const Eigen::Matrix3d marginal = Eigen::Vector3d(4.0, 0.25, 1e-3).asDiagonal();
+  const std::vector<std::size_t> candidates{3, last - 16, 30};  // any order
+  const auto covs = ChainGateCovariances(
+      last, [&](std::size_t k) { return poses[k]; }, [&](std::size_t k) { return edge_covs[k]; },
+      marginal, candidates);
+  ASSERT_EQ(covs.size(), candidates.size());
+  // Before the odometry-only stretch the chain is looser than the marginal: the marginal.
+  EXPECT_EQ(covs[0], marginal);
+  // After it, the chain from the candidate, as PropagateCovariance gives it edge by edge.
+  for (std::size_t i : {std::size_t{1}, std::size_t{2}}) {
+    Eigen::Matrix3d propagated = Eigen::Matrix3d::Zero();
+    for (std::size_t k = candidates[i] + 1; k <= last; ++k) {
+      propagated =
+          PropagateCovariance(propagated, poses[k - 1], poses[k - 1].between(poses[k]), edge_covs[k]);
+    }
+    EXPECT_LT((covs[i] - propagated).cwiseAbs().maxCoeff(), 1e-12) << "candidate " << candidates[i];
+  }
+  // A match 16 keyframes back that slides 2.7 m along the pass (one of a corridor's repeats):
+  // the marginal lets it through the 99.9 % gate, the chain does not.
+  const Pose2 guess = poses[last - 16].between(poses[last]);
+  const Pose2 measured = guess * Pose2(-2.7, 0.0, 0.0);
+  const Eigen::Matrix3d match_cov = Eigen::Vector3d(1e-4, 1e-4, 1e-6).asDiagonal();
+  EXPECT_LT(LoopClosureChi2(guess, measured, poses[last], marginal, 4.0, match_cov), 16.27);
+  EXPECT_GT(LoopClosureChi2(guess, measured, poses[last], covs[1], 4.0, match_cov), 1000.0);
+}
+
 TEST(MotionModel, MatchCovarianceOfSingularInformationIsLargeInTheNullDirection) {
   const Eigen::Matrix3d info = Eigen::Vector3d(0.0, 1e4, 1e4).asDiagonal();
   const Eigen::Matrix3d cov = MatchCovariance(info, MatchNoiseFloor{});

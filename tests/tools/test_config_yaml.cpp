@@ -61,6 +61,13 @@ TEST(ConfigYaml, TrackingRecoveryAreKeys) {
                    DefaultPipelineConfig().tracking_recovery.linear_window);
 }
 
+TEST(ConfigYaml, ChainGateIsAKey) {
+  EXPECT_TRUE(DefaultPipelineConfig().loop_closure.chain_gate);
+  const PipelineConfig c =
+      ReadPipelineConfig(Write("chain.yaml", "loop_closure:\n  chain_gate: false\n"));
+  EXPECT_FALSE(c.loop_closure.chain_gate);
+}
+
 void ExpectError(const std::string& name, const std::string& text, std::size_t line, const std::string& needle) {
   const std::string path = Write(name, text);
   try {

@@ -83,6 +83,14 @@ struct LoopClosureOptions {
   /// Keep degenerate (corridor) and ambiguous closures as partial constraints without their
   /// axis; false rejects them.
   bool accept_degenerate = true;
+  /// The current pose's marginal is its uncertainty relative to the first keyframe, metres
+  /// after a long pass; a candidate a few keyframes back on the same pass is known far better
+  /// relative to it. true: the chi2 gate of each candidate uses the covariance accumulated
+  /// along the keyframe chain from it to the current keyframe (an upper bound on their
+  /// relative uncertainty: other edges only shrink it) where that is smaller than the
+  /// marginal. The search radius and the correlative window keep the marginal (searching
+  /// wider costs time, not correctness).
+  bool chain_gate = true;
   double sigma_scale = 3.0;
   double max_radius = 8.0;         ///< m
   /// Keyframes closer than this along the travelled path are the recent chain, not loops.

@@ -30,7 +30,9 @@ struct PipelineStats {
   std::size_t loop_rejected_alias = 0;  ///< ambiguous, correcting by half its alias period or more
   std::size_t loop_rejected_outside_window = 0;  ///< ICP carried the match out of the search window
   std::size_t loop_rejected_gate = 0;       ///< inconsistent with the graph (chi2 gate)
+  std::size_t loop_chain_gated = 0;  ///< candidates gated with the keyframe chain's covariance
   std::size_t refined_closures = 0;         ///< added by the dense refinement after the online pass
+  std::size_t refined_degenerate_partial = 0;  ///< of those, degenerate, kept without their axis
   std::size_t optimizations = 0;            ///< re-optimisations on loop closure
   std::vector<double> optimization_ms;      ///< latency of each re-optimisation
   double preprocess_s = 0.0, tracking_s = 0.0, loop_search_s = 0.0, optimize_s = 0.0;

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The large-loop check: simulates bench/pipeline/campus_world.txt (a 250 m x 150 m corridor
+# loop driven twice, 3,213 s, 32,128 scans; make_loop_world.py says what it is), runs
+# `slam2d run` on it and scores the result against the exact ground truth: relations, ATE and
+# loop-closure precision/recall. Not shipped in data/ (7 MB): the simulator makes it again,
+# byte-identical for a seed.
+# Usage: bench/pipeline/campus.sh [SLAM2D_BINARY] [OUTDIR] [CONFIG_YAML]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+slam2d="${1:-$root/build/tools/slam2d}"
+out="${2:-$root/out/campus}"
+config="${3:-}"
+mkdir -p "$out"
+[ -f "$out/sim/log.clf.gz" ] ||
+  "$slam2d" simulate --world "$root/bench/pipeline/campus_world.txt" --out "$out/sim" > /dev/null
+args=()
+[ -n "$config" ] && args+=(--config "$config")
+"$slam2d" run "$out/sim/log.clf.gz" -o "$out/run" --no-map "${args[@]}" > /dev/null
+"$slam2d" eval "$out/run" --relations "$out/sim/relations" --gt "$out/sim/groundtruth.tum" --json \
+  > "$out/run/eval.json"
+python3 - "$out/run" <<'PY'
+import json, sys
+d = sys.argv[1]
+e = json.load(open(d + "/eval.json")); r = json.load(open(d + "/report.json"))
+t = e["relations"]["translation_m"]["abs"]; q = e["relations"]["rotation_deg"]["abs"]
+lq = e["loop_closures"]; lc = r["loop_closures"]
+print("| dataset | relations m (mean ± std) | rotation ° | ATE RMSE m | loop-closure precision (incorrect) | keyframe recall | loop closures (online+refined) | wall s | real time |")
+print("|---|---|---|---|---|---|---|---|---|")
+print(f"| campus | {t['mean']:.4f} ± {t['std']:.4f} | {q['mean']:.3f} | {e['ate']['translation_m']['rmse']:.3f} | "
+      f"{lq['precision']:.4f} ({lq['scored'] - lq['correct']}) | {lq['keyframe_recall']:.3f} | "
+      f"{lc['accepted']}+{lc['added_by_refinement']} | {r['time_s']['total_wall']:.1f} | {r['real_time_factor']:.0f}x |")
+PY
