@@ -145,7 +145,8 @@ void SlamPipeline::Impl::SearchLoopClosures() {
   const std::size_t cur = keyframes.size() - 1;
   const Pose2 T_cur = KeyframePose(cur);
   const double sigma = pipeline::ScaledPositionSigma(cov_last_keyframe, lc.uncertainty_scale);
-  const double sigma_theta = std::sqrt(lc.uncertainty_scale * std::max(0.0, cov_last_keyframe(2, 2)));
+  const double sigma_theta =
+      std::sqrt(lc.uncertainty_scale * std::max(0.0, cov_last_keyframe(2, 2)));
   const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
   std::vector<std::pair<double, std::size_t>> candidates;
   for (std::size_t k = 0; k < cur; ++k) {

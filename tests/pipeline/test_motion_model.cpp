@@ -96,7 +96,9 @@ TEST(MotionModel, ChainStepsSumToTheCovariancePropagatedAlongTheChain) {
       summed += ChainStepCovariance(poses[i], poses[last], covs[i]);
     }
     EXPECT_LT((summed - propagated).cwiseAbs().maxCoeff(), 1e-12 + 1e-9 * propagated.norm())
-        << "k=" << k << "\nsummed\n" << summed << "\npropagated\n" << propagated;
+        << "k=" << k << "\nsummed\n"
+        << summed << "\npropagated\n"
+        << propagated;
   }
   EXPECT_NEAR(ScaledPositionSigma(Eigen::Vector3d(4.0, 9.0, 1.0).asDiagonal(), 4.0), 6.0, 1e-12);
 }
@@ -125,8 +127,8 @@ TEST(LoopClosureGate, ACandidateAFewKeyframesBackIsGatedWithTheChainNotTheMargin
   for (std::size_t i : {std::size_t{1}, std::size_t{2}}) {
     Eigen::Matrix3d propagated = Eigen::Matrix3d::Zero();
     for (std::size_t k = candidates[i] + 1; k <= last; ++k) {
-      propagated =
-          PropagateCovariance(propagated, poses[k - 1], poses[k - 1].between(poses[k]), edge_covs[k]);
+      propagated = PropagateCovariance(propagated, poses[k - 1], poses[k - 1].between(poses[k]),
+                                       edge_covs[k]);
     }
     EXPECT_LT((covs[i] - propagated).cwiseAbs().maxCoeff(), 1e-12) << "candidate " << candidates[i];
   }
