@@ -29,6 +29,14 @@ struct Entry {
 };
 
 /// The keys of one ICP options section (tracking_icp and loop_icp share them).
+/// A correlative search's likelihood field (`what`: whose search, for the meaning line).
+std::vector<Entry> GridEntries(const std::string& section, LikelihoodGridOptions& g, const std::string& what) {
+  return {
+      {section, "grid_resolution", &g.resolution, "m; likelihood field cell " + what, 0.005, 1},
+      {section, "grid_sigma", &g.sigma, "m; likelihood field blur", 0.005, 1},
+  };
+}
+
 std::vector<Entry> IcpEntries(const std::string& section, IcpOptions& i) {
   return {
       {section, "max_iterations", &i.max_iterations, "ICP iteration cap", 1, 1000},
@@ -96,8 +104,6 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"loop_closure", "min_correlative_score", &lc.min_correlative_score, "accept a correlative match above this score", 0, 1},
       {"loop_closure", "ambiguity_distance", &lc.ambiguity_distance, "m; a second correlative peak this far from the best makes the match ambiguous (0 = no test)", 0, 100},
       {"loop_closure", "ambiguity_ratio", &lc.ambiguity_ratio, "the second peak is ambiguous at this fraction of the best score", 0, 1},
-      {"loop_closure", "grid_resolution", &lc.grid.resolution, "m; likelihood field cell of the correlative search", 0.005, 1},
-      {"loop_closure", "grid_sigma", &lc.grid.sigma, "m; likelihood field blur", 0.005, 1},
       {"loop_closure", "refine_radius", &lc.refine_radius, "m; dense ICP refinement radius after the online pass (0 = off)", 0, 100},
       {"loop_closure", "refine_stride", &lc.refine_stride, "refine every n-th keyframe", 1, 1000},
       {"loop_closure", "refine_max_correction", &lc.refine_max_correction, "m; largest correction a refinement closure may make", 0, 100},
@@ -111,6 +117,10 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"optimizer", "reuse_factor_below_step", &o.reuse_factor_below_step, "after a step below this, solve by PCG on the previous factor first (0 = never)", 0, 1e6},
       {"optimizer", "final_iterations", &c.final_iterations, "LM iterations of the final optimisation", 0, 1000},
   };
+  // The loop-closure grid after the ambiguity test, as before.
+  const auto amb = std::find_if(entries.begin(), entries.end(), [](const Entry& e) { return e.key == "ambiguity_ratio"; });
+  const std::vector<Entry> loop_grid = GridEntries("loop_closure", lc.grid, "of the correlative search");
+  entries.insert(amb + 1, loop_grid.begin(), loop_grid.end());
   // The ICP sections (and tracking's re-search) print after local_map, as before.
   const auto at = std::find_if(entries.begin(), entries.end(), [](const Entry& e) { return e.section == "odometry_noise"; });
   const std::ptrdiff_t pos = at - entries.begin();
@@ -122,10 +132,10 @@ std::vector<Entry> Entries(PipelineConfig& c) {
       {"tracking_recovery", "linear_window", &tr.linear_window, "m; half width of that search around odometry's guess", 0, 100},
       {"tracking_recovery", "angular_window", &tr.angular_window, "rad; half width of its heading window", 0, 3.2},
       {"tracking_recovery", "map_radius", &tr.map_radius, "m; local-map points within this of the newest keyframe are searched", 0.5, 1e3},
-      {"tracking_recovery", "grid_resolution", &tr.grid.resolution, "m; likelihood field cell of that search", 0.005, 1},
-      {"tracking_recovery", "grid_sigma", &tr.grid.sigma, "m; likelihood field blur", 0.005, 1},
   };
   icp.insert(icp.end(), recovery.begin(), recovery.end());
+  const std::vector<Entry> recovery_grid = GridEntries("tracking_recovery", tr.grid, "of that search");
+  icp.insert(icp.end(), recovery_grid.begin(), recovery_grid.end());
   const std::vector<Entry> loop = IcpEntries("loop_icp", c.loop_icp);
   icp.insert(icp.end(), loop.begin(), loop.end());
   entries.insert(entries.begin() + pos, icp.begin(), icp.end());

@@ -3,7 +3,8 @@
 """Where a relations error comes from: the Kuemmerle et al. relations metric of a trajectory
 split by the time between a relation's two scans, next to the same metric for the log's raw
 odometry, and how the ground-truth relations differ from odometry (their resolution), with the
-error of the short relations grouped by that difference.
+error of the short relations grouped by that difference, and the along-track motion of the
+trajectory and of odometry against the ground truth's on them (a scale check).
 
 Usage: relations_breakdown.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum
 
@@ -72,10 +73,11 @@ def main():
             rel = (float(v[2]), float(v[3]), float(v[7]))
             if t1 not in traj or t2 not in traj or t1 not in odom or t2 not in odom:
                 sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
-            e = error(between(traj[t1], traj[t2]), rel)
-            o = error(between(odom[t1], odom[t2]), rel)
+            est = between(traj[t1], traj[t2])
             go = between(odom[t1], odom[t2])
-            rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]), math.degrees(rel[2] - go[2])))
+            e, o = error(est, rel), error(go, rel)
+            rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]),
+                         math.degrees(rel[2] - go[2]), rel[0], est[0], go[0]))
     n = len(rows)
     print(f"{n} relations: trajectory {statistics.mean(r[1][0] for r in rows):.4f} m / "
           f"{statistics.mean(r[1][1] for r in rows):.3f} deg, raw odometry "
@@ -101,6 +103,13 @@ def main():
     # far the truth lies from odometry (Intel); against one made on a coarse grid it grows with
     # that distance, since a relation whose true correction is below one cell is stored as
     # odometry (error: the estimate's distance from odometry) or as a whole cell away.
+    # Scale: the forward motion of the short relations that move at least 0.2 m forward or back.
+    moving = [r for r in short if abs(r[5]) >= 0.2]
+    if moving:
+        truth = sum(abs(r[5]) for r in moving)
+        print(f"along-track motion / the ground truth's on the {len(moving)} short relations moving "
+              f">= 0.2 m: trajectory {sum(math.copysign(r[6], r[5]) for r in moving) / truth:.4f}, "
+              f"raw odometry {sum(math.copysign(r[7], r[5]) for r in moving) / truth:.4f}")
     print("| ground truth - odometry, m (short relations) | relations | trajectory m | raw odometry m |")
     print("|---|---|---|---|")
     groups = collections.defaultdict(list)

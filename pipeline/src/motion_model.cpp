@@ -62,10 +62,8 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
   Eigen::Matrix3d J1 = Eigen::Matrix3d::Identity();
   J1(0, 2) = -(T_world_b.y() - T_world_a.y());
   J1(1, 2) = T_world_b.x() - T_world_a.x();
-  // The increment's covariance is expressed in frame b; rotate it into the world.
-  Eigen::Matrix3d J2 = Eigen::Matrix3d::Identity();
-  J2.topLeftCorner<2, 2>() = T_world_b.rotation();
-  return J1 * cov_a * J1.transpose() + J2 * increment_cov * J2.transpose();
+  // The increment's covariance is expressed in frame b: rotated into the world, no lever.
+  return J1 * cov_a * J1.transpose() + ChainStepCovariance(T_world_b, T_world_b, increment_cov);
 }
 
 double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale) {
