@@ -19,17 +19,22 @@ import statistics
 import sys
 
 
-def read_odometry(path):
-    """FLASER ipc timestamp -> odometry pose (x, y, theta) stored with the scan."""
+def flaser_records(path):
+    """The fields of each FLASER line of a CARMEN log (.gz or plain), in file order."""
     opener = gzip.open if path.endswith(".gz") else open
-    odom = {}
     with opener(path, "rt") as f:
         for line in f:
             fields = line.split()
-            if not fields or fields[0] != "FLASER":
-                continue
-            rest = fields[2 + int(fields[1]):]
-            odom[float(rest[6])] = (float(rest[3]), float(rest[4]), float(rest[5]))
+            if fields and fields[0] == "FLASER":
+                yield fields
+
+
+def read_odometry(path):
+    """FLASER ipc timestamp -> odometry pose (x, y, theta) stored with the scan."""
+    odom = {}
+    for fields in flaser_records(path):
+        rest = fields[2 + int(fields[1]):]
+        odom[float(rest[6])] = (float(rest[3]), float(rest[4]), float(rest[5]))
     return odom
 
 
@@ -42,6 +47,15 @@ def read_tum(path):
             v = [float(x) for x in line.split()]
             poses[v[0]] = (v[1], v[2], 2.0 * math.atan2(v[6], v[7]))
     return poses
+
+
+def read_relations(path):
+    """(line number, t1, t2, (x, y, theta)) of each relation of a Kuemmerle et al. file."""
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            v = line.split()
+            if len(v) >= 8:
+                yield n, float(v[0]), float(v[1]), (float(v[2]), float(v[3]), float(v[7]))
 
 
 def between(a, b):
@@ -64,20 +78,14 @@ def main():
     odom = read_odometry(sys.argv[1])
     traj = read_tum(sys.argv[3])
     rows = []
-    with open(sys.argv[2]) as f:
-        for n, line in enumerate(f, 1):
-            v = line.split()
-            if len(v) < 8:
-                continue
-            t1, t2 = float(v[0]), float(v[1])
-            rel = (float(v[2]), float(v[3]), float(v[7]))
-            if t1 not in traj or t2 not in traj or t1 not in odom or t2 not in odom:
-                sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
-            est = between(traj[t1], traj[t2])
-            go = between(odom[t1], odom[t2])
-            e, o = error(est, rel), error(go, rel)
-            rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]),
-                         math.degrees(rel[2] - go[2]), rel[0], est[0], go[0]))
+    for n, t1, t2, rel in read_relations(sys.argv[2]):
+        if t1 not in traj or t2 not in traj or t1 not in odom or t2 not in odom:
+            sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
+        est = between(traj[t1], traj[t2])
+        go = between(odom[t1], odom[t2])
+        e, o = error(est, rel), error(go, rel)
+        rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]),
+                     math.degrees(rel[2] - go[2]), rel[0], est[0], go[0]))
     n = len(rows)
     print(f"{n} relations: trajectory {statistics.mean(r[1][0] for r in rows):.4f} m / "
           f"{statistics.mean(r[1][1] for r in rows):.3f} deg, raw odometry "

@@ -15,31 +15,25 @@ better than the ground truth does, its error on them is bounded below by the gro
 Usage: scan_pair_fit.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum [MAX_DT]
 """
 import collections
-import gzip
 import math
 import statistics
 import sys
 
-from relations_breakdown import between, read_odometry, read_tum
+from relations_breakdown import between, error, flaser_records, read_odometry, read_relations, read_tum
 
 CELL = 0.25  # m, bucket of the polyline segments
 
 
 def read_scans(path):
     """FLASER ipc timestamp -> points in the laser frame, None where a beam has no reading."""
-    opener = gzip.open if path.endswith(".gz") else open
     scans = {}
-    with opener(path, "rt") as f:
-        for line in f:
-            v = line.split()
-            if not v or v[0] != "FLASER":
-                continue
-            n = int(v[1])
-            pts = []
-            for i, r in enumerate(float(x) for x in v[2:2 + n]):
-                a = -math.pi / 2 + i * math.pi / n  # as slam2d's reader for 180 beams
-                pts.append((r * math.cos(a), r * math.sin(a)) if 0.1 < r < 30.0 else None)
-            scans[float(v[2 + n + 6])] = pts
+    for v in flaser_records(path):
+        n = int(v[1])
+        pts = []
+        for i, r in enumerate(float(x) for x in v[2:2 + n]):
+            a = -math.pi / 2 + i * math.pi / n  # as slam2d's reader for 180 beams
+            pts.append((r * math.cos(a), r * math.sin(a)) if 0.1 < r < 30.0 else None)
+        scans[float(v[2 + n + 6])] = pts
     return scans
 
 
@@ -93,23 +87,15 @@ def main():
     odom = read_odometry(sys.argv[1])
     traj = read_tum(sys.argv[3])
     rows = []
-    with open(sys.argv[2]) as f:
-        for n, line in enumerate(f, 1):
-            v = line.split()
-            if len(v) < 8:
-                continue
-            t1, t2 = float(v[0]), float(v[1])
-            if abs(t2 - t1) >= max_dt:
-                continue
-            if t1 not in traj or t2 not in traj or t1 not in scans or t2 not in scans:
-                sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
-            gt = (float(v[2]), float(v[3]), float(v[7]))
-            est = between(traj[t1], traj[t2])
-            buckets = polyline_buckets(scans[t1])
-            score = [fit(buckets, scans[t2], p) for p in (gt, est, between(odom[t1], odom[t2]))]
-            err = math.hypot(est[0] - (math.cos(est[2] - gt[2]) * gt[0] - math.sin(est[2] - gt[2]) * gt[1]),
-                             est[1] - (math.sin(est[2] - gt[2]) * gt[0] + math.cos(est[2] - gt[2]) * gt[1]))
-            rows.append((score, err))
+    for n, t1, t2, gt in read_relations(sys.argv[2]):
+        if abs(t2 - t1) >= max_dt:
+            continue
+        if t1 not in traj or t2 not in traj or t1 not in scans or t2 not in scans:
+            sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
+        est = between(traj[t1], traj[t2])
+        buckets = polyline_buckets(scans[t1])
+        score = [fit(buckets, scans[t2], p) for p in (gt, est, between(odom[t1], odom[t2]))]
+        rows.append((score, error(est, gt)[0]))
     if not rows:
         sys.exit(f"no relation under {max_dt} s")
     print(f"{len(rows)} relations under {max_dt:g} s apart; mean fit of the second scan to the "
