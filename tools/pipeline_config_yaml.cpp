@@ -128,6 +128,8 @@ std::vector<Entry> Entries(PipelineConfig& c) {
   auto& tr = c.tracking_recovery;
   const std::vector<Entry> recovery = {
       {"tracking_recovery", "enabled", &tr.enabled, "search a poor tracking match again with the correlative matcher"},
+      {"tracking_recovery", "odometry_when_poor", &tr.odometry_when_poor, "a scan whose match stays above max_rmse and contradicts odometry is placed by odometry"},
+      {"tracking_recovery", "odometry_gate", &tr.odometry_gate, "chi2 of that contradiction against odometry's covariance (3 dof)", 0, 1e9},
       {"tracking_recovery", "max_rmse", &tr.max_rmse, "m; a tracking match above this ICP RMSE (or a failed one) is searched again", 0, 10},
       {"tracking_recovery", "linear_window", &tr.linear_window, "m; half width of that search around odometry's guess", 0, 100},
       {"tracking_recovery", "angular_window", &tr.angular_window, "rad; half width of its heading window", 0, 3.2},

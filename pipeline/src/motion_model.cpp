@@ -116,6 +116,12 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
   return r.dot(SafeInverse(cov) * r);
 }
 
+double OdometryChi2(const Pose2& guess, const Pose2& match, const Eigen::Matrix3d& odometry_information) {
+  Eigen::Vector3d d = guess.between(match).vector();
+  d.z() = NormalizeAngle(d.z());
+  return d.dot(odometry_information * d);
+}
+
 bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear_window,
                         double angular_window) {
   const Eigen::Vector2d d = measured.translation() - guess.translation();

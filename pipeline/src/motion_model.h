@@ -76,6 +76,11 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
                        const Eigen::Matrix3d& current_cov_world, double state_scale,
                        const Eigen::Matrix3d& match_cov);
 
+/// Chi-square of a tracking match's correction of odometry's guess (both T_world_robot) in
+/// the guess's frame, against the odometry increment's information (OdometryCovariance
+/// inverted): how far odometry's own noise falls short of explaining the match.
+double OdometryChi2(const Pose2& guess, const Pose2& match, const Eigen::Matrix3d& odometry_information);
+
 /// Whether `measured` lies inside the correlative search's window around `guess` (both
 /// T_candidate_current): translation within +-linear_window on each axis of the candidate's
 /// frame (the search's grid) and heading within +-angular_window, wrapped.

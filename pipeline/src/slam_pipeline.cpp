@@ -202,9 +202,17 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   last_match_usable = false;
   if (enough) {
     const IcpResult r = TrackScan(points, guess, scan.timestamp);
-    if (UsableMatch(r)) {
-      const Eigen::Matrix3d odo_info =
-          pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));
+    const Eigen::Matrix3d odo_info =
+        pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));
+    const TrackingRecoveryOptions& ro = config.tracking_recovery;
+    bool contradicted = false;  // a poor match that odometry's noise cannot explain
+    if (ro.odometry_when_poor && UsableMatch(r) && r.rmse > ro.max_rmse) {
+      contradicted = pipeline::OdometryChi2(guess, r.T_target_source, odo_info) > ro.odometry_gate;
+    }
+    if (contradicted) {
+      ++stats.tracking_poor_placed_by_odometry;
+      Warn("some tracking matches stayed poor and contradicted odometry (placed by odometry)");
+    } else if (UsableMatch(r)) {
       Pose2 icp_pose = r.T_target_source;
       if (r.degeneracy.degenerate) {
         // Along a corridor's axis ICP slides freely: keep odometry's motion in that direction.

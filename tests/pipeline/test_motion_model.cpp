@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "motion_model.h"
@@ -191,6 +193,22 @@ TEST(LoopClosureGate, ResidualAndCovariancesAreInTheCurrentKeyframesFrame) {
   EXPECT_GT(LoopClosureChi2(guess, guess * Pose2(0.0, 0.5, 0.0), T_world_current, state_world,
                             1.0, tight),
             1000.0);
+}
+
+/// A correction of k sigmas along one axis of the guess's frame has chi2 k^2, whatever the
+/// guess's heading; the heading wraps, so a correction of 2 pi - a is one of -a.
+TEST(OdometryGate, ChiSquareIsTheCorrectionInSigmasInTheGuessFrame) {
+  const Pose2 delta(0.3, 0.0, 0.2);
+  const Eigen::Matrix3d cov = pipeline::OdometryCovariance(delta, OdometryNoise{});
+  const Eigen::Matrix3d info = pipeline::SafeInverse(cov);
+  const Pose2 guess(2.0, -1.0, 2.5);
+  const double sx = std::sqrt(cov(0, 0)), sth = std::sqrt(cov(2, 2));
+  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(3.0 * sx, 0.0, 0.0), info), 9.0, 1e-9);
+  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, -2.0 * sx, 0.0), info), 4.0, 1e-9);
+  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 5.0 * sth), info), 25.0, 1e-9);
+  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 2.0 * std::numbers::pi - 5.0 * sth), info),
+              25.0, 1e-6);
+  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess, info), 0.0, 1e-12);
 }
 
 TEST(SearchWindow, PerAxisInTheCandidatesFrameAndHeadingWrapped) {

@@ -41,8 +41,22 @@ struct LocalMapOptions {
 /// these windows around odometry's guess against the local map, and ICP from the best
 /// placement replaces it when that is a good match (RMSE at most max_rmse, no fewer inliers):
 /// a slightly better poor match is as likely the same ambiguity placed elsewhere.
+/// A match still poor after that (or with the search off) whose correction of odometry's
+/// guess odometry's own noise cannot explain (chi2 against OdometryCovariance above
+/// odometry_gate) is not used: the scan is placed by odometry, as where ICP fails. Fused with
+/// odometry, a poor match still carries the confidence of a hundred points, and on Intel's
+/// stretch of timestamps stepping back at t = 2259-2264 s a dozen poor matches in a row
+/// (RMSE 0.15-0.19 m, corrections up to 0.15 rad on steps of a few centimetres) turned the
+/// trajectory by 8 degrees, enough for a later large loop to fall outside its search window.
+/// A poor match that odometry can explain (the first scan after a long gap, half overlapping)
+/// is still fused. Off by default: over 20 draws it keeps every Intel draw of tracking's
+/// point-to-point weight 0.1 (0.0143-0.0147 m, where 0.1 alone lost two of 25) but not ACES's
+/// (0.0662, 0.1207, 0.0815 m), and with the default weight it changes no draw's outcome
+/// (bench/RESULTS.md, seventh session).
 struct TrackingRecoveryOptions {
   bool enabled = true;
+  bool odometry_when_poor = false;  ///< place a scan whose poor match contradicts odometry by odometry
+  double odometry_gate = 16.27;    ///< chi2 (3 dof, 99.9 %) of that contradiction
   double max_rmse = 0.08;        ///< m
   double linear_window = 0.5;    ///< m, half width
   double angular_window = 0.5;   ///< rad, half width
