@@ -47,12 +47,14 @@ struct LocalMapOptions {
 /// odometry, a poor match still carries the confidence of a hundred points, and on Intel's
 /// stretch of timestamps stepping back at t = 2259-2264 s a dozen poor matches in a row
 /// (RMSE 0.15-0.19 m, corrections up to 0.15 rad on steps of a few centimetres) turned the
-/// trajectory by 8 degrees, enough for a later large loop to fall outside its search window.
+/// trajectory by 10 degrees (tracking alone: 1.8), enough for a later large loop to fall
+/// outside its search window.
 /// A poor match that odometry can explain (the first scan after a long gap, half overlapping)
 /// is still fused. Off by default: over 20 draws it keeps every Intel draw of tracking's
 /// point-to-point weight 0.1 (0.0143-0.0147 m, where 0.1 alone lost two of 25) but not ACES's
-/// (0.0662, 0.1207, 0.0815 m), and with the default weight it changes no draw's outcome
-/// (bench/RESULTS.md, seventh session).
+/// (0.0662, 0.1207, 0.0815 m), and with the default weight it moves no mean beyond noise
+/// while the shipped office world's keyframe recall falls to 0.848 (bench/RESULTS.md, seventh
+/// session).
 struct TrackingRecoveryOptions {
   bool enabled = true;
   bool odometry_when_poor = false;  ///< place a scan whose poor match contradicts odometry by odometry
