@@ -28,7 +28,6 @@ struct Entry {
   double max = INFINITY;
 };
 
-/// The keys of one ICP options section (tracking_icp and loop_icp share them).
 /// A correlative search's likelihood field (`what`: whose search, for the meaning line).
 std::vector<Entry> GridEntries(const std::string& section, LikelihoodGridOptions& g, const std::string& what) {
   return {
@@ -37,6 +36,7 @@ std::vector<Entry> GridEntries(const std::string& section, LikelihoodGridOptions
   };
 }
 
+/// The keys of one ICP options section (tracking_icp and loop_icp share them).
 std::vector<Entry> IcpEntries(const std::string& section, IcpOptions& i) {
   return {
       {section, "max_iterations", &i.max_iterations, "ICP iteration cap", 1, 1000},

@@ -202,17 +202,20 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   last_match_usable = false;
   if (enough) {
     const IcpResult r = TrackScan(points, guess, scan.timestamp);
-    const Eigen::Matrix3d odo_info =
-        pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));
-    const TrackingRecoveryOptions& ro = config.tracking_recovery;
-    bool contradicted = false;  // a poor match that odometry's noise cannot explain
-    if (ro.odometry_when_poor && UsableMatch(r) && r.rmse > ro.max_rmse) {
-      contradicted = pipeline::OdometryChi2(guess, r.T_target_source, odo_info) > ro.odometry_gate;
+    const bool usable = UsableMatch(r);
+    Eigen::Matrix3d odo_info = Eigen::Matrix3d::Zero();
+    if (usable) {
+      odo_info = pipeline::SafeInverse(pipeline::OdometryCovariance(delta, config.odometry_noise));
     }
+    // A poor match that odometry's noise cannot explain (TrackingRecoveryOptions).
+    const TrackingRecoveryOptions& ro = config.tracking_recovery;
+    const bool contradicted =
+        usable && ro.odometry_when_poor && r.rmse > ro.max_rmse &&
+        pipeline::OdometryChi2(guess, r.T_target_source, odo_info) > ro.odometry_gate;
     if (contradicted) {
       ++stats.tracking_poor_placed_by_odometry;
       Warn("some tracking matches stayed poor and contradicted odometry (placed by odometry)");
-    } else if (UsableMatch(r)) {
+    } else if (usable) {
       Pose2 icp_pose = r.T_target_source;
       if (r.degeneracy.degenerate) {
         // Along a corridor's axis ICP slides freely: keep odometry's motion in that direction.

@@ -201,14 +201,16 @@ TEST(OdometryGate, ChiSquareIsTheCorrectionInSigmasInTheGuessFrame) {
   const Pose2 delta(0.3, 0.0, 0.2);
   const Eigen::Matrix3d cov = pipeline::OdometryCovariance(delta, OdometryNoise{});
   const Eigen::Matrix3d info = pipeline::SafeInverse(cov);
-  const Pose2 guess(2.0, -1.0, 2.5);
   const double sx = std::sqrt(cov(0, 0)), sth = std::sqrt(cov(2, 2));
-  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(3.0 * sx, 0.0, 0.0), info), 9.0, 1e-9);
-  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, -2.0 * sx, 0.0), info), 4.0, 1e-9);
-  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 5.0 * sth), info), 25.0, 1e-9);
-  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 2.0 * std::numbers::pi - 5.0 * sth), info),
-              25.0, 1e-6);
-  EXPECT_NEAR(pipeline::OdometryChi2(guess, guess, info), 0.0, 1e-12);
+  for (double heading : {2.5, 0.0, -3.0}) {
+    const Pose2 guess(2.0, -1.0, heading);
+    EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(3.0 * sx, 0.0, 0.0), info), 9.0, 1e-9);
+    EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, -2.0 * sx, 0.0), info), 4.0, 1e-9);
+    EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 5.0 * sth), info), 25.0, 1e-9);
+    EXPECT_NEAR(pipeline::OdometryChi2(guess, guess * Pose2(0.0, 0.0, 2.0 * std::numbers::pi - 5.0 * sth), info),
+                25.0, 1e-6);
+    EXPECT_NEAR(pipeline::OdometryChi2(guess, guess, info), 0.0, 1e-12);
+  }
 }
 
 TEST(SearchWindow, PerAxisInTheCandidatesFrameAndHeadingWrapped) {
