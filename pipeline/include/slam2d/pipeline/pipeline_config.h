@@ -47,7 +47,7 @@ struct LocalMapOptions {
 /// odometry, a poor match still carries the confidence of a hundred points, and on Intel's
 /// stretch of timestamps stepping back at t = 2259-2264 s a dozen poor matches in a row
 /// (RMSE 0.15-0.19 m, corrections up to 0.15 rad on steps of a few centimetres) turned the
-/// trajectory by 10 degrees (tracking alone: 1.8), enough for a later large loop to fall
+/// trajectory by 9.8 degrees (tracking alone: 1.7), enough for a later large loop to fall
 /// outside its search window.
 /// A poor match that odometry can explain (the first scan after a long gap, half overlapping)
 /// is still fused. Off by default: over 20 draws it keeps every Intel draw of tracking's
