@@ -138,6 +138,7 @@ std::vector<Entry> Entries(PipelineConfig& c) {
   icp.insert(icp.end(), recovery.begin(), recovery.end());
   const std::vector<Entry> recovery_grid = GridEntries("tracking_recovery", tr.grid, "of that search");
   icp.insert(icp.end(), recovery_grid.begin(), recovery_grid.end());
+  icp.push_back({"tracking_polish", "good_match_point_to_point_weight", &c.tracking_polish.good_match_point_to_point_weight, "point-to-point weight of a second polish of a tracking match whose RMSE is at most tracking_recovery.max_rmse (negative = off)", -1, 100});
   const std::vector<Entry> loop = IcpEntries("loop_icp", c.loop_icp);
   icp.insert(icp.end(), loop.begin(), loop.end());
   entries.insert(entries.begin() + pos, icp.begin(), icp.end());

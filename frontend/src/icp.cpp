@@ -167,7 +167,43 @@ IcpResult Fail(IcpResult r, IcpStatus status, std::string message) {
   return r;
 }
 
+// The match's pose, inliers, RMSE, information and degeneracy at T, from its pairs there.
+void Score(const PointCloud2& source, const KdTree2& target, const Pose2& T,
+           const std::vector<Correspondence>& pairs, const IcpOptions& options,
+           TargetNormals& normals, IcpResult& result) {
+  result.T_target_source = T;
+  result.inliers = pairs.size();
+  result.inlier_ratio = static_cast<double>(pairs.size()) / static_cast<double>(source.size());
+  const Eigen::Matrix2d R = T.rotation();
+  const Eigen::Vector2d t = T.translation();
+  double sum_sq = 0.0;
+  for (const Correspondence& c : pairs)
+    sum_sq += (R * source[c.source] + t - target.points()[c.target]).squaredNorm();
+  result.rmse = std::sqrt(sum_sq / static_cast<double>(pairs.size()));
+  result.information = PointToLineInformation(source, target, T, pairs, options, normals);
+  result.degeneracy = AnalyzeDegeneracy(result.information, options.degeneracy_ratio);
+}
+
 }  // namespace
+
+IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const IcpResult& match,
+                      double point_to_point_weight, const IcpOptions& options,
+                      TargetNormals* shared_normals) {
+  if (!match.converged || options.point_to_line_iterations <= 0) return match;
+  std::optional<TargetNormals> own_normals;
+  TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
+  IcpOptions o = options;
+  o.point_to_point_weight = point_to_point_weight;
+  CorrespondenceSearch search(source, target);
+  const Pose2 T = RefinePointToLine(source, target, match.T_target_source, match.final_gate,
+                                    o.point_to_line_iterations, o, &normals, &search);
+  const std::vector<Correspondence> pairs =
+      TrimCorrespondences(search.Find(T, match.final_gate), options.trim_fraction);
+  if (pairs.size() < std::max<std::size_t>(options.min_correspondences, 3)) return match;
+  IcpResult result = match;
+  Score(source, target, T, pairs, options, normals, result);
+  return result;
+}
 
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
                 const IcpOptions& options, TargetNormals* shared_normals) {
@@ -246,19 +282,7 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
                       std::to_string(result.final_gate) + " m after the point-to-line polish");
     }
   }
-  result.T_target_source = T;
-  result.inliers = pairs.size();
-  result.inlier_ratio = static_cast<double>(pairs.size()) / static_cast<double>(source.size());
-  {
-    const Eigen::Matrix2d R = T.rotation();
-    const Eigen::Vector2d t = T.translation();
-    double sum_sq = 0.0;
-    for (const Correspondence& c : pairs)
-      sum_sq += (R * source[c.source] + t - target.points()[c.target]).squaredNorm();
-    result.rmse = std::sqrt(sum_sq / static_cast<double>(pairs.size()));
-  }
-  result.information = PointToLineInformation(source, target, T, pairs, options, normals);
-  result.degeneracy = AnalyzeDegeneracy(result.information, options.degeneracy_ratio);
+  Score(source, target, T, pairs, options, normals, result);
 
   if (!result.converged) {
     result.status = IcpStatus::kMaxIterations;

@@ -41,6 +41,17 @@ void SlamPipeline::Impl::RebuildLocalMap() {
 
 IcpResult SlamPipeline::Impl::TrackScan(const PointCloud2& points, const Pose2& guess,
                                         double timestamp) {
+  const IcpResult r = MatchOrSearch(points, guess, timestamp);
+  const double w = config.tracking_polish.good_match_point_to_point_weight;
+  if (w < 0.0 || r.status != IcpStatus::kConverged || r.rmse > config.tracking_recovery.max_rmse) {
+    return r;
+  }
+  ++stats.tracking_polished_again;
+  return PolishAgain(points, *local_map, r, w, config.tracking_icp, &*local_map_normals);
+}
+
+IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pose2& guess,
+                                            double timestamp) {
   IcpResult r = Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals);
   const TrackingRecoveryOptions& ro = config.tracking_recovery;
   const bool poor = !UsableMatch(r) || r.rmse > ro.max_rmse;

@@ -95,9 +95,12 @@ struct SlamPipeline::Impl {
 
   void RebuildLocalMap();
 
-  /// Tracking's match of `points` against the local map from `guess`, re-searched by the
-  /// correlative matcher when poor (TrackingRecoveryOptions).
+  /// Tracking's match of `points` against the local map from `guess`: MatchOrSearch, then a
+  /// good match polished again (TrackingPolishOptions).
   IcpResult TrackScan(const PointCloud2& points, const Pose2& guess, double timestamp);
+  /// ICP against the local map from `guess`, re-searched by the correlative matcher when
+  /// poor (TrackingRecoveryOptions).
+  IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, double timestamp);
 
   void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
                    const Pose2& T_world);

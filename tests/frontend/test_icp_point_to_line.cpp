@@ -85,6 +85,49 @@ TEST(PointToLine, AlignPolishesItsConvergedPose) {
   EXPECT_LT(polished.rmse, 0.06);  // point-to-point RMSE: half the 10 cm sample spacing at most
 }
 
+TEST(PolishAgain, ReachesWhatAlignWithTheLighterWeightReachesAndScoresItThere) {
+  const InterleavedRoom room;
+  const KdTree2 tree(room.target);
+  const Pose2 guess = room.truth * Pose2(0.08, -0.04, 0.02);
+  IcpOptions heavy;
+  heavy.point_to_line_iterations = 10;
+  heavy.point_to_point_weight = 0.3;
+  IcpOptions light = heavy;
+  light.point_to_point_weight = 0.05;
+  const IcpResult first = Align(room.source, tree, guess, heavy);
+  const IcpResult direct = Align(room.source, tree, guess, light);
+  ASSERT_TRUE(first.converged && direct.converged) << first << direct;
+  const IcpResult again = PolishAgain(room.source, tree, first, 0.05, heavy);
+  ASSERT_TRUE(again.converged) << again;
+  // The same minimum by two routes (both polishes stop on steps below 1e-4).
+  EXPECT_LT(TranslationError(again.T_target_source, direct.T_target_source), 3e-4);
+  EXPECT_LT(std::abs(NormalizeAngle(again.T_target_source.theta() - direct.T_target_source.theta())), 3e-4);
+  // Lighter is nearer the truth here: the samples interleave along every wall.
+  EXPECT_LT(TranslationError(again.T_target_source, room.truth),
+            TranslationError(first.T_target_source, room.truth));
+  std::printf("again - direct %.1e m; error to truth: weight 0.3 %.2e m, again %.2e m\n",
+              TranslationError(again.T_target_source, direct.T_target_source),
+              TranslationError(first.T_target_source, room.truth),
+              TranslationError(again.T_target_source, room.truth));
+  // Scored at its own pose: the match Align reports there.
+  EXPECT_NEAR(again.rmse, direct.rmse, 1e-3);
+  EXPECT_EQ(again.inliers, direct.inliers);
+  EXPECT_LT((again.information - direct.information).norm(), 0.01 * direct.information.norm());
+}
+
+TEST(PolishAgain, LeavesAMatchThatDidNotConverge) {
+  const InterleavedRoom room;
+  const KdTree2 tree(room.target);
+  IcpOptions o;
+  o.point_to_line_iterations = 10;
+  o.max_iterations = 1;  // stops before converging: kMaxIterations, no polish
+  const IcpResult r = Align(room.source, tree, room.truth * Pose2(0.2, 0.1, 0.05), o);
+  ASSERT_EQ(r.status, IcpStatus::kMaxIterations) << r;
+  const IcpResult again = PolishAgain(room.source, tree, r, 0.0, o);
+  EXPECT_EQ(again.T_target_source.vector(), r.T_target_source.vector());
+  EXPECT_EQ(again.rmse, r.rmse);
+}
+
 TEST(PointToLine, HoldsTheCorridorAxisWherePointToLineSeesNothing) {
   // Two parallel 30 m walls: point-to-line has no information along them. The polish must
   // fix the lateral offset and heading and leave the along-axis position where it was.

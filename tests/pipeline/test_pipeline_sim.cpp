@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <numbers>
 
@@ -118,6 +119,38 @@ TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {
   const AteResult odom = ComputeAte(OdometryOf(sim.scans), sim.ground_truth);
   // Along the corridor only odometry constrains the motion: no worse than it, within margin.
   EXPECT_LT(slam.translation.rmse, 1.5 * odom.translation.rmse + 0.05);
+}
+
+/// Path length over every tenth scan (the steps between them are metres of corridor, so the
+/// scan-to-scan jitter does not add up).
+double PathLength(const Trajectory& t) {
+  double length = 0.0;
+  for (std::size_t i = 10; i < t.size(); i += 10) {
+    length += (t[i].pose.translation() - t[i - 10].pose.translation()).norm();
+  }
+  return length;
+}
+
+TEST(PipelineSim, GoodMatchesPolishedAgainKeepTheTrackedLength) {
+  // The building world's long corridors, tracking alone (no loop closure to hide drift): the
+  // polish's point-to-point term pulls every step towards no motion; a good match polished
+  // again with the lighter weight (TrackingPolishOptions) keeps most of the length.
+  const auto sim = SimulateWorld("building", 3000, 3);
+  PipelineConfig config = DefaultPipelineConfig();
+  config.loop_closure.enabled = false;
+  config.tracking_polish.good_match_point_to_point_weight = 0.1;
+  const RunResult polished = RunPipeline(sim.scans, config);
+  config.tracking_polish.good_match_point_to_point_weight = -1.0;
+  const RunResult once = RunPipeline(sim.scans, config);
+  const double truth = PathLength(sim.ground_truth);
+  const double ratio_polished = PathLength(polished.trajectory) / truth;
+  const double ratio_once = PathLength(once.trajectory) / truth;
+  std::printf("tracked length / true length over %.0f m: polished again %.4f, once %.4f\n", truth,
+              ratio_polished, ratio_once);
+  EXPECT_GT(polished.stats.tracking_polished_again, sim.scans.size() / 2);
+  EXPECT_EQ(once.stats.tracking_polished_again, 0u);
+  EXPECT_LT(std::abs(ratio_polished - 1.0), std::abs(ratio_once - 1.0));
+  EXPECT_LT(std::abs(ratio_polished - 1.0), 0.005);
 }
 
 TEST(PipelineDegraded, NoUsableScanIsAClearError) {

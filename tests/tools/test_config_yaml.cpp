@@ -61,6 +61,15 @@ TEST(ConfigYaml, TrackingRecoveryAreKeys) {
                    DefaultPipelineConfig().tracking_recovery.linear_window);
 }
 
+TEST(ConfigYaml, TrackingPolishIsAKeyAndNegativeTurnsItOff) {
+  const PipelineConfig c = ReadPipelineConfig(
+      Write("polish.yaml", "tracking_polish:\n  good_match_point_to_point_weight: -1\n"));
+  EXPECT_DOUBLE_EQ(c.tracking_polish.good_match_point_to_point_weight, -1.0);
+  EXPECT_THROW(ReadPipelineConfig(Write("polish_bad.yaml",
+                                        "tracking_polish:\n  good_match_point_to_point_weight: -2\n")),
+               ParseError);
+}
+
 TEST(ConfigYaml, ChainGateIsAKey) {
   EXPECT_TRUE(DefaultPipelineConfig().loop_closure.chain_gate);
   const PipelineConfig c =

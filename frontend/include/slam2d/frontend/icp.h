@@ -225,6 +225,17 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
                         double gate, int iterations, const IcpOptions& options,
                         TargetNormals* normals = nullptr, CorrespondenceSearch* search = nullptr);
 
+/// `match` (a converged Align of `source` against `target` with `options`) polished again on
+/// the point-to-line error from its pose and final gate, with another point-to-point weight,
+/// and scored at the new pose (inliers, RMSE, information, degeneracy); the same pose as
+/// Align with that weight would reach from the same basin. A lighter weight keeps less of
+/// point-to-point's pull towards the target's samples (along a wall seen at a grazing angle
+/// they lie a sample spacing behind the true correspondence). A match that did not converge,
+/// options without a polish, or too few pairs at the new pose: `match` unchanged.
+IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const IcpResult& match,
+                      double point_to_point_weight, const IcpOptions& options,
+                      TargetNormals* normals = nullptr);
+
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
 /// and may be shared by many calls. No state is kept between calls, except the target's
 /// normals in `normals` when given (they must serve `target` and the options' neighbourhood;

@@ -68,6 +68,24 @@ struct TrackingRecoveryOptions {
   LikelihoodGridOptions grid{.levels = 4};
 };
 
+/// A second, lighter point-to-line polish of a good tracking match (PolishAgain). The polish's
+/// point-to-point term pulls the pose towards the local map's samples, which along a wall
+/// seen at a grazing angle lie up to a sample spacing behind the true correspondence: it
+/// biases each step towards no motion (tracking alone measured 0.9906 of the building world's
+/// path length, 0.9985 polished again: PipelineSim.GoodMatchesPolishedAgainKeepTheTrackedLength).
+/// A lighter weight for every match lets a poor one slide where the point-to-line error is
+/// flat, so the first polish keeps tracking_icp's weight and only a match whose RMSE is then
+/// at most tracking_recovery.max_rmse is polished again with this one. Over 35 keyframe draws
+/// (bench/RESULTS.md, eighth session) it is better on Intel (median 0.0151 -> 0.0145 m, every
+/// draw), office (0.0071 -> 0.0055) and building (0.0124 -> 0.0083 m, ATE 0.095 -> 0.033 m)
+/// and no worse on ACES (0.0400 -> 0.0397) or, over 60 new worlds, the corridor. It lost a
+/// large loop in 3 of the 70 real-log runs; so did a change that should change nothing (the
+/// local map's voxel 0.05 -> 0.0501 m: Intel twice), so those losses are the defaults'
+/// knife-edge loops, not this polish's.
+struct TrackingPolishOptions {
+  double good_match_point_to_point_weight = 0.1;  ///< negative = no second polish
+};
+
 /// Noise of the wheel odometry between two poses, used where ICP is degenerate or fails:
 /// sigma_xy = translation_noise * distance + floor, sigma_theta = rotation_noise * |angle| +
 /// translation_rotation_noise * distance + floor.
@@ -164,6 +182,7 @@ struct PipelineConfig {
   LocalMapOptions local_map;
   IcpOptions tracking_icp;
   TrackingRecoveryOptions tracking_recovery;
+  TrackingPolishOptions tracking_polish;
   IcpOptions loop_icp;
   OdometryNoise odometry_noise;
   MatchNoiseFloor match_noise;
