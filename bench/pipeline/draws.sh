@@ -7,10 +7,12 @@
 # Usage: [DRAWS="0.235 0.24 ..."] bench/pipeline/draws.sh [SLAM2D_BINARY] [OUTDIR] [EXTRA_CONFIG_YAML]
 #   EXTRA_CONFIG_YAML: more config sections to apply to every draw (not `keyframes`).
 #   DRAWS: other keyframe thresholds (m) instead of the five above (a second, independent set).
-#   The sets bench/RESULTS.md uses, 25 draws in all: the default; "0.235 0.24 0.2425 0.2575
+#   The sets bench/RESULTS.md uses, 35 draws in all: the default; "0.235 0.24 0.2425 0.2575
 #   0.26"; "0.23 0.2375 0.2625 0.265 0.27"; "0.2315 0.2365 0.2415 0.2465 0.2515"; "0.2535
-#   0.2585 0.2635 0.2685 0.2735". A change that loses a large loop does so in a few draws of
-#   25, not in one run: compare two configurations set by set with paired.py.
+#   0.2585 0.2635 0.2685 0.2735"; "0.2305 0.2355 0.2405 0.2455 0.2505"; "0.2555 0.2605 0.2655
+#   0.2705 0.2755". A change that loses a large loop does so in a few draws of
+#   35, not in one run: compare two configurations set by set with paired.py, beside a change
+#   that should change nothing (e.g. local_map: {voxel_size: 0.0501}), which loses loops too.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 slam2d="${1:-$root/build/tools/slam2d}"
