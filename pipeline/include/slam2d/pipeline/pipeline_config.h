@@ -79,9 +79,9 @@ struct TrackingRecoveryOptions {
 /// (bench/RESULTS.md, eighth session) it is better on Intel (median 0.0151 -> 0.0145 m, every
 /// draw), office (0.0071 -> 0.0055) and building (0.0124 -> 0.0083 m, ATE 0.095 -> 0.033 m)
 /// and no worse on ACES (0.0400 -> 0.0397) or, over 60 new worlds, the corridor. It lost a
-/// large loop in 3 of the 70 real-log runs; so did a change that should change nothing (the
-/// local map's voxel 0.05 -> 0.0501 m: Intel twice), so those losses are the defaults'
-/// knife-edge loops, not this polish's.
+/// large loop in 3 of 105 runs (Intel, ACES, building); a change that should change nothing
+/// (the local map's voxel 0.05 -> 0.0501 m) loses 8 from the old defaults and 4 from the new,
+/// so those losses are the pipeline's knife-edge loops, not this polish's.
 struct TrackingPolishOptions {
   double good_match_point_to_point_weight = 0.1;  ///< negative = no second polish
 };
