@@ -188,13 +188,15 @@ void Score(const PointCloud2& source, const KdTree2& target, const Pose2& T,
 
 IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const IcpResult& match,
                       double point_to_point_weight, const IcpOptions& options,
-                      TargetNormals* shared_normals) {
+                      TargetNormals* shared_normals, CorrespondenceSearch* shared_search) {
   if (!match.converged || options.point_to_line_iterations <= 0) return match;
   std::optional<TargetNormals> own_normals;
   TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
   IcpOptions o = options;
   o.point_to_point_weight = point_to_point_weight;
-  CorrespondenceSearch search(source, target);
+  std::optional<CorrespondenceSearch> own_search;
+  CorrespondenceSearch& search =
+      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
   const Pose2 T = RefinePointToLine(source, target, match.T_target_source, match.final_gate,
                                     o.point_to_line_iterations, o, &normals, &search);
   const std::vector<Correspondence> pairs =
@@ -206,7 +208,8 @@ IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const Ic
 }
 
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
-                const IcpOptions& options, TargetNormals* shared_normals) {
+                const IcpOptions& options, TargetNormals* shared_normals,
+                CorrespondenceSearch* shared_search) {
   IcpResult result;
   result.T_target_source = guess;
   if (!guess.vector().allFinite()) {
@@ -231,7 +234,9 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
   double gate = options.max_correspondence_distance;
   double previous_mse = -1.0;
   std::vector<Correspondence> pairs;
-  CorrespondenceSearch search(source, target);
+  std::optional<CorrespondenceSearch> own_search;
+  CorrespondenceSearch& search =
+      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     result.iterations = iteration;

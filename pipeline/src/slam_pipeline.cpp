@@ -41,18 +41,21 @@ void SlamPipeline::Impl::RebuildLocalMap() {
 
 IcpResult SlamPipeline::Impl::TrackScan(const PointCloud2& points, const Pose2& guess,
                                         double timestamp) {
-  const IcpResult r = MatchOrSearch(points, guess, timestamp);
+  // The scan's nearest neighbours in the local map, searched again only where they can change.
+  CorrespondenceSearch search(points, *local_map);
+  const IcpResult r = MatchOrSearch(points, guess, timestamp, search);
   const double w = config.tracking_polish.good_match_point_to_point_weight;
   if (w < 0.0 || r.status != IcpStatus::kConverged || r.rmse > config.tracking_recovery.max_rmse) {
     return r;
   }
   ++stats.tracking_polished_again;
-  return PolishAgain(points, *local_map, r, w, config.tracking_icp, &*local_map_normals);
+  return PolishAgain(points, *local_map, r, w, config.tracking_icp, &*local_map_normals, &search);
 }
 
 IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pose2& guess,
-                                            double timestamp) {
-  IcpResult r = Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals);
+                                            double timestamp, CorrespondenceSearch& search) {
+  IcpResult r =
+      Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals, &search);
   const TrackingRecoveryOptions& ro = config.tracking_recovery;
   const bool poor = !UsableMatch(r) || r.rmse > ro.max_rmse;
   if (debug_tracking) {
@@ -77,8 +80,8 @@ IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pos
   co.angular_window = ro.angular_window;
   const CorrelativeResult cr = MatchCorrelative(points, *local_map_grid, guess, co);
   if (!cr.found) return r;
-  const IcpResult alt =
-      Align(points, *local_map, cr.T_target_source, config.tracking_icp, &*local_map_normals);
+  const IcpResult alt = Align(points, *local_map, cr.T_target_source, config.tracking_icp,
+                              &*local_map_normals, &search);
   if (debug_tracking) {
     const Eigen::Vector3d d = guess.between(alt.T_target_source).vector();
     std::fprintf(stderr, "  research score=%.2f usable=%d inl=%.2f rmse=%.3f d=[%.3f %.3f %.3f]\n",

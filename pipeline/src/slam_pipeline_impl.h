@@ -100,7 +100,8 @@ struct SlamPipeline::Impl {
   IcpResult TrackScan(const PointCloud2& points, const Pose2& guess, double timestamp);
   /// ICP against the local map from `guess`, re-searched by the correlative matcher when
   /// poor (TrackingRecoveryOptions).
-  IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, double timestamp);
+  IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, double timestamp,
+                          CorrespondenceSearch& search);
 
   void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
                    const Pose2& T_world);

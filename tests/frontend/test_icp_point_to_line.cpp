@@ -173,6 +173,26 @@ TEST(TargetNormals, SharedNormalsChangeNothing) {
             Align(room.source, tree, room.truth, wider).information);
 }
 
+TEST(CorrespondenceSearch, SharedAcrossMatchesOfOneScanChangesNothing) {
+  // Tracking shares one search between a scan's match, its re-search and its second polish.
+  const InterleavedRoom room;
+  const KdTree2 tree(room.target);
+  IcpOptions o;
+  o.point_to_line_iterations = 10;
+  CorrespondenceSearch search(room.source, tree);
+  for (const Pose2& d : {Pose2(), Pose2(0.1, 0.05, 0.02), Pose2(-0.08, 0.1, -0.03)}) {
+    const IcpResult fresh = Align(room.source, tree, room.truth * d, o);
+    const IcpResult shared = Align(room.source, tree, room.truth * d, o, nullptr, &search);
+    EXPECT_EQ(fresh.T_target_source.vector(), shared.T_target_source.vector());
+    EXPECT_EQ(fresh.information, shared.information);
+    EXPECT_EQ(fresh.inliers, shared.inliers);
+    const IcpResult again = PolishAgain(room.source, tree, fresh, 0.1, o);
+    const IcpResult again_shared = PolishAgain(room.source, tree, shared, 0.1, o, nullptr, &search);
+    EXPECT_EQ(again.T_target_source.vector(), again_shared.T_target_source.vector());
+    EXPECT_EQ(again.information, again_shared.information);
+  }
+}
+
 TEST(PointToLine, TooFewNormalsLeavesThePose) {
   PointCloud2 blob;
   for (int i = 0; i < 4; ++i) blob.emplace_back(0.01 * (i % 2), 0.01 * (i / 2));

@@ -234,13 +234,15 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
 /// options without a polish, or too few pairs at the new pose: `match` unchanged.
 IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const IcpResult& match,
                       double point_to_point_weight, const IcpOptions& options,
-                      TargetNormals* normals = nullptr);
+                      TargetNormals* normals = nullptr, CorrespondenceSearch* search = nullptr);
 
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
 /// and may be shared by many calls. No state is kept between calls, except the target's
 /// normals in `normals` when given (they must serve `target` and the options' neighbourhood;
-/// otherwise they are not used); the result is the same with or without them.
+/// otherwise they are not used), and what `search` (over this source and target, e.g. from an
+/// earlier match of the same scan) already found; the result is the same with or without them.
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
-                const IcpOptions& options = {}, TargetNormals* normals = nullptr);
+                const IcpOptions& options = {}, TargetNormals* normals = nullptr,
+                CorrespondenceSearch* search = nullptr);
 
 }  // namespace slam2d
