@@ -15,7 +15,7 @@ struct PipelineStats {
   std::size_t tracking_researched = 0;      ///< poor matches searched again (TrackingRecoveryOptions)
   std::size_t tracking_recovered = 0;       ///< ...and replaced by the re-search's better match
   std::size_t tracking_poor_placed_by_odometry = 0;  ///< ...or still poor, placed by odometry
-  std::size_t tracking_polished_again = 0;  ///< good matches polished again (TrackingPolishOptions)
+  std::size_t tracking_polished_again = 0;  ///< good matches given a second polish (TrackingPolishOptions)
   std::size_t degenerate_matches = 0;       ///< scans where ICP was degenerate (leaned on odometry)
   std::size_t empty_scans = 0;              ///< scans with too few valid points
   std::size_t sparse_scans = 0;             ///< enough points, but few beams returned (InputChecks)
