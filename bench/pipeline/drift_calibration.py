@@ -12,7 +12,9 @@ confident the chain is, in sigma (the square root of mean Mahalanobis^2 / 3, and
 heading z-score). The loop-closure search and gate use this covariance (times
 loop_closure.uncertainty_scale) to decide how far to look.
 
-Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF]
+Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E]]
+  A,B,C,E: extra noise to try on every edge before propagating, sigma_xy += A + B * distance
+  (m), sigma_theta += C + E * |angle| (rad): what a different match-noise model would predict.
 """
 import bisect
 import math
@@ -73,7 +75,13 @@ def adjoint(p):
     return [[c, -s, p[1]], [s, c, -p[0]], [0.0, 0.0, 1.0]]
 
 
+EXTRA = None
+
+
 def main():
+    global EXTRA
+    if len(sys.argv) > 4:
+        EXTRA = [float(v) for v in sys.argv[4].split(",")]
     out, relations_path = sys.argv[1], sys.argv[2]
     min_kf = int(sys.argv[3]) if len(sys.argv) > 3 else 10
     edges = {}  # to -> (measurement, covariance) of the sequential edge into it
@@ -87,7 +95,15 @@ def main():
         z = (float(f[3]), float(f[4]), float(f[5]))
         u = [float(v) for v in f[6:12]]
         info = [[u[0], u[1], u[2]], [u[1], u[3], u[4]], [u[2], u[4], u[5]]]
-        edges[j] = (z, inv3(info))
+        cov = inv3(info)
+        if EXTRA:
+            # Extra edge noise to try: sigma_xy += a + b * distance, sigma_theta += c + e * |angle|.
+            a, b, c, e = EXTRA
+            d = math.hypot(z[0], z[1])
+            cov[0][0] += (a + b * d) ** 2
+            cov[1][1] += (a + b * d) ** 2
+            cov[2][2] += (c + e * abs(z[2])) ** 2
+        edges[j] = (z, cov)
     traj = load_tum(f"{out}/trajectory.tum")
     kfs = load_tum(f"{out}/keyframes.tum")
     # Each scan's keyframe: the latest keyframe at or before it in file order.

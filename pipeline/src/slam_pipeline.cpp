@@ -60,9 +60,15 @@ IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pos
   const bool poor = !UsableMatch(r) || r.rmse > ro.max_rmse;
   if (debug_tracking) {
     const Eigen::Vector3d d = guess.between(r.T_target_source).vector();
-    std::fprintf(stderr, "track t=%.2f usable=%d it=%d inl=%.2f rmse=%.3f d=[%.3f %.3f %.3f]\n",
-                 timestamp - stats.first_timestamp, static_cast<int>(UsableMatch(r)),
-                 r.iterations, r.inlier_ratio, r.rmse, d.x(), d.y(), d.z());
+    // ratio, std, axis: the match's translation information ratio, and its weakest direction's
+    // sigma (m) and unit vector in the scan's frame (AnalyzeDegeneracy).
+    const Degeneracy& g = r.degeneracy;
+    std::fprintf(stderr,
+                 "track t=%.2f usable=%d it=%d inl=%.2f rmse=%.3f d=[%.3f %.3f %.3f] ratio=%.1f "
+                 "std=%.4f axis=[%.2f %.2f]\n",
+                 timestamp - stats.first_timestamp, static_cast<int>(UsableMatch(r)), r.iterations,
+                 r.inlier_ratio, r.rmse, d.x(), d.y(), d.z(), g.translation_ratio,
+                 g.weakest_translation_std, g.weakest_translation.x(), g.weakest_translation.y());
   }
   if (!ro.enabled || !poor) return r;
   ++stats.tracking_researched;
