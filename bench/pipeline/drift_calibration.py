@@ -16,9 +16,10 @@ Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E]]
   A,B,C,E: extra noise to try on every edge before propagating, sigma_xy += A + B * distance
   (m), sigma_theta += C + E * |angle| (rad): what a different match-noise model would predict.
 """
-import bisect
 import math
 import sys
+
+from relations_breakdown import read_relations
 
 
 def load_tum(path):
@@ -117,19 +118,13 @@ def main():
         index.setdefault(t, n)
     bins = [(min_kf, 30), (30, 100), (100, 300), (300, 10**9)]
     acc = {b: [0, 0.0, 0.0, 0.0, 0.0] for b in bins}  # n, sum m2, sum z_th^2, sum err_th^2, sum var_th
-    for line in open(relations_path):
-        f = line.split()
-        if len(f) < 8:
-            continue
-        t1, t2 = float(f[0]), float(f[1])
+    for _, t1, t2, rel_gt in read_relations(relations_path):
         if t1 not in index or t2 not in index:
             continue
         a, b = index[t1], index[t2]
         if a > b:
             a, b = b, a
-            rel_gt = inverse((float(f[2]), float(f[3]), float(f[7])))
-        else:
-            rel_gt = (float(f[2]), float(f[3]), float(f[7]))
+            rel_gt = inverse(rel_gt)
         k1, k2 = scan_kf[a], scan_kf[b]
         if k2 - k1 < min_kf or any(j not in edges for j in range(k1 + 1, k2 + 1)):
             continue
