@@ -6,7 +6,11 @@ odometry, and how the ground-truth relations differ from odometry (their resolut
 error of the short relations grouped by that difference, and the along-track motion of the
 trajectory and of odometry against the ground truth's on them (a scale check).
 
-Usage: relations_breakdown.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum
+Usage: relations_breakdown.py LOG.clf[.gz] RELATIONS TRAJECTORY.tum [T0 T1 [MIN_S]]
+  T0 T1: instead, list each relation with both scans in [T0, T1] (seconds from the log's first
+  scan) and at least MIN_S (default 50) apart: the trajectory's and raw odometry's translation
+  and heading errors on it (where a stretch of the trajectory went wrong, and whether odometry
+  did too).
 
 The error of one relation is the translation of E = (p1^-1 p2) rel^-1, as `slam2d eval` and
 Cartographer's compute_relations_metrics define it; the means it prints over all relations
@@ -72,11 +76,31 @@ def error(est, rel):
     return t, abs(math.degrees(math.atan2(math.sin(dth), math.cos(dth))))
 
 
+def list_stretch(odom, traj, relations, t0, t1, min_s):
+    """The relations inside [t0, t1] (relative seconds), at least min_s apart."""
+    first = min(traj)
+    print("| t1 - t2 (s from the first scan) | trajectory m | trajectory deg | raw odometry m | raw odometry deg |")
+    print("|---|---|---|---|---|")
+    for n, a, b, rel in read_relations(relations):
+        if a not in traj or b not in traj or a not in odom or b not in odom:
+            sys.exit(f"{relations}:{n}: timestamp not in the log and the trajectory")
+        ra, rb = a - first, b - first
+        if not (t0 <= min(ra, rb) and max(ra, rb) <= t1 and abs(b - a) >= min_s):
+            continue
+        e = error(between(traj[a], traj[b]), rel)
+        o = error(between(odom[a], odom[b]), rel)
+        print(f"| {ra:.1f} - {rb:.1f} | {e[0]:.3f} | {e[1]:.2f} | {o[0]:.3f} | {o[1]:.2f} |")
+
+
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) not in (4, 6, 7):
         sys.exit(__doc__)
     odom = read_odometry(sys.argv[1])
     traj = read_tum(sys.argv[3])
+    if len(sys.argv) > 4:
+        min_s = float(sys.argv[6]) if len(sys.argv) > 6 else 50.0
+        list_stretch(odom, traj, sys.argv[2], float(sys.argv[4]), float(sys.argv[5]), min_s)
+        return
     rows = []
     for n, t1, t2, rel in read_relations(sys.argv[2]):
         if t1 not in traj or t2 not in traj or t1 not in odom or t2 not in odom:
