@@ -53,6 +53,18 @@ std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const
 CorrespondenceSearch::CorrespondenceSearch(const PointCloud2& source, const KdTree2& target)
     : source_(source), target_(target), cache_(source.size()) {}
 
+bool CorrespondenceSearch::Serves(const PointCloud2& source, const KdTree2& target) const {
+  return &source_ == &source && &target_ == &target;
+}
+
+CorrespondenceSearch& CorrespondenceSearch::SharedOrOwn(CorrespondenceSearch* shared,
+                                                        std::optional<CorrespondenceSearch>& own,
+                                                        const PointCloud2& source,
+                                                        const KdTree2& target) {
+  if (shared != nullptr && shared->Serves(source, target)) return *shared;
+  return own.emplace(source, target);
+}
+
 std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_source,
                                                        double max_distance) {
   const Eigen::Matrix2d R = T_target_source.rotation();
@@ -196,7 +208,7 @@ IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const Ic
   o.point_to_point_weight = point_to_point_weight;
   std::optional<CorrespondenceSearch> own_search;
   CorrespondenceSearch& search =
-      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
+      CorrespondenceSearch::SharedOrOwn(shared_search, own_search, source, target);
   const Pose2 T = RefinePointToLine(source, target, match.T_target_source, match.final_gate,
                                     o.point_to_line_iterations, o, &normals, &search);
   const std::vector<Correspondence> pairs =
@@ -236,7 +248,7 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
   std::vector<Correspondence> pairs;
   std::optional<CorrespondenceSearch> own_search;
   CorrespondenceSearch& search =
-      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
+      CorrespondenceSearch::SharedOrOwn(shared_search, own_search, source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     result.iterations = iteration;

@@ -20,7 +20,7 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
   TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
   std::optional<CorrespondenceSearch> own_search;
   CorrespondenceSearch& search =
-      shared_search != nullptr ? *shared_search : own_search.emplace(source, target);
+      CorrespondenceSearch::SharedOrOwn(shared_search, own_search, source, target);
   const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   Pose2 T = T_start;
   const double eps = options.point_to_point_weight;

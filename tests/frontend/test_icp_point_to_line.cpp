@@ -193,6 +193,26 @@ TEST(CorrespondenceSearch, SharedAcrossMatchesOfOneScanChangesNothing) {
   }
 }
 
+TEST(CorrespondenceSearch, ASearchOverAnotherScanIsNotUsed) {
+  // A search serves only the source and target it was made for; given for another scan it is
+  // left alone (as TargetNormals over another target), and the match is as without it.
+  const InterleavedRoom room;
+  const KdTree2 tree(room.target);
+  PointCloud2 other = room.source;
+  other.resize(other.size() / 2);
+  CorrespondenceSearch wrong(other, tree);
+  EXPECT_TRUE(wrong.Serves(other, tree));
+  EXPECT_FALSE(wrong.Serves(room.source, tree));
+  IcpOptions o;
+  o.point_to_line_iterations = 10;
+  const Pose2 guess = room.truth * Pose2(0.1, 0.05, 0.02);
+  const IcpResult fresh = Align(room.source, tree, guess, o);
+  const IcpResult given = Align(room.source, tree, guess, o, nullptr, &wrong);
+  EXPECT_EQ(fresh.T_target_source.vector(), given.T_target_source.vector());
+  EXPECT_EQ(fresh.information, given.information);
+  EXPECT_EQ(wrong.searches(), 0u);
+}
+
 TEST(PointToLine, TooFewNormalsLeavesThePose) {
   PointCloud2 blob;
   for (int i = 0; i < 4; ++i) blob.emplace_back(0.01 * (i % 2), 0.01 * (i / 2));

@@ -138,6 +138,12 @@ class CorrespondenceSearch {
   /// The same pairs, in the same order, as FindCorrespondences(source, target, T, max_distance).
   std::vector<Correspondence> Find(const Pose2& T_target_source, double max_distance);
   std::size_t searches() const { return searches_; }  ///< KD-tree queries made so far
+  /// Whether this search is over `source` and `target` (the same objects).
+  bool Serves(const PointCloud2& source, const KdTree2& target) const;
+  /// `shared` when it serves `source` and `target`, else a fresh search made in `own`.
+  static CorrespondenceSearch& SharedOrOwn(CorrespondenceSearch* shared,
+                                           std::optional<CorrespondenceSearch>& own,
+                                           const PointCloud2& source, const KdTree2& target);
 
  private:
   struct Entry {
@@ -239,8 +245,9 @@ IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const Ic
 /// Point-to-point ICP from `guess` (T_target_source). `target` is built once per target scan
 /// and may be shared by many calls. No state is kept between calls, except the target's
 /// normals in `normals` when given (they must serve `target` and the options' neighbourhood;
-/// otherwise they are not used), and what `search` (over this source and target, e.g. from an
-/// earlier match of the same scan) already found; the result is the same with or without them.
+/// otherwise they are not used), and what `search` already found when it is over this source and
+/// target (e.g. from an earlier match of the same scan; otherwise it is not used); the result
+/// is the same with or without them.
 IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
                 const IcpOptions& options = {}, TargetNormals* normals = nullptr,
                 CorrespondenceSearch* search = nullptr);
