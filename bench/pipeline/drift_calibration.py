@@ -13,6 +13,7 @@ heading z-score). The loop-closure search and gate use this covariance (times
 loop_closure.uncertainty_scale) to decide how far to look.
 
 Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E]]
+       drift_calibration.py --check   (the propagation against a Monte Carlo of a short chain)
   A,B,C,E: extra noise to try on every edge before propagating, sigma_xy += A + B * distance
   (m), sigma_theta += C + E * |angle| (rad): what a different match-noise model would predict.
 """
@@ -79,8 +80,53 @@ def adjoint(p):
 EXTRA = None
 
 
+def chain_covariance(edges, k1, k2):
+    """Covariance of the chain k1 -> k2 in k2's frame: the sum of Ad(P^-1) S Ad(P^-1)^T, with P
+    the rest of the chain after each edge (edges[j] = (measurement, covariance) into j)."""
+    cov = [[0.0] * 3 for _ in range(3)]
+    rest = (0.0, 0.0, 0.0)
+    for j in range(k2, k1, -1):
+        z, s = edges[j]
+        ad = adjoint(inverse(rest))
+        term = matmul(matmul(ad, s), transpose(ad))
+        cov = [[cov[r][c] + term[r][c] for c in range(3)] for r in range(3)]
+        rest = compose(z, rest)
+    return cov
+
+
+def check(samples=100000):
+    """Three edges perturbed on the right by independent Gaussian noise, composed: the sample
+    covariance of the end pose's error against chain_covariance, entry by entry."""
+    import random
+    rng = random.Random(1)
+    z = [(0.5, 0.1, 0.3), (0.4, -0.2, -0.5), (0.7, 0.05, 0.9)]
+    var = [(1e-4, 4e-4, 2e-4), (2e-4, 1e-4, 5e-4), (3e-4, 2e-4, 1e-4)]
+    edges = {j + 1: (z[j], [[var[j][r] if r == c else 0.0 for c in range(3)] for r in range(3)])
+             for j in range(3)}
+    predicted = chain_covariance(edges, 0, 3)
+    nominal = (0.0, 0.0, 0.0)
+    for zj in z:
+        nominal = compose(nominal, zj)
+    sample = [[0.0] * 3 for _ in range(3)]
+    for _ in range(samples):
+        p = (0.0, 0.0, 0.0)
+        for zj, vj in zip(z, var):
+            p = compose(p, compose(zj, tuple(rng.gauss(0.0, math.sqrt(v)) for v in vj)))
+        e = between(nominal, p)
+        for r in range(3):
+            for c in range(3):
+                sample[r][c] += e[r] * e[c] / samples
+    scale = max(abs(predicted[r][r]) for r in range(3))
+    worst = max(abs(predicted[r][c] - sample[r][c]) for r in range(3) for c in range(3)) / scale
+    print(f"propagated vs Monte Carlo ({samples} samples): largest difference {100 * worst:.2f} % "
+          "of the largest variance")
+    return worst < 0.02
+
+
 def main():
     global EXTRA
+    if sys.argv[1:] == ["--check"]:
+        sys.exit(0 if check() else 1)
     if len(sys.argv) > 4:
         EXTRA = [float(v) for v in sys.argv[4].split(",")]
     out, relations_path = sys.argv[1], sys.argv[2]
@@ -128,16 +174,7 @@ def main():
         k1, k2 = scan_kf[a], scan_kf[b]
         if k2 - k1 < min_kf or any(j not in edges for j in range(k1 + 1, k2 + 1)):
             continue
-        # Covariance of the chain k1 -> k2 in k2's frame: sum of Ad(P^-1) S Ad(P^-1)^T with P
-        # the rest of the chain after each edge.
-        cov = [[0.0] * 3 for _ in range(3)]
-        rest = (0.0, 0.0, 0.0)
-        for j in range(k2, k1, -1):
-            z, s = edges[j]
-            ad = adjoint(inverse(rest))
-            term = matmul(matmul(ad, s), transpose(ad))
-            cov = [[cov[r][c] + term[r][c] for c in range(3)] for r in range(3)]
-            rest = compose(z, rest)
+        cov = chain_covariance(edges, k1, k2)
         rel_est = between(traj[a][1], traj[b][1])
         e = between(rel_gt, rel_est)  # right error, in the second scan's frame
         ci = inv3(cov)

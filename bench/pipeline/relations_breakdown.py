@@ -109,7 +109,7 @@ def main():
         go = between(odom[t1], odom[t2])
         e, o = error(est, rel), error(go, rel)
         rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]),
-                     math.degrees(rel[2] - go[2]), rel[0], est[0], go[0]))
+                     math.degrees(rel[2] - go[2]), rel[0], est[0], go[0], rel[1], est[1]))
     n = len(rows)
     print(f"{n} relations: trajectory {statistics.mean(r[1][0] for r in rows):.4f} m / "
           f"{statistics.mean(r[1][1] for r in rows):.3f} deg, raw odometry "
@@ -142,6 +142,14 @@ def main():
         print(f"along-track motion / the ground truth's on the {len(moving)} short relations moving "
               f">= 0.2 m: trajectory {sum(math.copysign(r[6], r[5]) for r in moving) / truth:.4f}, "
               f"raw odometry {sum(math.copysign(r[7], r[5]) for r in moving) / truth:.4f}")
+        # A scale error shows in the mean; a spread only in the RMS (signed along the motion).
+        along = [(r[6] - r[5]) * math.copysign(1.0, r[5]) for r in moving]
+        along_odo = [(r[7] - r[5]) * math.copysign(1.0, r[5]) for r in moving]
+        lateral = [r[9] - r[8] for r in moving]
+        rms = lambda v: math.sqrt(statistics.mean(x * x for x in v))
+        print(f"... their along-track error: trajectory mean {1e3 * statistics.mean(along):+.1f} mm, "
+              f"RMS {1e2 * rms(along):.2f} cm; raw odometry mean {1e3 * statistics.mean(along_odo):+.1f} mm, "
+              f"RMS {1e2 * rms(along_odo):.2f} cm; the trajectory's lateral error RMS {1e2 * rms(lateral):.2f} cm")
     print("| ground truth - odometry, m (short relations) | relations | trajectory m | raw odometry m |")
     print("|---|---|---|---|")
     groups = collections.defaultdict(list)
