@@ -6,6 +6,7 @@ find_package(PCL 1.10 QUIET COMPONENTS common filters)
 
 add_library(slam2d_frontend STATIC
   src/correlative_matcher.cpp
+  src/free_space.cpp
   src/icp.cpp
   src/icp_information.cpp
   src/icp_point_to_line.cpp

@@ -176,6 +176,7 @@ void Run(const RunArgs& a) {
                    {"recovered_by_the_search", s.tracking_recovered},
                    {"poor_matches_placed_by_odometry", s.tracking_poor_placed_by_odometry},
                    {"good_matches_polished_again", s.tracking_polished_again},
+                   {"moved_points_left_out", s.moved_points},
                    {"degenerate_matches", s.degenerate_matches},
                    {"scans_with_too_few_points", s.empty_scans},
                    {"scans_with_few_returns", s.sparse_scans}};

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "slam2d/core/error.h"
@@ -22,6 +24,7 @@ struct SimulateArgs {
   bool no_gzip = false;
   bool list = false;
   double fov_deg = 180.0;
+  std::vector<double> follower;  ///< x, y of a person walking with the robot (sensor frame)
   sim::SimulationOptions options;
 };
 
@@ -38,6 +41,15 @@ void RunSimulate(const SimulateArgs& a) {
         "-90 deg + i * 180/(n-1 or n)); --fov-deg must be 180");
   }
   SimulationOptions o = a.options;
+  if (!a.follower.empty()) {
+    const Eigen::Vector2d at(a.follower[0], a.follower[1]);
+    if (!at.allFinite() || at.norm() <= o.lidar.person_radius) {
+      throw Error("simulate: --follower X,Y must be finite and farther than a person's radius (" +
+                  std::to_string(o.lidar.person_radius) + " m) from the sensor");
+    }
+    o.lidar.follower = true;
+    o.lidar.follower_offset = at;
+  }
   const LidarOptions flaser = FlaserLidar(o.lidar.beams, o.lidar.max_range);
   o.lidar.angle_min = flaser.angle_min;
   o.lidar.angle_increment = flaser.angle_increment;
@@ -121,6 +133,14 @@ void RegisterSimulateCommand(CLI::App& app) {
                   "per-beam probability of a random short return")
       ->capture_default_str();
   cmd->add_option("--people", o.lidar.people_per_scan, "expected people in view per scan")
+      ->capture_default_str();
+  cmd->add_option("--follower", args->follower,
+                  "X,Y: a person walking with the robot at this offset (m, sensor frame: x ahead, "
+                  "y left) on every scan")
+      ->expected(2)
+      ->delimiter(',');
+  cmd->add_option("--follower-after", o.follower_after,
+                  "s after the first scan: the follower joins then")
       ->capture_default_str();
   // Odometry (Thrun et al., Probabilistic Robotics, Table 5.6).
   cmd->add_option("--alpha1", o.odometry.alpha1, "rotation noise from rotation, rad^2/rad^2")

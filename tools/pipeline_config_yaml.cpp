@@ -139,6 +139,18 @@ std::vector<Entry> Entries(PipelineConfig& c) {
   const std::vector<Entry> recovery_grid = GridEntries("tracking_recovery", tr.grid, "of that search");
   icp.insert(icp.end(), recovery_grid.begin(), recovery_grid.end());
   icp.push_back({"tracking_polish", "good_match_point_to_point_weight", &c.tracking_polish.good_match_point_to_point_weight, "point-to-point weight of a second polish of a tracking match whose RMSE is at most tracking_recovery.max_rmse (negative = off)", -1, 100});
+  auto& df = c.dynamic_filter;
+  icp.push_back(
+      {"dynamic_filter", "enabled", &df.enabled,
+       "leave out of tracking and loop closure the scan points that the local map's keyframes saw "
+       "through (moved in since)"});
+  icp.push_back({"dynamic_filter", "margin", &df.points.margin,
+                 "m; both beams beside a point must end this much beyond it to see through it", 0,
+                 100});
+  icp.push_back(
+      {"dynamic_filter", "min_through", &df.points.min_through,
+       "keyframes that must see through a point (and more than hit it) for it to be left out", 1,
+       1000});
   const std::vector<Entry> loop = IcpEntries("loop_icp", c.loop_icp);
   icp.insert(icp.end(), loop.begin(), loop.end());
   entries.insert(entries.begin() + pos, icp.begin(), icp.end());

@@ -12,14 +12,18 @@ using pipeline::Seconds;
 using pipeline::UsableMatch;
 
 PointCloud2 SlamPipeline::Impl::MergeKeyframes(std::size_t first, std::size_t last,
-                                               const Pose2& T_frame_world, double radius) const {
+                                               const Pose2& T_frame_world, double radius,
+                                               bool with_moved) const {
   const double radius_sq = radius * radius;
   PointCloud2 merged;
   for (std::size_t k = first; k <= last; ++k) {
     const Pose2 T = T_frame_world * KeyframePose(k);
-    for (const auto& p : keyframes[k].points) {
-      const Eigen::Vector2d q = T * p;
-      if (q.squaredNorm() <= radius_sq) merged.push_back(q);
+    for (const PointCloud2* cloud : {&keyframes[k].points, &keyframes[k].moved_points}) {
+      if (cloud == &keyframes[k].moved_points && !with_moved) break;
+      for (const auto& p : *cloud) {
+        const Eigen::Vector2d q = T * p;
+        if (q.squaredNorm() <= radius_sq) merged.push_back(q);
+      }
     }
   }
   if (config.local_map.voxel_size > 0.0 && !merged.empty()) {
@@ -34,26 +38,28 @@ void SlamPipeline::Impl::RebuildLocalMap() {
   const std::size_t first = n > window ? n - window : 0;
   local_map_normals.reset();  // refers to the tree replaced next
   local_map_grid.reset();
-  local_map.emplace(MergeKeyframes(first, n - 1, Pose2(), std::numeric_limits<double>::infinity()));
+  local_map.emplace(
+      MergeKeyframes(first, n - 1, Pose2(), std::numeric_limits<double>::infinity(), true));
   local_map_normals.emplace(*local_map, config.tracking_icp.normal_neighbors,
                             config.tracking_icp.normal_radius);
 }
 
 IcpResult SlamPipeline::Impl::TrackScan(const PointCloud2& points, const Pose2& guess,
-                                        double timestamp) {
+                                        double timestamp, TrackingCounts& counts) {
   // The scan's nearest neighbours in the local map, searched again only where they can change.
   CorrespondenceSearch search(points, *local_map);
-  const IcpResult r = MatchOrSearch(points, guess, timestamp, search);
+  const IcpResult r = MatchOrSearch(points, guess, timestamp, search, counts);
   const double w = config.tracking_polish.good_match_point_to_point_weight;
   if (w < 0.0 || r.status != IcpStatus::kConverged || r.rmse > config.tracking_recovery.max_rmse) {
     return r;
   }
-  ++stats.tracking_polished_again;
+  ++counts.polished_again;
   return PolishAgain(points, *local_map, r, w, config.tracking_icp, &*local_map_normals, &search);
 }
 
 IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pose2& guess,
-                                            double timestamp, CorrespondenceSearch& search) {
+                                            double timestamp, CorrespondenceSearch& search,
+                                            TrackingCounts& counts) {
   IcpResult r =
       Align(points, *local_map, guess, config.tracking_icp, &*local_map_normals, &search);
   const TrackingRecoveryOptions& ro = config.tracking_recovery;
@@ -71,7 +77,7 @@ IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pos
                  g.weakest_translation_std, g.weakest_translation.x(), g.weakest_translation.y());
   }
   if (!ro.enabled || !poor) return r;
-  ++stats.tracking_researched;
+  ++counts.researched;
   if (!local_map_grid) {
     // The local map near the newest keyframe (the scan is within a keyframe step of it).
     const Eigen::Vector2d c = KeyframePose(keyframes.size() - 1).translation();
@@ -98,15 +104,41 @@ IcpResult SlamPipeline::Impl::MatchOrSearch(const PointCloud2& points, const Pos
   // ambiguity (a corridor's axis) placed elsewhere.
   if (UsableMatch(alt) && alt.rmse <= ro.max_rmse &&
       (!UsableMatch(r) || alt.inlier_ratio >= r.inlier_ratio)) {
-    ++stats.tracking_recovered;
+    ++counts.recovered;
     return alt;
   }
   return r;
 }
 
+std::optional<std::pair<PointCloud2, PointCloud2>> SlamPipeline::Impl::SplitMovedPoints(
+    const PointCloud2& points, const Pose2& T_world) {
+  const std::size_t n = keyframes.size();
+  const std::size_t window = static_cast<std::size_t>(config.local_map.keyframes);
+  std::vector<PlacedView> views;
+  for (std::size_t k = n > window ? n - window : 0; k < n; ++k) {
+    views.push_back({KeyframePose(k), &keyframes[k].view});
+  }
+  const std::vector<std::uint8_t> moved =
+      MovedPoints(points, T_world, views, config.dynamic_filter.points);
+  if (std::find(moved.begin(), moved.end(), 1) == moved.end()) return std::nullopt;
+  std::pair<PointCloud2, PointCloud2> split;  // kept, moved
+  split.first.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    (moved[i] ? split.second : split.first).push_back(points[i]);
+    if (moved[i] && debug_tracking) {
+      std::fprintf(stderr, "moved t=%.3f p=%.3f %.3f\n", last_timestamp, points[i].x(),
+                   points[i].y());
+    }
+  }
+  return split;
+}
+
 void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
-                                     const Pose2& T_world) {
+                                     PointCloud2 moved_points, const Pose2& T_world,
+                                     RangeView view) {
   Keyframe kf;
+  kf.moved_points = std::move(moved_points);
+  kf.view = std::move(view);
   kf.id = NodeId(static_cast<std::int64_t>(keyframes.size()));
   kf.scan_index = scan_index;
   kf.points = std::move(points);
@@ -207,7 +239,8 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
     last_odometry = scan.odometry;
     T_world_last = scan.odometry;
     last_match_usable = false;
-    AddKeyframe(index, scan.timestamp, std::move(points), T_world_last);
+    AddKeyframe(index, scan.timestamp, std::move(points), {}, T_world_last,
+                MakeRangeView(scan, std::numeric_limits<double>::infinity()));
     RebuildLocalMap();
     for (std::size_t i : pending_before_start) scans[i].keyframe = 0;
     scans.push_back({scan.timestamp, 0, Pose2()});
@@ -220,8 +253,26 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   const Pose2 guess = T_world_last * delta;
   Pose2 T_world = guess;
   last_match_usable = false;
+  PointCloud2 moved_points;
   if (enough) {
-    const IcpResult r = TrackScan(points, guess, scan.timestamp);
+    TrackingCounts counts;
+    IcpResult r = TrackScan(points, guess, scan.timestamp, counts);
+    // Moved points are told where a good match placed the scan: odometry's guess is too rough
+    // for it on a turn, and a poor match can be as wrong.
+    if (config.dynamic_filter.enabled && UsableMatch(r) &&
+        r.rmse <= config.tracking_recovery.max_rmse) {
+      auto split = SplitMovedPoints(points, r.T_target_source);
+      if (split && split->first.size() >= config.tracking_icp.min_points) {
+        stats.moved_points += split->second.size();
+        points = std::move(split->first);
+        moved_points = std::move(split->second);
+        counts = {};
+        r = TrackScan(points, guess, scan.timestamp, counts);
+      }
+    }
+    stats.tracking_researched += counts.researched;
+    stats.tracking_recovered += counts.recovered;
+    stats.tracking_polished_again += counts.polished_again;
     const bool usable = UsableMatch(r);
     Eigen::Matrix3d odo_info = Eigen::Matrix3d::Zero();
     if (usable) {
@@ -260,7 +311,8 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   const Pose2 since_kf = KeyframePose(keyframes.size() - 1).between(T_world);
   if (enough && (since_kf.translation().norm() >= config.keyframes.min_translation ||
                  std::abs(since_kf.theta()) >= config.keyframes.min_rotation)) {
-    AddKeyframe(index, scan.timestamp, std::move(points), T_world);
+    AddKeyframe(index, scan.timestamp, std::move(points), std::move(moved_points), T_world,
+                MakeRangeView(scan, std::numeric_limits<double>::infinity()));
     RebuildLocalMap();
     SearchLoopClosures();
   }

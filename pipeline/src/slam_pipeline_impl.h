@@ -11,11 +11,13 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motion_model.h"
 #include "slam2d/backend/incremental_optimizer.h"
 #include "slam2d/frontend/correlative_matcher.h"
+#include "slam2d/frontend/free_space.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/kd_tree.h"
 #include "slam2d/pipeline/slam_pipeline.h"
@@ -33,6 +35,10 @@ struct Keyframe {
   NodeId id;
   std::size_t scan_index = 0;
   PointCloud2 points;          ///< robot frame, preprocessed
+  /// Its scan's points that earlier keyframes saw through (DynamicFilterOptions), robot frame:
+  /// in the local map, not in loop closure's matches.
+  PointCloud2 moved_points;
+  RangeView view;              ///< its scan's beams, for the dynamic filter
   double path_distance = 0.0;  ///< m travelled up to this keyframe
   /// Covariance of the chain edge into this keyframe (its frame; zero for the first).
   Eigen::Matrix3d edge_cov = Eigen::Matrix3d::Zero();
@@ -91,20 +97,31 @@ struct SlamPipeline::Impl {
   /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
   /// `radius` of that frame's origin, voxel-filtered.
   PointCloud2 MergeKeyframes(std::size_t first, std::size_t last, const Pose2& T_frame_world,
-                             double radius) const;
+                             double radius, bool with_moved = false) const;
 
   void RebuildLocalMap();
 
+  /// What one tracking match did, counted into PipelineStats for the match that is kept.
+  struct TrackingCounts {
+    std::size_t researched = 0, recovered = 0, polished_again = 0;
+  };
   /// Tracking's match of `points` against the local map from `guess`: MatchOrSearch, then a
   /// good match polished again (TrackingPolishOptions).
-  IcpResult TrackScan(const PointCloud2& points, const Pose2& guess, double timestamp);
+  IcpResult TrackScan(const PointCloud2& points, const Pose2& guess, double timestamp,
+                      TrackingCounts& counts);
   /// ICP against the local map from `guess`, re-searched by the correlative matcher when
   /// poor (TrackingRecoveryOptions).
   IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, double timestamp,
-                          CorrespondenceSearch& search);
+                          CorrespondenceSearch& search, TrackingCounts& counts);
 
   void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
-                   const Pose2& T_world);
+                   PointCloud2 moved_points, const Pose2& T_world, RangeView view);
+  /// The points of a scan placed at `T_world` that the local map's keyframes saw through
+  /// (DynamicFilterOptions) left out; empty when there are none.
+  /// `points` split into those the local map's keyframes saw through and the rest; nullopt
+  /// when none were.
+  std::optional<std::pair<PointCloud2, PointCloud2>> SplitMovedPoints(const PointCloud2& points,
+                                                                      const Pose2& T_world);
 
   /// A loop-closure candidate's submap, in the candidate's frame.
   PointCloud2 Submap(std::size_t center) const;

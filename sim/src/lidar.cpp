@@ -52,6 +52,10 @@ std::vector<float> SimulateScan(const RayCaster& caster, const Pose2& T_world_se
         rng.Uniform(0.5 + o.person_radius, std::max(0.5 + o.person_radius, o.person_max_distance));
     people.emplace_back(r * std::cos(a), r * std::sin(a));
   }
+  if (o.follower) {
+    const double jx = rng.Normal(), jy = rng.Normal();
+    people.push_back(o.follower_offset + o.follower_jitter * Eigen::Vector2d(jx, jy));
+  }
   const Eigen::Vector2d origin = T_world_sensor.translation();
   const double no_return = o.max_range;
   const double max_valid = o.max_range - 0.02;

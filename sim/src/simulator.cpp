@@ -63,7 +63,14 @@ SimulationResult Simulate(const World& world, const SimulationOptions& options) 
     scan.angle_min = options.lidar.angle_min;
     scan.angle_increment = options.lidar.angle_increment;
     scan.max_range = options.lidar.max_range;
-    scan.ranges = SimulateScan(caster, truth[k].pose, options.lidar, lidar_rng);
+    if (!options.lidar.follower ||
+        truth[k].timestamp - truth[0].timestamp >= options.follower_after) {
+      scan.ranges = SimulateScan(caster, truth[k].pose, options.lidar, lidar_rng);
+    } else {
+      LidarOptions alone = options.lidar;
+      alone.follower = false;
+      scan.ranges = SimulateScan(caster, truth[k].pose, alone, lidar_rng);
+    }
     scan.pose = odom[k];
     scan.odometry = odom[k];
     scan.sensor = "FLASER";
@@ -134,7 +141,13 @@ std::string DescribeSimulation(const std::string& world_name, const SimulationOp
       o.lidar.spurious_probability, o.lidar.people_per_scan, o.odometry.alpha1, o.odometry.alpha2,
       o.odometry.alpha3, o.odometry.alpha4, o.odometry.translation_scale, o.odometry.rotation_scale,
       o.max_scans);
-  return buf;
+  std::string d = buf;
+  if (o.lidar.follower) {
+    std::snprintf(buf, sizeof buf, " follower=%g,%g follower_after=%g", o.lidar.follower_offset.x(),
+                  o.lidar.follower_offset.y(), o.follower_after);
+    d += buf;
+  }
+  return d;
 }
 
 SimulationStats ComputeStats(const SimulationResult& r, double max_range) {

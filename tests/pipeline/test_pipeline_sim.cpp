@@ -20,8 +20,8 @@
 namespace slam2d {
 namespace {
 
-sim::SimulationResult SimulateWorld(const std::string& world, std::size_t max_scans, std::uint64_t seed) {
-  sim::SimulationOptions options;
+sim::SimulationResult SimulateWorld(const std::string& world, std::size_t max_scans,
+                                    std::uint64_t seed, sim::SimulationOptions options = {}) {
   options.seed = seed;
   options.max_scans = max_scans;
   return sim::Simulate(sim::BuiltinWorld(world), options);
@@ -193,6 +193,36 @@ TEST(PipelineDegraded, StandingStillMakesNoKeyframes) {
   const RunResult run = RunPipeline(scans);
   EXPECT_EQ(run.stats.keyframes, 1u);
   for (const StampedPose& p : run.trajectory) EXPECT_TRUE(p.pose.isApprox(scans.front().odometry, 1e-3));
+}
+
+TEST(PipelineSim, APersonWalkingWithTheRobotIsLeftOutOfTracking) {
+  // Along the corridor world (no feature along its axis) a person joins the robot after 20 s
+  // and walks beside it (LidarOptions::follower): the one thing that fixes the motion along
+  // the axis, and it fixes it to none. Tracking alone: with the dynamic filter the person's
+  // points are seen where the earlier keyframes saw through, are left out, and the motion
+  // along the axis comes from odometry; without it tracking stops with the person.
+  sim::SimulationOptions options;
+  options.lidar.follower = true;
+  options.lidar.follower_offset = {1.2, 0.6};
+  options.follower_after = 20.0;
+  const auto sim = SimulateWorld("corridor", 1200, 5, options);
+  PipelineConfig config = DefaultPipelineConfig();
+  config.loop_closure.enabled = false;
+  const RunResult filtered = RunPipeline(sim.scans, config);
+  config.dynamic_filter.enabled = false;
+  const RunResult unfiltered = RunPipeline(sim.scans, config);
+  const double truth = PathLength(sim.ground_truth);
+  const double ratio_filtered = PathLength(filtered.trajectory) / truth;
+  const double ratio_unfiltered = PathLength(unfiltered.trajectory) / truth;
+  std::printf(
+      "tracked length / true length over %.0f m: filtered %.4f (%zu points left out), "
+      "unfiltered %.4f\n",
+      truth, ratio_filtered, filtered.stats.moved_points, ratio_unfiltered);
+  EXPECT_EQ(unfiltered.stats.moved_points, 0u);
+  // The person is some 10 points a scan on the 1000 scans after it joined.
+  EXPECT_GT(filtered.stats.moved_points, 5000u);
+  EXPECT_LT(std::abs(ratio_filtered - 1.0), 0.02);
+  EXPECT_LT(ratio_unfiltered, 0.5);
 }
 
 }  // namespace

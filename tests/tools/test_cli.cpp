@@ -69,6 +69,7 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   EXPECT_EQ(report["input_issues"]["time_gaps"].get<int>(), 0);
   EXPECT_LT(report["input_issues"]["longest_time_gap_s"].get<double>(), 1.0);
   EXPECT_EQ(report["tracking"]["scans_with_few_returns"].get<int>(), 0);
+  EXPECT_TRUE(report["tracking"].contains("moved_points_left_out"));
   // No temporary files left beside the outputs.
   for (const auto& e : fs::directory_iterator(out / "result")) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
@@ -171,6 +172,22 @@ TEST(Cli, BadInputExitsNonZeroNamingFileAndLine) {
   EXPECT_EQ(lenient.code, 1);  // skips the bad line, then: no laser records
   EXPECT_NE(lenient.output.find("no laser records"), std::string::npos) << lenient.output;
   EXPECT_FALSE(fs::exists(dir / "o2" / "trajectory.tum"));
+}
+
+TEST(Cli, SimulateAddsAFollowerAndRejectsOneInsideTheSensor) {
+  const fs::path dir = TempDir("follower");
+  const RunResult r = RunSlam2d("simulate --world corridor --out " + (dir / "w").string() +
+                                " --follower 1.2,0.6 --follower-after 5 --no-gzip");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(dir / "w" / "log.clf");
+  std::string header, line;
+  while (std::getline(in, line) && line.rfind('#', 0) == 0) header += line;
+  EXPECT_NE(header.find("follower=1.2,0.6 follower_after=5"), std::string::npos) << header;
+  const RunResult bad =
+      RunSlam2d("simulate --world corridor --out " + (dir / "bad").string() + " --follower 0.1,0");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("--follower X,Y must be"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "log.clf.gz"));
 }
 
 TEST(Cli, OptimizeWritesAGraph) {

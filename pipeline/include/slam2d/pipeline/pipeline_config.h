@@ -5,6 +5,7 @@
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/robust_kernel.h"
 #include "slam2d/frontend/correlative_matcher.h"
+#include "slam2d/frontend/free_space.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
 
@@ -175,6 +176,26 @@ struct LoopClosureOptions {
   RobustKernel kernel{RobustKernelType::kDcs, 10.0};
 };
 
+/// Points of a scan that the local map's keyframes saw through (MovedPoints) are left out of
+/// tracking and of the keyframe made from the scan: something moved in there since. On ACES
+/// an operator walks a metre ahead and to the left of the robot through its corridors; where
+/// the walls fix nothing along a corridor, those few points fix the motion along it, to none:
+/// tracking alone moved 2.04 m where odometry moved 2.54 m over t = 1006-1011 s, and loop
+/// closure then had 1.6 m to correct. The scan is tracked first with all its points; the
+/// points are told where that match placed it, when it is good (usable, RMSE at most
+/// tracking_recovery.max_rmse: odometry's guess is too rough on a turn, a poor match can be as
+/// wrong); and if any moved, it is tracked again from odometry's guess without them. The
+/// keyframe made from the scan keeps them apart: the local map holds them (what is still there
+/// a moment later), loop closure does not (it will not be there at a revisit). Over 35 keyframe
+/// draws (bench/RESULTS.md, tenth session): ACES 0.0397 -> 0.0385 m (median; the worst 0.1178
+/// -> 0.0420, no loop lost), Intel 0.0145 m (the worst 0.2489 -> 0.0148), the simulated worlds
+/// no worse. Leaving them out of the local map too cost the building world's ATE (0.031 ->
+/// 0.051 m); keeping them in loop closure lost an ACES loop (0.45 m) and two of Intel's.
+struct DynamicFilterOptions {
+  bool enabled = true;
+  DynamicPointOptions points;
+};
+
 struct PipelineConfig {
   InputChecks input;
   PreprocessOptions preprocess;
@@ -183,6 +204,7 @@ struct PipelineConfig {
   IcpOptions tracking_icp;
   TrackingRecoveryOptions tracking_recovery;
   TrackingPolishOptions tracking_polish;
+  DynamicFilterOptions dynamic_filter;
   IcpOptions loop_icp;
   OdometryNoise odometry_noise;
   MatchNoiseFloor match_noise;

@@ -15,6 +15,8 @@ struct PipelineStats {
   std::size_t tracking_researched = 0;      ///< poor matches searched again (TrackingRecoveryOptions)
   std::size_t tracking_recovered = 0;       ///< ...and replaced by the re-search's better match
   std::size_t tracking_poor_placed_by_odometry = 0;  ///< ...or still poor, placed by odometry
+  /// Scan points left out of tracking and loop closure: seen through before (DynamicFilterOptions).
+  std::size_t moved_points = 0;
   std::size_t tracking_polished_again = 0;  ///< good matches given a second polish (TrackingPolishOptions)
   std::size_t degenerate_matches = 0;       ///< scans where ICP was degenerate (leaned on odometry)
   std::size_t empty_scans = 0;              ///< scans with too few valid points

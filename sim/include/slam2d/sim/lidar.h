@@ -26,6 +26,13 @@ struct LidarOptions {
   double people_per_scan = 0.05;     ///< expected people (discs) crossing the view per scan
   double person_radius = 0.2;        ///< m
   double person_max_distance = 6.0;  ///< m, people appear within this distance
+  /// A person walking with the robot (an operator beside it, as in ACES's corridors): on
+  /// every scan a disc of person_radius at follower_offset in the sensor frame, moved by
+  /// N(0, follower_jitter^2) per axis. The one thing in a long corridor that fixes the motion
+  /// along it, and it fixes it to none.
+  bool follower = false;
+  Eigen::Vector2d follower_offset{1.2, 1.0};  ///< m, sensor frame (x ahead, y left)
+  double follower_jitter = 0.03;              ///< m
   double range_resolution =
       0.01;  ///< m; readings are rounded to this, as a SICK LMS in cm mode (0 = none)
 };
@@ -36,10 +43,10 @@ LidarOptions FlaserLidar(std::size_t beams, double max_range = 30.0);
 
 /// One scan taken from the sensor pose `T_world_sensor`. True ranges come from `caster`; then,
 /// per beam, in this order: a person (a disc standing at a random spot within the field of
-/// view, drawn per scan) may occlude it; with `dropout_probability` it reads no return; with
-/// `spurious_probability` a random short return; otherwise true range + N(0, range_sigma^2),
-/// kept within [min_range, max_range - 2 cm] so that a real return never reads as "no return".
-/// Beams whose true range is >= max_range (or < min_range) read exactly max_range.
+/// view, drawn per scan, or the follower) may occlude it; with `dropout_probability` it reads no
+/// return; with `spurious_probability` a random short return; otherwise true range + N(0,
+/// range_sigma^2), kept within [min_range, max_range - 2 cm] so that a real return never reads as
+/// "no return". Beams whose true range is >= max_range (or < min_range) read exactly max_range.
 std::vector<float> SimulateScan(const RayCaster& caster, const Pose2& T_world_sensor,
                                 const LidarOptions& options, Rng& rng);
 

@@ -29,6 +29,8 @@ struct SimulationOptions {
       100000000.0;  ///< s, ipc timestamp of the first scan (15 significant digits with 6 decimals)
   std::size_t max_scans = 0;  ///< stop after this many scans (0 = the whole tour)
   double grid_cell = 1.0;     ///< m, ray-casting grid cell
+  /// s after the first scan: the follower (LidarOptions::follower) joins the robot then.
+  double follower_after = 0.0;
 };
 
 struct SimulationResult {

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include "slam2d/frontend/free_space.h"
+
+#include <cmath>
+#include <limits>
+
+namespace slam2d {
+
+RangeView MakeRangeView(const LaserScan& scan, double max_range) {
+  RangeView v;
+  v.T_robot_sensor = scan.sensor_offset;
+  v.angle_min = scan.angle_min;
+  v.angle_increment = scan.angle_increment;
+  v.ranges.resize(scan.ranges.size());
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    v.ranges[i] = IsValidReading(scan, r) && r <= max_range
+                      ? static_cast<float>(r)
+                      : std::numeric_limits<float>::quiet_NaN();
+  }
+  return v;
+}
+
+namespace {
+
+/// Classify with the point already in the view's sensor frame.
+Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p, double margin) {
+  if (view.ranges.size() < 2 || !(view.angle_increment != 0.0)) return Seen::kUnknown;
+  const double range = p.norm();
+  const double f = (std::atan2(p.y(), p.x()) - view.angle_min) / view.angle_increment;
+  if (!(f >= 0.0) || f > static_cast<double>(view.ranges.size() - 1)) return Seen::kUnknown;
+  const std::size_t i0 = static_cast<std::size_t>(f);
+  const std::size_t i1 = std::min(i0 + 1, view.ranges.size() - 1);
+  const double r0 = view.ranges[i0], r1 = view.ranges[i1];
+  if (std::isnan(r0) || std::isnan(r1)) return Seen::kUnknown;
+  if (std::min(r0, r1) > range + margin) return Seen::kThrough;
+  if (std::abs(r0 - range) <= margin || std::abs(r1 - range) <= margin) return Seen::kHit;
+  return Seen::kUnknown;
+}
+
+}  // namespace
+
+Seen Classify(const RangeView& view, const Eigen::Vector2d& p_robot, double margin) {
+  return ClassifyInSensorFrame(view, view.T_robot_sensor.inverse() * p_robot, margin);
+}
+
+std::vector<std::uint8_t> MovedPoints(const PointCloud2& points, const Pose2& T_frame_robot,
+                                      std::span<const PlacedView> views,
+                                      const DynamicPointOptions& options) {
+  std::vector<std::uint8_t> moved(points.size(), 0);
+  // Each view's sensor frame from the points' robot frame, as a matrix: no trigonometry per point.
+  std::vector<Eigen::Matrix2d> R(views.size());
+  std::vector<Eigen::Vector2d> t(views.size());
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    const Pose2 T =
+        views[k].view->T_robot_sensor.inverse() * views[k].T_frame_robot.inverse() * T_frame_robot;
+    R[k] = T.rotation();
+    t[k] = T.translation();
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    int through = 0, hit = 0;
+    // Stop once the views left cannot make it moved (most points: hit by the first half).
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      const int left = static_cast<int>(views.size() - k);
+      if (hit >= through + left) break;
+      switch (ClassifyInSensorFrame(*views[k].view, R[k] * points[i] + t[k], options.margin)) {
+        case Seen::kThrough:
+          ++through;
+          break;
+        case Seen::kHit:
+          ++hit;
+          break;
+        case Seen::kUnknown:
+          break;
+      }
+    }
+    moved[i] = through >= options.min_through && through > hit;
+  }
+  return moved;
+}
+
+}  // namespace slam2d
