@@ -33,10 +33,13 @@ enum class Seen : std::uint8_t {
 };
 
 /// A point is seen through only when both beams bracketing its bearing end more than `margin`
-/// (m) beyond its range: a surface through the point, at any angle, crosses one of the two no
-/// farther than the point, so no static surface is seen through. An object thinner than the
-/// beams' spacing can be (a table leg between two beams): such a point also needs fewer views
-/// that hit it than views that see through it (DynamicPointOptions).
+/// (m) beyond its range: a flat surface through the point that both beams reach, at any angle,
+/// meets one of them no farther than the point (to within range * increment^2 / 8, under a
+/// millimetre), so it is not seen through. What can be: a surface's end seen from the side (one
+/// beam passes it, the other meets the surface beyond the point: 27 of 54,300 points in
+/// Classify.StaticSurfacesAreNeverSeenThroughFromElsewhere) and an object thinner than the
+/// beams' spacing (a table leg between two beams). So MovedPoints also asks for several views,
+/// and for fewer views that hit the point than see through it.
 Seen Classify(const RangeView& view, const Eigen::Vector2d& p_robot, double margin);
 
 struct DynamicPointOptions {
