@@ -27,7 +27,13 @@ namespace {
 Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p, double margin) {
   if (view.ranges.size() < 2 || !(view.angle_increment != 0.0)) return Seen::kUnknown;
   const double range = p.norm();
-  const double f = (std::atan2(p.y(), p.x()) - view.angle_min) / view.angle_increment;
+  // The bearing from the first beam, turned the way the beams go, in [0, 2 pi): a scanner's
+  // beams may start anywhere (0 to 2 pi, or -pi/2 to pi/2) and run either way.
+  constexpr double kTwoPi = 6.283185307179586;
+  double from_first = std::atan2(p.y(), p.x()) - view.angle_min;
+  if (view.angle_increment < 0.0) from_first = -from_first;
+  from_first -= kTwoPi * std::floor(from_first / kTwoPi);
+  const double f = from_first / std::abs(view.angle_increment);
   if (!(f >= 0.0) || f > static_cast<double>(view.ranges.size() - 1)) return Seen::kUnknown;
   const std::size_t i0 = static_cast<std::size_t>(f);
   const std::size_t i1 = std::min(i0 + 1, view.ranges.size() - 1);

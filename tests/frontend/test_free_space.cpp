@@ -65,6 +65,31 @@ TEST(Classify, OpenSpaceIsSeenThroughAndWhatLiesBehindAWallIsNot) {
   EXPECT_EQ(Classify(mounted, {4.7, 2.0}, 0.05), Seen::kThrough);
 }
 
+TEST(Classify, BeamsMayStartAnywhereAndRunEitherWay) {
+  // A 360-degree scanner whose beams start at 0 and one whose beams run clockwise from +90
+  // degrees: points on every side of them, in front of a surrounding box, are seen through,
+  // and the box itself is hit.
+  World box;
+  testing::AddBox(box, -5.0, -5.0, 5.0, 5.0);
+  ScanSpec full;
+  full.beams = 360;
+  full.angle_min = 0.0;
+  full.angle_increment = 2.0 * std::numbers::pi / 360.0;
+  ScanSpec clockwise = FrontScanner();
+  clockwise.angle_min = std::numbers::pi / 2.0;
+  clockwise.angle_increment = -std::numbers::pi / 180.0;
+  const RangeView all_round = MakeRangeView(RayCastScan(box, Pose2(), full), 1e9);
+  const RangeView reversed = MakeRangeView(RayCastScan(box, Pose2(), clockwise), 1e9);
+  for (const Eigen::Vector2d& d : {Eigen::Vector2d(1, 0.1), Eigen::Vector2d(0.1, 1),
+                                   Eigen::Vector2d(-1, 0.1), Eigen::Vector2d(-0.1, -1)}) {
+    EXPECT_EQ(Classify(all_round, 2.0 * d.normalized(), 0.3), Seen::kThrough) << d.transpose();
+    EXPECT_EQ(Classify(all_round, 5.0 / d.cwiseAbs().maxCoeff() * d, 0.3), Seen::kHit)
+        << d.transpose();
+    const Seen front = d.x() > 0.0 ? Seen::kThrough : Seen::kUnknown;  // it looks ahead only
+    EXPECT_EQ(Classify(reversed, 2.0 * d.normalized(), 0.3), front) << d.transpose();
+  }
+}
+
 TEST(Classify, NoReturnSaysNothing) {
   World nothing;  // every beam reads "no return"
   const RangeView view = MakeRangeView(RayCastScan(nothing, Pose2(), FrontScanner()), 1e9);
