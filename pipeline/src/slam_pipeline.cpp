@@ -16,15 +16,16 @@ PointCloud2 SlamPipeline::Impl::MergeKeyframes(std::size_t first, std::size_t la
                                                bool with_moved) const {
   const double radius_sq = radius * radius;
   PointCloud2 merged;
+  auto add = [&](const PointCloud2& cloud, const Pose2& T) {
+    for (const auto& p : cloud) {
+      const Eigen::Vector2d q = T * p;
+      if (q.squaredNorm() <= radius_sq) merged.push_back(q);
+    }
+  };
   for (std::size_t k = first; k <= last; ++k) {
     const Pose2 T = T_frame_world * KeyframePose(k);
-    for (const PointCloud2* cloud : {&keyframes[k].points, &keyframes[k].moved_points}) {
-      if (cloud == &keyframes[k].moved_points && !with_moved) break;
-      for (const auto& p : *cloud) {
-        const Eigen::Vector2d q = T * p;
-        if (q.squaredNorm() <= radius_sq) merged.push_back(q);
-      }
-    }
+    add(keyframes[k].points, T);
+    if (with_moved) add(keyframes[k].moved_points, T);
   }
   if (config.local_map.voxel_size > 0.0 && !merged.empty()) {
     merged = VoxelDownsample(merged, config.local_map.voxel_size);

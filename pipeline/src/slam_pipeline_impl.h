@@ -95,7 +95,8 @@ struct SlamPipeline::Impl {
   Pose2 KeyframePose(std::size_t k) const { return optimizer.pose(keyframes[k].id); }
 
   /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
-  /// `radius` of that frame's origin, voxel-filtered.
+  /// `radius` of that frame's origin, voxel-filtered; with_moved adds their moved points
+  /// (the local map's, not loop closure's).
   PointCloud2 MergeKeyframes(std::size_t first, std::size_t last, const Pose2& T_frame_world,
                              double radius, bool with_moved = false) const;
 
