@@ -134,12 +134,13 @@ std::optional<std::pair<PointCloud2, PointCloud2>> SlamPipeline::Impl::SplitMove
   return split;
 }
 
-void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
-                                     PointCloud2 moved_points, const Pose2& T_world,
-                                     RangeView view) {
+void SlamPipeline::Impl::AddKeyframe(std::size_t scan_index, const LaserScan& scan,
+                                     PointCloud2 points, PointCloud2 moved_points,
+                                     const Pose2& T_world) {
+  const double timestamp = scan.timestamp;
   Keyframe kf;
   kf.moved_points = std::move(moved_points);
-  kf.view = std::move(view);
+  kf.view = MakeRangeView(scan, std::numeric_limits<double>::infinity());
   kf.id = NodeId(static_cast<std::int64_t>(keyframes.size()));
   kf.scan_index = scan_index;
   kf.points = std::move(points);
@@ -240,8 +241,7 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
     last_odometry = scan.odometry;
     T_world_last = scan.odometry;
     last_match_usable = false;
-    AddKeyframe(index, scan.timestamp, std::move(points), {}, T_world_last,
-                MakeRangeView(scan, std::numeric_limits<double>::infinity()));
+    AddKeyframe(index, scan, std::move(points), {}, T_world_last);
     RebuildLocalMap();
     for (std::size_t i : pending_before_start) scans[i].keyframe = 0;
     scans.push_back({scan.timestamp, 0, Pose2()});
@@ -312,8 +312,7 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   const Pose2 since_kf = KeyframePose(keyframes.size() - 1).between(T_world);
   if (enough && (since_kf.translation().norm() >= config.keyframes.min_translation ||
                  std::abs(since_kf.theta()) >= config.keyframes.min_rotation)) {
-    AddKeyframe(index, scan.timestamp, std::move(points), std::move(moved_points), T_world,
-                MakeRangeView(scan, std::numeric_limits<double>::infinity()));
+    AddKeyframe(index, scan, std::move(points), std::move(moved_points), T_world);
     RebuildLocalMap();
     SearchLoopClosures();
   }

@@ -115,8 +115,10 @@ struct SlamPipeline::Impl {
   IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, double timestamp,
                           CorrespondenceSearch& search, TrackingCounts& counts);
 
-  void AddKeyframe(std::size_t scan_index, double timestamp, PointCloud2 points,
-                   PointCloud2 moved_points, const Pose2& T_world, RangeView view);
+  /// A keyframe of `scan` (its `points` and, apart, its `moved_points`) at T_world, with the
+  /// chain edge from the previous one.
+  void AddKeyframe(std::size_t scan_index, const LaserScan& scan, PointCloud2 points,
+                   PointCloud2 moved_points, const Pose2& T_world);
   /// The points of a scan placed at `T_world` that the local map's keyframes saw through
   /// (DynamicFilterOptions) left out; empty when there are none.
   /// `points` split into those the local map's keyframes saw through and the rest; nullopt
