@@ -22,6 +22,7 @@
 #include "slam2d/core/line_reader.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/slam_pipeline.h"
+#include "verbose_observer.h"
 
 namespace slam2d::tools {
 namespace {
@@ -35,6 +36,7 @@ struct RunArgs {
   std::string config;
   bool print_config = false;
   bool strict = false;
+  bool verbose = false;
   bool no_map = false;
   bool map_keyframes_only = false;
   double resolution = 0.05;
@@ -100,6 +102,8 @@ void Run(const RunArgs& a) {
   CarmenReader reader(a.log, read_options);
   ProgressBar bar("slam2d run", ::isatty(STDERR_FILENO) == 1 ? CountScans(a.log) : 0);
   SlamPipeline pipeline(config);
+  VerboseObserver verbose(stderr);
+  if (a.verbose) pipeline.SetObserver(&verbose);
   std::vector<LaserScan> scans;  // kept for the map
   std::size_t bad_lines = 0;
   std::vector<std::string> bad_examples;
@@ -223,6 +227,8 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a->out, "Output directory (created if needed)");
   cmd->add_option("--config", a->config, "YAML config (see --print-config)")->check(CLI::ExistingFile);
   cmd->add_flag("--print-config", a->print_config, "Print the configuration (defaults, or --config merged) and exit");
+  cmd->add_flag("--verbose", a->verbose,
+                "Print every tracking match and loop-closure decision on stderr, one line each");
   cmd->add_flag("--strict", a->strict, "Stop at the first bad line instead of skipping it");
   cmd->add_flag("--no-map", a->no_map, "Skip the occupancy-grid outputs");
   cmd->add_flag("--map-keyframes-only", a->map_keyframes_only, "Build the map from keyframe scans only");

@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 slam2d_add_tests(slam2d_pipeline_tests
+  test_input_monitor.cpp
+  test_keyframe_graph.cpp
   test_motion_model.cpp
   test_pipeline_sim.cpp
   test_pipeline_degraded.cpp

@@ -9,6 +9,7 @@
 #include "slam2d/core/pose_graph.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/pipeline_config.h"
+#include "slam2d/pipeline/pipeline_observer.h"
 #include "slam2d/pipeline/pipeline_stats.h"
 
 namespace slam2d {
@@ -34,6 +35,9 @@ class SlamPipeline {
   SlamPipeline(const SlamPipeline&) = delete;
   SlamPipeline& operator=(const SlamPipeline&) = delete;
 
+  /// Installs an observer of the pipeline's decisions (not owned; nullptr removes it). It must
+  /// outlive the calls to AddScan and Finish.
+  void SetObserver(PipelineObserver* observer);
   /// Processes the next scan of the log.
   void AddScan(const LaserScan& scan);
   /// Runs the final optimisation. Call once after the last scan.

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+#include "keyframe_graph.h"
+
+#include "motion_model.h"
+#include "slam2d/frontend/preprocess.h"
+
+namespace slam2d::pipeline {
+
+KeyframeGraph::KeyframeGraph(const PipelineConfig& config)
+    : odometry_noise_(config.odometry_noise),
+      match_noise_(config.match_noise),
+      optimizer_(config.optimizer) {}
+
+void KeyframeGraph::Add(KeyframeInput input) {
+  Keyframe kf;
+  kf.moved_points = std::move(input.moved_points);
+  kf.view = std::move(input.view);
+  kf.id = NodeId(static_cast<std::int64_t>(keyframes_.size()));
+  kf.scan_index = input.scan_index;
+  kf.timestamp = input.timestamp;
+  kf.points = std::move(input.points);
+  kf.path_distance = input.path_distance;
+  optimizer_.AddNode(kf.id, input.T_world, input.timestamp);
+  if (keyframes_.empty()) {
+    optimizer_.SetFixed(kf.id);
+  } else {
+    const Keyframe& prev = keyframes_.back();
+    const Pose2 T_prev = optimizer_.pose(prev.id);
+    Edge e;
+    e.from = prev.id;
+    e.to = kf.id;
+    e.measurement = T_prev.between(input.T_world);
+    const Eigen::Matrix3d odo_info =
+        SafeInverse(OdometryCovariance(e.measurement, odometry_noise_));
+    const bool matched = input.match_information.has_value();
+    const Eigen::Matrix3d match_cov = matched
+                                          ? MatchCovariance(*input.match_information, match_noise_)
+                                          : Eigen::Matrix3d::Identity() * 1e4;
+    e.information = SafeInverse(match_cov) + odo_info;
+    e.information = 0.5 * (e.information + e.information.transpose());
+    e.kind = matched ? EdgeKind::kScanMatch : EdgeKind::kOdometry;
+    optimizer_.AddEdge(e);
+    kf.edge_cov = SafeInverse(e.information);
+    newest_cov_ = PropagateCovariance(newest_cov_, T_prev, e.measurement, kf.edge_cov);
+  }
+  keyframes_.push_back(std::move(kf));
+}
+
+void KeyframeGraph::AddLoopClosure(const Edge& edge, const LoopClosure& closure) {
+  optimizer_.AddEdge(edge);
+  closures_.push_back(closure);
+}
+
+void KeyframeGraph::Reoptimize() {
+  optimizer_.Optimize();
+  // The back end updates poses additively in the world frame: its marginal is world-frame.
+  newest_cov_ = optimizer_.MarginalCovariance(keyframes_.back().id);
+}
+
+void KeyframeGraph::Optimize(const OptimizerOptions& options) { optimizer_.Optimize(options); }
+
+PointCloud2 KeyframeGraph::Merge(std::size_t first, std::size_t last, const Pose2& T_frame_world,
+                                 double radius, double voxel_size, bool with_moved) const {
+  const double radius_sq = radius * radius;
+  PointCloud2 merged;
+  auto add = [&](const PointCloud2& cloud, const Pose2& T) {
+    for (const auto& p : cloud) {
+      const Eigen::Vector2d q = T * p;
+      if (q.squaredNorm() <= radius_sq) merged.push_back(q);
+    }
+  };
+  for (std::size_t k = first; k <= last; ++k) {
+    const Pose2 T = T_frame_world * pose(k);
+    add(keyframes_[k].points, T);
+    if (with_moved) add(keyframes_[k].moved_points, T);
+  }
+  if (voxel_size > 0.0 && !merged.empty()) merged = VoxelDownsample(merged, voxel_size);
+  return merged;
+}
+
+}  // namespace slam2d::pipeline

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// The keyframes and the back end: a pose-graph node per keyframe, the chain of scan-match
+// edges between consecutive keyframes, the loop-closure edges, and their optimisation.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "slam2d/backend/incremental_optimizer.h"
+#include "slam2d/frontend/free_space.h"
+#include "slam2d/frontend/point_cloud.h"
+#include "slam2d/pipeline/pipeline_config.h"
+#include "slam2d/pipeline/slam_pipeline.h"
+
+namespace slam2d::pipeline {
+
+struct Keyframe {
+  NodeId id;
+  std::size_t scan_index = 0;
+  double timestamp = 0.0;  ///< its scan's
+  PointCloud2 points;  ///< robot frame, preprocessed
+  /// Its scan's points that earlier keyframes saw through (DynamicFilterOptions), robot frame:
+  /// in the local map, not in loop closure's matches.
+  PointCloud2 moved_points;
+  RangeView view;              ///< its scan's beams, for the dynamic filter
+  double path_distance = 0.0;  ///< m travelled up to this keyframe
+  /// Covariance of the chain edge into this keyframe (its frame; zero for the first).
+  Eigen::Matrix3d edge_cov = Eigen::Matrix3d::Zero();
+};
+
+/// What a new keyframe is made of (KeyframeGraph::Add).
+struct KeyframeInput {
+  std::size_t scan_index = 0;
+  double timestamp = 0.0;
+  Pose2 T_world;  ///< where tracking placed it
+  PointCloud2 points, moved_points;
+  RangeView view;
+  double path_distance = 0.0;
+  /// The information of the scan match that placed it (IcpResult::information); none when
+  /// it was placed by odometry alone.
+  std::optional<Eigen::Matrix3d> match_information;
+};
+
+/// Keyframes in the order made, each a node of the back end's graph (node id = index).
+/// Keyframes are stored in a deque: references to them stay valid as keyframes are added.
+class KeyframeGraph {
+ public:
+  explicit KeyframeGraph(const PipelineConfig& config);
+
+  /// Adds a keyframe with the chain edge from the previous one: the scan match's information
+  /// (MatchCovariance, with its noise floor) plus odometry's over the same motion, or odometry's
+  /// alone (a kOdometry edge) without a match. The first keyframe is held fixed.
+  void Add(KeyframeInput input);
+  /// Adds an accepted loop closure's edge (kind kLoopClosure) and records it.
+  void AddLoopClosure(const Edge& edge, const LoopClosure& closure);
+
+  /// Re-optimises with the pipeline's optimiser options and updates the newest keyframe's
+  /// marginal covariance.
+  void Reoptimize();
+  /// Optimises with other options (the final optimisation); the marginal is not updated.
+  void Optimize(const OptimizerOptions& options);
+
+  std::size_t size() const { return keyframes_.size(); }
+  bool empty() const { return keyframes_.empty(); }
+  const Keyframe& operator[](std::size_t k) const { return keyframes_[k]; }
+  std::size_t newest() const { return keyframes_.size() - 1; }
+  Pose2 pose(std::size_t k) const { return optimizer_.pose(keyframes_[k].id); }
+  /// The newest keyframe's world-frame covariance: propagated along the chain since the last
+  /// re-optimisation, from the back end's marginal there.
+  const Eigen::Matrix3d& newest_covariance() const { return newest_cov_; }
+  const PoseGraph& graph() const { return optimizer_.graph(); }
+  const std::vector<LoopClosure>& closures() const { return closures_; }
+
+  /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
+  /// `radius` of that frame's origin, voxel-filtered (`voxel_size` > 0); with_moved adds their
+  /// moved points (the local map's, not loop closure's).
+  PointCloud2 Merge(std::size_t first, std::size_t last, const Pose2& T_frame_world,
+                    double radius, double voxel_size, bool with_moved = false) const;
+
+ private:
+  OdometryNoise odometry_noise_;
+  MatchNoiseFloor match_noise_;
+  IncrementalOptimizer optimizer_;
+  std::deque<Keyframe> keyframes_;
+  Eigen::Matrix3d newest_cov_ = Eigen::Matrix3d::Zero();
+  std::vector<LoopClosure> closures_;
+};
+
+}  // namespace slam2d::pipeline

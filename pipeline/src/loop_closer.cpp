@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+#include "loop_closer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "loop_match.h"
+#include "motion_model.h"
+#include "slam2d/frontend/kd_tree.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+/// Where ICP starts from for a candidate: the estimate, or the correlative search's best
+/// placement over the uncertainty window.
+struct IcpStart {
+  bool searched = false;
+  bool found = true;
+  Pose2 pose;
+  double score = 1.0;
+  Eigen::Vector2d ambiguity = Eigen::Vector2d::Zero();  ///< best to second peak, candidate frame
+  CorrelativeOptions window;
+};
+
+IcpStart FindIcpStart(const PointCloud2& points, const PointCloud2& submap, const Pose2& guess,
+                      double sigma_xy, double sigma_theta, const LoopClosureOptions& lc) {
+  IcpStart s;
+  s.pose = guess;
+  s.searched = sigma_xy > lc.icp_only_sigma || sigma_theta > lc.icp_only_sigma_theta;
+  if (!s.searched) return s;
+  CorrelativeOptions& co = s.window;
+  co.linear_window =
+      std::clamp(lc.window_sigmas * sigma_xy, lc.min_linear_window, lc.max_linear_window);
+  co.angular_window =
+      std::clamp(lc.window_sigmas * sigma_theta, lc.min_angular_window, lc.max_angular_window);
+  co.min_score = lc.min_correlative_score;
+  co.ambiguity_distance = lc.ambiguity_distance;
+  co.ambiguity_ratio = lc.ambiguity_ratio;
+  const LikelihoodGrid grid = BuildLikelihoodGrid(submap, lc.grid);
+  const CorrelativeResult cr = MatchCorrelative(points, grid, guess, co);
+  s.found = cr.found;
+  if (!cr.found) return s;
+  s.pose = cr.T_target_source;
+  s.score = cr.score;
+  if (cr.ambiguous) s.ambiguity = cr.second.translation() - cr.T_target_source.translation();
+  return s;
+}
+
+Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match) {
+  Eigen::Vector3d r = guess.between(match).vector();
+  r.z() = NormalizeAngle(r.z());
+  return r;
+}
+
+}  // namespace
+
+LoopCloser::LoopCloser(const PipelineConfig& config)
+    : options_(config.loop_closure),
+      icp_(config.loop_icp),
+      match_noise_(config.match_noise),
+      voxel_size_(config.local_map.voxel_size) {}
+
+bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver* observer) {
+  const LoopClosureOptions& lc = options_;
+  if (!lc.enabled || graph.size() < 2) return false;
+  const Eigen::Matrix3d& cov = graph.newest_covariance();
+  const double sigma = ScaledPositionSigma(cov, lc.uncertainty_scale);
+  const double sigma_theta = std::sqrt(lc.uncertainty_scale * std::max(0.0, cov(2, 2)));
+  const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
+  const std::vector<std::size_t> chosen = Candidates(graph, radius);
+  const std::vector<Eigen::Matrix3d> gate_covs = GateCovariances(graph, chosen);
+  bool accepted = false;
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    if (gate_covs[i] != graph.newest_covariance()) ++counts_.chain_gated;
+    LoopCandidateEvent event;
+    event.time = graph[graph.newest()].timestamp - log_start;
+    event.candidate_time = graph[chosen[i]].timestamp - log_start;
+    event.verdict = TryCandidate(graph, chosen[i], sigma, sigma_theta, gate_covs[i], event);
+    accepted |= event.verdict == LoopVerdict::kAccepted;
+    if (observer != nullptr) observer->OnLoopCandidate(event);
+  }
+  return accepted;
+}
+
+std::vector<std::size_t> LoopCloser::Candidates(const KeyframeGraph& graph, double radius) const {
+  const LoopClosureOptions& lc = options_;
+  const std::size_t cur = graph.newest();
+  const Pose2 T_cur = graph.pose(cur);
+  std::vector<std::pair<double, std::size_t>> candidates;
+  for (std::size_t k = 0; k < cur; ++k) {
+    if (graph[cur].path_distance - graph[k].path_distance < lc.min_path_distance) break;
+    const double d = (graph.pose(k).translation() - T_cur.translation()).norm();
+    if (d <= radius) candidates.emplace_back(d, k);
+  }
+  // One candidate per earlier traversal of this place: split the candidates (in keyframe
+  // order) where the keyframe sequence breaks, keep the nearest of each run, and skip runs
+  // a closure tied to the graph within the last few keyframes.
+  const std::size_t gap = 2 * static_cast<std::size_t>(lc.submap_half_width) + 1;
+  std::vector<std::pair<double, std::size_t>> runs;  // (distance, keyframe) nearest per run
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const bool new_run = i == 0 || candidates[i].second - candidates[i - 1].second > gap;
+    if (new_run) {
+      runs.push_back(candidates[i]);
+    } else if (candidates[i].first < runs.back().first) {
+      runs.back() = candidates[i];
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  const std::vector<LoopClosure>& closures = graph.closures();
+  std::vector<std::size_t> chosen;
+  for (const auto& [d, k] : runs) {
+    if (static_cast<int>(chosen.size()) >= lc.max_candidates) break;
+    bool recently_closed = false;
+    for (auto it = closures.rbegin(); it != closures.rend(); ++it) {
+      const auto to = static_cast<std::size_t>(it->to.value),
+                 from = static_cast<std::size_t>(it->from.value);
+      if (cur - to > static_cast<std::size_t>(lc.skip_after_closure)) break;
+      if ((from > k ? from - k : k - from) <= gap) recently_closed = true;
+    }
+    if (!recently_closed) chosen.push_back(k);
+  }
+  return chosen;
+}
+
+std::vector<Eigen::Matrix3d> LoopCloser::GateCovariances(
+    const KeyframeGraph& graph, const std::vector<std::size_t>& chosen) const {
+  if (!options_.chain_gate) {
+    return std::vector<Eigen::Matrix3d>(chosen.size(), graph.newest_covariance());
+  }
+  return ChainGateCovariances(
+      graph.newest(), [&](std::size_t k) { return graph.pose(k); },
+      [&](std::size_t k) { return graph[k].edge_cov; }, graph.newest_covariance(), chosen);
+}
+
+LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double sigma_xy,
+                                     double sigma_theta, const Eigen::Matrix3d& gate_cov,
+                                     LoopCandidateEvent& event) {
+  const LoopClosureOptions& lc = options_;
+  const std::size_t cur = graph.newest();
+  const Pose2 T_cur = graph.pose(cur);
+  const Pose2 guess = graph.pose(c).between(T_cur);
+  const PointCloud2& points = graph[cur].points;
+  PointCloud2 submap = CandidateSubmap(graph, c, lc, voxel_size_);
+  ++counts_.candidates;
+  event.current = cur;
+  event.candidate = c;
+  event.sigma_xy = sigma_xy;
+  event.sigma_theta = sigma_theta;
+  const IcpStart start = FindIcpStart(points, submap, guess, sigma_xy, sigma_theta, lc);
+  event.searched = start.searched;
+  event.score = start.score;
+  event.linear_window = start.searched ? start.window.linear_window : 0.0;
+  event.ambiguity = start.ambiguity.norm();
+  if (!start.found) {
+    ++counts_.rejected_icp;
+    return LoopVerdict::kRejectedCorrelative;
+  }
+  const KdTree2 target(std::move(submap));
+  const IcpResult best = Align(points, target, start.pose, icp_);
+  event.inlier_ratio = best.inlier_ratio;
+  event.rmse = best.rmse;
+  event.degenerate = best.degeneracy.degenerate;
+  event.correction = Correction(guess, best.T_target_source);
+  if (!UsableMatch(best) || best.inlier_ratio < lc.min_inlier_ratio || best.rmse > lc.max_rmse) {
+    ++counts_.rejected_icp;
+    return LoopVerdict::kRejectedIcp;
+  }
+  // A degenerate match (a corridor seen from inside) fixes nothing along the corridor's
+  // axis, and ICP slides there to wherever the submap ends; an ambiguous one (the scan also
+  // fits elsewhere, e.g. one door along a corridor) may have picked the wrong of two
+  // placements. Either keeps only what it observes: the estimate's value and no information
+  // along that direction (`unobserved`, in the current keyframe's frame).
+  Pose2 measured = best.T_target_source;
+  Eigen::Matrix3d meas_cov = MatchCovariance(best.information, match_noise_);
+  const bool ambiguous = !best.degeneracy.degenerate && start.ambiguity.norm() > 0.0;
+  if (best.degeneracy.degenerate || ambiguous) {
+    if (!lc.accept_degenerate) {
+      ++counts_.rejected_degenerate;
+      return LoopVerdict::kRejectedDegenerate;
+    }
+    const Eigen::Vector2d unobserved =
+        best.degeneracy.degenerate
+            ? best.degeneracy.weakest_translation.normalized()
+            : (measured.rotation().transpose() * start.ambiguity).normalized();
+    KeepObserved(guess, unobserved, measured, meas_cov);
+  }
+  event.correction = Correction(guess, measured);
+  // An ambiguous match that corrects the estimate by half its alias period or more is
+  // likelier one of the repeats of what it aliases with (the building world's identical
+  // rooms) than the truth.
+  if (BeyondHalfAliasPeriod(guess, measured, start.ambiguity)) {
+    ++counts_.rejected_alias;
+    return LoopVerdict::kRejectedAlias;
+  }
+  // The correlative search looked for the closure within its window and no farther: a match
+  // that ICP carries out of it (what it observes of it: the unobserved direction is the
+  // estimate's) had its best fit at the window's edge, so the real optimum was never compared
+  // with it. On ACES these are a corridor's door period away from the true placement.
+  if (start.searched && !InsideSearchWindow(guess, measured, start.window.linear_window,
+                                            start.window.angular_window)) {
+    ++counts_.rejected_outside_window;
+    return LoopVerdict::kRejectedOutsideWindow;
+  }
+  // Consistency with the graph: the measured relative pose against the current estimate,
+  // with the current pose's uncertainty relative to the candidate and the match's, in the
+  // current keyframe's frame.
+  event.chi2 = LoopClosureChi2(guess, measured, T_cur, gate_cov, lc.uncertainty_scale, meas_cov);
+  if (!(event.chi2 <= lc.chi2_gate)) {
+    ++counts_.rejected_gate;
+    return LoopVerdict::kRejectedGate;
+  }
+  graph.AddLoopClosure(LoopEdge(graph, c, cur, measured, meas_cov),
+                       {graph[c].id, graph[cur].id, best.inlier_ratio, best.rmse, event.chi2});
+  ++counts_.accepted;
+  if (best.degeneracy.degenerate) ++counts_.degenerate_partial;
+  if (ambiguous) ++counts_.ambiguous_partial;
+  return LoopVerdict::kAccepted;
+}
+
+}  // namespace slam2d::pipeline

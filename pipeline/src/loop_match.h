@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// What the online loop closer and the refinement after it share: a candidate's submap and
+// the edge an accepted match becomes.
+#pragma once
+
+#include "keyframe_graph.h"
+
+namespace slam2d::pipeline {
+
+inline bool UsableMatch(const IcpResult& r) {
+  return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
+}
+
+/// A loop-closure candidate's submap, in the candidate's frame: its keyframe and
+/// submap_half_width neighbours on each side, points within submap_radius, voxel-filtered.
+PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
+                            const LoopClosureOptions& options, double voxel_size);
+
+/// The loop-closure edge from keyframe `from` to `to` measuring `measured` (T_from_to) with
+/// covariance `cov` (in `to`'s frame).
+Edge LoopEdge(const KeyframeGraph& graph, std::size_t from, std::size_t to, const Pose2& measured,
+              const Eigen::Matrix3d& cov);
+
+}  // namespace slam2d::pipeline

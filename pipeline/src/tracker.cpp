@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+#include "tracker.h"
+
+#include <algorithm>
+
+#include "motion_model.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+bool UsableMatch(const IcpResult& r) {
+  return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
+}
+
+TrackingMatchEvent MatchEvent(const IcpResult& r, const Pose2& guess, double time) {
+  const Degeneracy& g = r.degeneracy;
+  return {time,
+          UsableMatch(r),
+          r.iterations,
+          r.inlier_ratio,
+          r.rmse,
+          guess.between(r.T_target_source).vector(),
+          g.translation_ratio,
+          g.weakest_translation_std,
+          g.weakest_translation};
+}
+
+}  // namespace
+
+Tracker::Tracker(const PipelineConfig& config)
+    : icp_(config.tracking_icp),
+      recovery_(config.tracking_recovery),
+      polish_(config.tracking_polish),
+      dynamic_(config.dynamic_filter),
+      odometry_noise_(config.odometry_noise) {}
+
+void Tracker::Start(const Pose2& odometry) {
+  last_odometry_ = odometry;
+  T_world_last_ = odometry;
+}
+
+TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enough, LocalMap& map,
+                           double time, PipelineObserver* observer) {
+  const Pose2 delta = last_odometry_.between(scan.odometry);
+  last_odometry_ = scan.odometry;
+  const Pose2 guess = T_world_last_ * delta;
+  TrackedScan out;
+  out.T_world = guess;
+  if (enough) {
+    MatchCounts counts;
+    IcpResult r = TrackPoints(points, guess, map, time, observer, counts);
+    // Moved points are told where a good match placed the scan: odometry's guess is too rough
+    // for it on a turn, and a poor match can be as wrong.
+    if (dynamic_.enabled && UsableMatch(r) && r.rmse <= recovery_.max_rmse) {
+      auto split = SplitMovedPoints(points, r.T_target_source, map);
+      if (split && observer != nullptr) observer->OnMovedPoints(scan.timestamp, split->second);
+      if (split && split->first.size() >= icp_.min_points) {
+        counts_.moved_points += split->second.size();
+        points = std::move(split->first);
+        out.moved_points = std::move(split->second);
+        counts = {};
+        r = TrackPoints(points, guess, map, time, observer, counts);
+      }
+    }
+    counts_.researched += counts.researched;
+    counts_.recovered += counts.recovered;
+    counts_.polished_again += counts.polished_again;
+    out.T_world = Place(r, guess, delta, out);
+  } else {
+    ++counts_.icp_failures;
+  }
+  out.points = std::move(points);
+  path_distance_ += T_world_last_.between(out.T_world).translation().norm();
+  T_world_last_ = out.T_world;
+  return out;
+}
+
+Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
+                     TrackedScan& out) {
+  const bool usable = UsableMatch(r);
+  Eigen::Matrix3d odo_info = Eigen::Matrix3d::Zero();
+  if (usable) odo_info = SafeInverse(OdometryCovariance(delta, odometry_noise_));
+  // A poor match that odometry's noise cannot explain (TrackingRecoveryOptions).
+  const bool contradicted =
+      usable && recovery_.odometry_when_poor && r.rmse > recovery_.max_rmse &&
+      OdometryChi2(guess, r.T_target_source, odo_info) > recovery_.odometry_gate;
+  if (contradicted) {
+    ++counts_.poor_placed_by_odometry;
+    out.outcome = TrackingOutcome::kPoorContradicted;
+    return guess;
+  }
+  if (!usable) {
+    ++counts_.icp_failures;
+    out.outcome = TrackingOutcome::kMatchFailed;
+    return guess;
+  }
+  Pose2 icp_pose = r.T_target_source;
+  if (r.degeneracy.degenerate) {
+    // Along a corridor's axis ICP slides freely: keep odometry's motion in that direction.
+    icp_pose = RemoveDegenerateMotion(guess, icp_pose, r.degeneracy.weakest_translation);
+    ++counts_.degenerate_matches;
+  }
+  out.outcome = TrackingOutcome::kMatched;
+  out.match_information = r.information;
+  return FuseWithOdometry(icp_pose, r.information, guess, odo_info);
+}
+
+IcpResult Tracker::TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map,
+                               double time, PipelineObserver* observer,
+                               MatchCounts& counts) const {
+  // The scan's nearest neighbours in the local map, searched again only where they can change.
+  CorrespondenceSearch search(points, map.tree());
+  const IcpResult r = MatchOrSearch(points, guess, map, search, time, observer, counts);
+  const double w = polish_.good_match_point_to_point_weight;
+  if (w < 0.0 || r.status != IcpStatus::kConverged || r.rmse > recovery_.max_rmse) return r;
+  ++counts.polished_again;
+  return PolishAgain(points, map.tree(), r, w, icp_, &map.normals(), &search);
+}
+
+IcpResult Tracker::MatchOrSearch(const PointCloud2& points, const Pose2& guess, LocalMap& map,
+                                 CorrespondenceSearch& search, double time,
+                                 PipelineObserver* observer, MatchCounts& counts) const {
+  const IcpResult r = Align(points, map.tree(), guess, icp_, &map.normals(), &search);
+  if (observer != nullptr) observer->OnTrackingMatch(MatchEvent(r, guess, time));
+  const bool poor = !UsableMatch(r) || r.rmse > recovery_.max_rmse;
+  if (!recovery_.enabled || !poor) return r;
+  ++counts.researched;
+  CorrelativeOptions co;
+  co.linear_window = recovery_.linear_window;
+  co.angular_window = recovery_.angular_window;
+  const CorrelativeResult cr = MatchCorrelative(points, map.Grid(), guess, co);
+  if (!cr.found) return r;
+  const IcpResult alt =
+      Align(points, map.tree(), cr.T_target_source, icp_, &map.normals(), &search);
+  if (observer != nullptr) {
+    observer->OnTrackingResearch({cr.score, UsableMatch(alt), alt.inlier_ratio, alt.rmse,
+                                  guess.between(alt.T_target_source).vector()});
+  }
+  // Only a good match replaces a poor one: a slightly better poor one is as likely the same
+  // ambiguity (a corridor's axis) placed elsewhere.
+  if (UsableMatch(alt) && alt.rmse <= recovery_.max_rmse &&
+      (!UsableMatch(r) || alt.inlier_ratio >= r.inlier_ratio)) {
+    ++counts.recovered;
+    return alt;
+  }
+  return r;
+}
+
+std::optional<std::pair<PointCloud2, PointCloud2>> Tracker::SplitMovedPoints(
+    const PointCloud2& points, const Pose2& T_world, const LocalMap& map) const {
+  const std::vector<std::uint8_t> moved = MovedPoints(points, T_world, map.views(), dynamic_.points);
+  if (std::find(moved.begin(), moved.end(), 1) == moved.end()) return std::nullopt;
+  std::pair<PointCloud2, PointCloud2> split;  // kept, moved
+  split.first.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    (moved[i] ? split.second : split.first).push_back(points[i]);
+  }
+  return split;
+}
+
+}  // namespace slam2d::pipeline

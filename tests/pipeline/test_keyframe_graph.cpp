@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// The keyframe graph: chain edges weighted as documented, the newest keyframe's propagated
+// covariance against the back end's marginal, and merged points against brute force.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "keyframe_graph.h"
+#include "motion_model.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+KeyframeInput Input(std::size_t index, const Pose2& T_world,
+                    std::optional<Eigen::Matrix3d> information, PointCloud2 points = {}) {
+  KeyframeInput in;
+  in.scan_index = index;
+  in.timestamp = static_cast<double>(index);
+  in.T_world = T_world;
+  in.points = std::move(points);
+  in.match_information = information;
+  return in;
+}
+
+Eigen::Matrix3d SomeInformation(double scale) {
+  Eigen::Matrix3d a;
+  a << 3.0, 0.4, 0.1, 0.4, 2.0, -0.2, 0.1, -0.2, 5.0;
+  return scale * a * a.transpose();
+}
+
+TEST(KeyframeGraph, ChainEdgesAddMatchAndOdometryInformation) {
+  const PipelineConfig config;
+  KeyframeGraph g(config);
+  const Pose2 p0(1.0, 2.0, 0.3), p1(1.5, 2.2, 0.4), p2(1.9, 2.9, 0.1);
+  g.Add(Input(0, p0, std::nullopt));
+  g.Add(Input(3, p1, SomeInformation(1e4)));
+  g.Add(Input(7, p2, std::nullopt));
+  ASSERT_EQ(g.size(), 3u);
+  ASSERT_EQ(g.graph().edges().size(), 2u);
+  const Edge& matched = g.graph().edges()[0];
+  const Edge& odometry = g.graph().edges()[1];
+  EXPECT_EQ(matched.kind, EdgeKind::kScanMatch);
+  EXPECT_EQ(odometry.kind, EdgeKind::kOdometry);
+  EXPECT_TRUE(matched.measurement.isApprox(p0.between(p1), 1e-12));
+  const Eigen::Matrix3d want =
+      MatchCovariance(SomeInformation(1e4), config.match_noise).inverse() +
+      OdometryCovariance(p0.between(p1), config.odometry_noise).inverse();
+  EXPECT_TRUE(matched.information.isApprox(want, 1e-9)) << matched.information << "\n" << want;
+  // Without a match: odometry's information and a 100 m sigma's worth of the match's.
+  const Eigen::Matrix3d want_odo =
+      OdometryCovariance(p1.between(p2), config.odometry_noise).inverse() +
+      Eigen::Matrix3d::Identity() * 1e-4;
+  EXPECT_TRUE(odometry.information.isApprox(want_odo, 1e-9));
+  EXPECT_EQ(g[2].scan_index, 7u);
+  EXPECT_TRUE(g.pose(1).isApprox(p1, 1e-12));
+}
+
+TEST(KeyframeGraph, PropagatedCovarianceIsTheBackEndsMarginalOnAChain) {
+  // On a chain whose measurements agree with the poses, the back end's marginal of the newest
+  // keyframe (a sparse Cholesky inverse) and the covariance propagated edge by edge are the
+  // same first-order quantity computed two ways.
+  const PipelineConfig config;
+  KeyframeGraph g(config);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Pose2 T;
+  for (std::size_t k = 0; k < 30; ++k) {
+    g.Add(Input(k, T, k % 3 == 2 ? std::nullopt : std::optional(SomeInformation(1e3))));
+    T = T * Pose2(0.3 + 0.05 * n(rng), 0.05 * n(rng), 0.2 * n(rng));
+  }
+  const Eigen::Matrix3d propagated = g.newest_covariance();
+  g.Reoptimize();
+  const Eigen::Matrix3d marginal = g.newest_covariance();
+  EXPECT_TRUE(propagated.isApprox(marginal, 1e-6)) << propagated << "\n\n" << marginal;
+  EXPECT_GT(propagated(0, 0), 1e-4);  // not trivially zero
+}
+
+TEST(KeyframeGraph, MergeMatchesBruteForce) {
+  const PipelineConfig config;
+  KeyframeGraph g(config);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  std::vector<Pose2> poses = {Pose2(0, 0, 0), Pose2(1, 0.5, 0.7), Pose2(2, -1, -2.0)};
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    PointCloud2 points;
+    for (int i = 0; i < 200; ++i) points.emplace_back(u(rng), u(rng));
+    g.Add(Input(k, poses[k], SomeInformation(1.0), points));
+  }
+  const Pose2 T_frame_world = Pose2(0.5, 0.2, 0.3).inverse();
+  const double radius = 4.0;
+  const PointCloud2 merged = g.Merge(1, 2, T_frame_world, radius, 0.0);
+  PointCloud2 want;
+  for (std::size_t k = 1; k <= 2; ++k) {
+    for (const auto& p : g[k].points) {
+      const Eigen::Vector2d q = T_frame_world * (poses[k] * p);
+      if (q.norm() <= radius) want.push_back(q);
+    }
+  }
+  ASSERT_EQ(merged.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_LT((merged[i] - want[i]).norm(), 1e-12);
+  // With a voxel filter no two points share a voxel.
+  const PointCloud2 voxel = g.Merge(0, 2, Pose2(), 100.0, 0.5);
+  EXPECT_LT(voxel.size(), 600u);
+  EXPECT_GT(voxel.size(), 100u);
+}
+
+}  // namespace
+}  // namespace slam2d::pipeline
