@@ -21,19 +21,31 @@ void VerboseObserver::OnTrackingResearch(const TrackingResearchEvent& e) {
 }
 
 void VerboseObserver::OnMovedPoints(double timestamp, const PointCloud2& points) {
-  for (const auto& p : points) std::fprintf(out_, "moved t=%.3f p=%.3f %.3f\n", timestamp, p.x(), p.y());
+  for (const auto& p : points)
+    std::fprintf(out_, "moved t=%.3f p=%.3f %.3f\n", timestamp, p.x(), p.y());
 }
 
 void VerboseObserver::OnLoopCandidate(const LoopCandidateEvent& e) {
   const char* why = nullptr;
   switch (e.verdict) {
-    case LoopVerdict::kRejectedCorrelative: why = "correlative"; break;
-    case LoopVerdict::kRejectedIcp: why = "icp"; break;
-    case LoopVerdict::kRejectedAlias: why = "alias"; break;
-    case LoopVerdict::kRejectedOutsideWindow: why = "outside window"; break;
-    case LoopVerdict::kRejectedDegenerate: why = "degenerate"; break;
+    case LoopVerdict::kRejectedCorrelative:
+      why = "correlative";
+      break;
+    case LoopVerdict::kRejectedIcp:
+      why = "icp";
+      break;
+    case LoopVerdict::kRejectedAlias:
+      why = "alias";
+      break;
+    case LoopVerdict::kRejectedOutsideWindow:
+      why = "outside window";
+      break;
+    case LoopVerdict::kRejectedDegenerate:
+      why = "degenerate";
+      break;
     case LoopVerdict::kAccepted:
-    case LoopVerdict::kRejectedGate: break;
+    case LoopVerdict::kRejectedGate:
+      break;
   }
   const Eigen::Vector3d& r = e.correction;
   if (why != nullptr) {

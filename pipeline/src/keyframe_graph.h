@@ -21,7 +21,7 @@ struct Keyframe {
   NodeId id;
   std::size_t scan_index = 0;
   double timestamp = 0.0;  ///< its scan's
-  PointCloud2 points;  ///< robot frame, preprocessed
+  PointCloud2 points;      ///< robot frame, preprocessed
   /// Its scan's points that earlier keyframes saw through (DynamicFilterOptions), robot frame:
   /// in the local map, not in loop closure's matches.
   PointCloud2 moved_points;
@@ -77,8 +77,8 @@ class KeyframeGraph {
   /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
   /// `radius` of that frame's origin, voxel-filtered (`voxel_size` > 0); with_moved adds their
   /// moved points (the local map's, not loop closure's).
-  PointCloud2 Merge(std::size_t first, std::size_t last, const Pose2& T_frame_world,
-                    double radius, double voxel_size, bool with_moved = false) const;
+  PointCloud2 Merge(std::size_t first, std::size_t last, const Pose2& T_frame_world, double radius,
+                    double voxel_size, bool with_moved = false) const;
 
  private:
   OdometryNoise odometry_noise_;

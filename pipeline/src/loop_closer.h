@@ -41,9 +41,8 @@ class LoopCloser {
   /// when accepted. Within a small uncertainty (the scaled sigmas of the newest keyframe's
   /// marginal) ICP from the estimate suffices; otherwise a correlative search over the
   /// uncertainty window brings ICP into its basin. The chi2 gate uses `gate_cov`.
-  LoopVerdict TryCandidate(KeyframeGraph& graph, std::size_t c, double sigma_xy,
-                           double sigma_theta, const Eigen::Matrix3d& gate_cov,
-                           LoopCandidateEvent& event);
+  LoopVerdict TryCandidate(KeyframeGraph& graph, std::size_t c, double sigma_xy, double sigma_theta,
+                           const Eigen::Matrix3d& gate_cov, LoopCandidateEvent& event);
 
   LoopClosureOptions options_;
   IcpOptions icp_;

@@ -43,9 +43,9 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGr
 
 }  // namespace
 
-std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph,
-                                           const LoopClosureOptions& lc, const IcpOptions& icp,
-                                           const MatchNoiseFloor& noise, double voxel_size) {
+std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& lc,
+                                           const IcpOptions& icp, const MatchNoiseFloor& noise,
+                                           double voxel_size) {
   std::unordered_set<std::uint64_t> linked;
   for (const Edge& e : graph.graph().edges()) {
     linked.insert(

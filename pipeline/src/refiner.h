@@ -22,8 +22,7 @@ struct RefinedClosure {
 /// estimate, every refine_stride-th keyframe, the nearest of each earlier traversal not
 /// already linked, accepted when ICP's checks pass and its correction is below the bounds.
 std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph,
-                                           const LoopClosureOptions& options,
-                                           const IcpOptions& icp, const MatchNoiseFloor& noise,
-                                           double voxel_size);
+                                           const LoopClosureOptions& options, const IcpOptions& icp,
+                                           const MatchNoiseFloor& noise, double voxel_size);
 
 }  // namespace slam2d::pipeline

@@ -61,7 +61,7 @@ struct SlamPipeline::Impl {
   pipeline::LoopCloser closer;
   pipeline::Warnings warnings;
   PipelineObserver* observer = nullptr;
-  std::vector<ScanPlacement> scans;  ///< one per scan given
+  std::vector<ScanPlacement> scans;               ///< one per scan given
   std::vector<std::size_t> pending_before_start;  ///< scans before the first usable one
   bool started = false;
   StageTimes times;
@@ -129,8 +129,8 @@ void SlamPipeline::Impl::AddKeyframe(std::size_t index, const LaserScan& scan,
                                      pipeline::TrackedScan tracked) {
   graph.Add({index, scan.timestamp, tracked.T_world, std::move(tracked.points),
              std::move(tracked.moved_points),
-             MakeRangeView(scan, std::numeric_limits<double>::infinity()),
-             tracker.path_distance(), tracked.match_information});
+             MakeRangeView(scan, std::numeric_limits<double>::infinity()), tracker.path_distance(),
+             tracked.match_information});
 }
 
 void SlamPipeline::Impl::SearchLoopClosures() {
@@ -156,7 +156,8 @@ void SlamPipeline::Impl::Reoptimize() {
 
 void SlamPipeline::Impl::WarnAbout(pipeline::TrackingOutcome outcome) {
   if (outcome == pipeline::TrackingOutcome::kPoorContradicted) {
-    warnings.Add("some tracking matches stayed poor and contradicted odometry (placed by odometry)");
+    warnings.Add(
+        "some tracking matches stayed poor and contradicted odometry (placed by odometry)");
   } else if (outcome == pipeline::TrackingOutcome::kMatchFailed) {
     warnings.Add("tracking ICP failed on some scans (placed by odometry)");
   }

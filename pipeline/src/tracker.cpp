@@ -75,8 +75,7 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
   return out;
 }
 
-Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
-                     TrackedScan& out) {
+Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta, TrackedScan& out) {
   const bool usable = UsableMatch(r);
   Eigen::Matrix3d odo_info = Eigen::Matrix3d::Zero();
   if (usable) odo_info = SafeInverse(OdometryCovariance(delta, odometry_noise_));
@@ -106,8 +105,7 @@ Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
 }
 
 IcpResult Tracker::TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map,
-                               double time, PipelineObserver* observer,
-                               MatchCounts& counts) const {
+                               double time, PipelineObserver* observer, MatchCounts& counts) const {
   // The scan's nearest neighbours in the local map, searched again only where they can change.
   CorrespondenceSearch search(points, map.tree());
   const IcpResult r = MatchOrSearch(points, guess, map, search, time, observer, counts);
@@ -148,7 +146,8 @@ IcpResult Tracker::MatchOrSearch(const PointCloud2& points, const Pose2& guess, 
 
 std::optional<std::pair<PointCloud2, PointCloud2>> Tracker::SplitMovedPoints(
     const PointCloud2& points, const Pose2& T_world, const LocalMap& map) const {
-  const std::vector<std::uint8_t> moved = MovedPoints(points, T_world, map.views(), dynamic_.points);
+  const std::vector<std::uint8_t> moved =
+      MovedPoints(points, T_world, map.views(), dynamic_.points);
   if (std::find(moved.begin(), moved.end(), 1) == moved.end()) return std::nullopt;
   std::pair<PointCloud2, PointCloud2> split;  // kept, moved
   split.first.reserve(points.size());

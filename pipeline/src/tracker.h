@@ -13,10 +13,10 @@ namespace slam2d::pipeline {
 
 /// How a scan was placed.
 enum class TrackingOutcome {
-  kMatched,                 ///< by a usable match fused with odometry
-  kPoorContradicted,        ///< a poor match odometry's noise cannot explain: by odometry
-  kMatchFailed,             ///< ICP failed: by odometry
-  kTooFewPoints,            ///< nothing to match: by odometry
+  kMatched,           ///< by a usable match fused with odometry
+  kPoorContradicted,  ///< a poor match odometry's noise cannot explain: by odometry
+  kMatchFailed,       ///< ICP failed: by odometry
+  kTooFewPoints,      ///< nothing to match: by odometry
 };
 
 /// A scan tracked: where it is and what of it goes into a keyframe.
@@ -64,8 +64,8 @@ class Tracker {
     std::size_t researched = 0, recovered = 0, polished_again = 0;
   };
   /// MatchOrSearch, then a good match polished again (TrackingPolishOptions).
-  IcpResult TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map,
-                        double time, PipelineObserver* observer, MatchCounts& counts) const;
+  IcpResult TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map, double time,
+                        PipelineObserver* observer, MatchCounts& counts) const;
   /// ICP against the local map from `guess`, re-searched by the correlative matcher when
   /// poor (TrackingRecoveryOptions).
   IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, LocalMap& map,
@@ -73,8 +73,9 @@ class Tracker {
                           MatchCounts& counts) const;
   /// `points` split into those the local map's keyframes saw through and the rest (kept,
   /// moved); nullopt when none were.
-  std::optional<std::pair<PointCloud2, PointCloud2>> SplitMovedPoints(
-      const PointCloud2& points, const Pose2& T_world, const LocalMap& map) const;
+  std::optional<std::pair<PointCloud2, PointCloud2>> SplitMovedPoints(const PointCloud2& points,
+                                                                      const Pose2& T_world,
+                                                                      const LocalMap& map) const;
   /// The pose of a scan from its match (or odometry's `guess`), counted.
   Pose2 Place(const IcpResult& r, const Pose2& guess, const Pose2& delta, TrackedScan& out);
 

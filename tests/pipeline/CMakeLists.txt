@@ -2,9 +2,12 @@
 slam2d_add_tests(slam2d_pipeline_tests
   test_input_monitor.cpp
   test_keyframe_graph.cpp
+  test_loop_closer.cpp
   test_motion_model.cpp
   test_pipeline_sim.cpp
   test_pipeline_degraded.cpp
+  test_tracker.cpp
 )
-target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
+target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src
+                                                         ${PROJECT_SOURCE_DIR}/tests/frontend)
 target_link_libraries(slam2d_pipeline_tests PRIVATE slam2d_pipeline slam2d_sim)

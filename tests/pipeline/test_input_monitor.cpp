@@ -47,7 +47,8 @@ TEST(InputMonitor, TellsEmptyAndSparseScans) {
   checks.min_return_fraction = 0.25;
   InputMonitor m(checks);
   Warnings w;
-  const LaserScan full = Scan(0.0, 100, 100), sparse = Scan(1.0, 100, 24), edge = Scan(2.0, 100, 25);
+  const LaserScan full = Scan(0.0, 100, 100), sparse = Scan(1.0, 100, 24),
+                  edge = Scan(2.0, 100, 25);
   EXPECT_TRUE(m.CheckPoints(full, 100, 10, w));
   EXPECT_TRUE(m.CheckPoints(sparse, 24, 10, w));  // enough points, few returns
   EXPECT_TRUE(m.CheckPoints(edge, 25, 10, w));    // exactly the fraction: not sparse

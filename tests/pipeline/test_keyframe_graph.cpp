@@ -3,6 +3,7 @@
 // covariance against the back end's marginal, and merged points against brute force.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <random>
 
 #include "keyframe_graph.h"
@@ -42,9 +43,8 @@ TEST(KeyframeGraph, ChainEdgesAddMatchAndOdometryInformation) {
   EXPECT_EQ(matched.kind, EdgeKind::kScanMatch);
   EXPECT_EQ(odometry.kind, EdgeKind::kOdometry);
   EXPECT_TRUE(matched.measurement.isApprox(p0.between(p1), 1e-12));
-  const Eigen::Matrix3d want =
-      MatchCovariance(SomeInformation(1e4), config.match_noise).inverse() +
-      OdometryCovariance(p0.between(p1), config.odometry_noise).inverse();
+  const Eigen::Matrix3d want = MatchCovariance(SomeInformation(1e4), config.match_noise).inverse() +
+                               OdometryCovariance(p0.between(p1), config.odometry_noise).inverse();
   EXPECT_TRUE(matched.information.isApprox(want, 1e-9)) << matched.information << "\n" << want;
   // Without a match: odometry's information and a 100 m sigma's worth of the match's.
   const Eigen::Matrix3d want_odo =

@@ -19,8 +19,8 @@ struct TrackingMatchEvent {
   double rmse = 0.0;  ///< m
   /// The match's correction of odometry's guess, guess^-1 * match: [x, y] m, theta rad.
   Eigen::Vector3d correction = Eigen::Vector3d::Zero();
-  double translation_ratio = 0.0;         ///< the match's translation information ratio
-  double weakest_translation_std = 0.0;   ///< m, its weakest direction's sigma
+  double translation_ratio = 0.0;        ///< the match's translation information ratio
+  double weakest_translation_std = 0.0;  ///< m, its weakest direction's sigma
   Eigen::Vector2d weakest_translation = Eigen::Vector2d::Zero();  ///< unit, scan frame
 };
 
@@ -47,12 +47,12 @@ enum class LoopVerdict {
 /// A loop-closure candidate between the newest keyframe and an earlier one.
 struct LoopCandidateEvent {
   LoopVerdict verdict = LoopVerdict::kAccepted;
-  double time = 0.0;            ///< s since the log's first scan, of the newest keyframe
-  double candidate_time = 0.0;  ///< s since the log's first scan, of the candidate
+  double time = 0.0;                       ///< s since the log's first scan, of the newest keyframe
+  double candidate_time = 0.0;             ///< s since the log's first scan, of the candidate
   std::size_t current = 0, candidate = 0;  ///< keyframe indices
   double sigma_xy = 0.0, sigma_theta = 0.0;  ///< m, rad: the scaled uncertainty searched
-  bool searched = false;        ///< a correlative search ran (else ICP from the estimate)
-  double score = 0.0;           ///< the correlative search's best score (1 without a search)
+  bool searched = false;  ///< a correlative search ran (else ICP from the estimate)
+  double score = 0.0;     ///< the correlative search's best score (1 without a search)
   /// The match's correction of the estimate, guess^-1 * match, in the current keyframe's
   /// frame ([x, y] m, theta rad, wrapped); zero where the correlative search found nothing.
   Eigen::Vector3d correction = Eigen::Vector3d::Zero();

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+// Loop closure and the refinement after it, on a drifted loop through the room world whose
+// true relative poses are known exactly.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "loop_closer.h"
+#include "refiner.h"
+#include "stage_world.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+/// A loop around the room's middle, 0.25 m between keyframes: (1.5, 3) -> (5, 3) -> (5, 4.5)
+/// -> (1.5, 4.5) -> (1.5, 3.1), heading along the way.
+std::vector<Pose2> LoopPath() {
+  const std::vector<Eigen::Vector2d> corners = {
+      {1.5, 3.0}, {5.0, 3.0}, {5.0, 4.5}, {1.5, 4.5}, {1.5, 3.1}};
+  std::vector<Pose2> path;
+  for (std::size_t c = 0; c + 1 < corners.size(); ++c) {
+    const Eigen::Vector2d d = corners[c + 1] - corners[c];
+    const int steps = static_cast<int>(std::round(d.norm() / 0.25));
+    for (int s = 0; s < steps; ++s) {
+      const Eigen::Vector2d p = corners[c] + d * (static_cast<double>(s) / steps);
+      path.emplace_back(p.x(), p.y(), std::atan2(d.y(), d.x()));
+    }
+  }
+  path.emplace_back(corners.back().x(), corners.back().y(), -M_PI / 2);
+  return path;
+}
+
+/// The loop's keyframes placed with a drift that grows along it, up to (0.25 m, 0.12 m, 0.04 rad).
+KeyframeGraph DriftedLoop(const PipelineConfig& config, const std::vector<Pose2>& truth) {
+  KeyframeGraph graph(config);
+  const testing::World world = testing::RoomWorld();
+  const double n = static_cast<double>(truth.size() - 1);
+  double path = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) path += (truth[k].translation() - truth[k - 1].translation()).norm();
+    const double f = static_cast<double>(k) / n;
+    const Pose2 placed = Pose2(0.25 * f, 0.12 * f, 0.04 * f) * truth[k];
+    KeyframeInput in = RoomKeyframe(world, truth[k], placed, k, path, config);
+    in.match_information = Eigen::Matrix3d::Identity() * 1e3;  // a loose chain
+    graph.Add(std::move(in));
+  }
+  return graph;
+}
+
+struct Verdicts : PipelineObserver {
+  std::vector<LoopCandidateEvent> events;
+  void OnLoopCandidate(const LoopCandidateEvent& e) override { events.push_back(e); }
+};
+
+void ExpectTrueRelativePose(const Edge& e, const std::vector<Pose2>& truth) {
+  const Pose2 want = truth[static_cast<std::size_t>(e.from.value)].between(
+      truth[static_cast<std::size_t>(e.to.value)]);
+  const Pose2 err = want.between(e.measurement);
+  EXPECT_LT(err.translation().norm(), 0.02) << e.from << "-" << e.to;
+  EXPECT_LT(std::abs(err.theta()), 0.005) << e.from << "-" << e.to;
+}
+
+TEST(LoopCloser, ClosesADriftedLoopAtTheTrueRelativePose) {
+  const PipelineConfig config;
+  const std::vector<Pose2> truth = LoopPath();
+  KeyframeGraph graph = DriftedLoop(config, truth);
+  LoopCloser closer(config);
+  Verdicts seen;
+  ASSERT_TRUE(closer.Search(graph, 0.0, &seen));
+  ASSERT_GE(graph.closures().size(), 1u);
+  const std::vector<Edge>& edges = graph.graph().edges();
+  for (std::size_t i = edges.size() - graph.closures().size(); i < edges.size(); ++i) {
+    EXPECT_EQ(edges[i].kind, EdgeKind::kLoopClosure);
+    EXPECT_EQ(edges[i].to.value, static_cast<std::int64_t>(graph.newest()));
+    ExpectTrueRelativePose(edges[i], truth);
+  }
+  // The estimate was off by the drift (0.25 m from the loop's start); the closures correct it.
+  double drift = 0.0;
+  for (std::size_t i = edges.size() - graph.closures().size(); i < edges.size(); ++i) {
+    const auto from = static_cast<std::size_t>(edges[i].from.value);
+    const auto to = static_cast<std::size_t>(edges[i].to.value);
+    const Pose2 error =
+        truth[from].between(truth[to]).between(graph.pose(from).between(graph.pose(to)));
+    drift = std::max(drift, error.translation().norm());
+  }
+  EXPECT_GT(drift, 0.2);
+  // One event per candidate verified, with the verdicts the counts tell.
+  ASSERT_EQ(seen.events.size(), closer.counts().candidates);
+  EXPECT_EQ(closer.counts().accepted, graph.closures().size());
+  EXPECT_EQ(seen.events.back().verdict, LoopVerdict::kAccepted);
+  EXPECT_TRUE(seen.events.back().searched);  // the drift is beyond ICP-only verification
+  EXPECT_GT(seen.events.back().linear_window, 0.25);
+}
+
+TEST(LoopCloser, DoesNothingWhenOff) {
+  PipelineConfig config;
+  config.loop_closure.enabled = false;
+  KeyframeGraph graph = DriftedLoop(config, LoopPath());
+  LoopCloser closer(config);
+  EXPECT_FALSE(closer.Search(graph, 0.0, nullptr));
+  EXPECT_EQ(closer.counts().candidates, 0u);
+}
+
+TEST(LoopCloser, RejectsACandidateThatIsNotThePlace) {
+  // The newest keyframe's scan is of another place (the room seen from its far corner) while
+  // the graph puts it at the loop's start: nothing may be accepted.
+  const PipelineConfig config;
+  std::vector<Pose2> truth = LoopPath();
+  KeyframeGraph graph(config);
+  const testing::World world = testing::RoomWorld();
+  double path = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) path += (truth[k].translation() - truth[k - 1].translation()).norm();
+    const Pose2 seen_from = k + 1 == truth.size() ? Pose2(8.8, 6.5, 2.0) : truth[k];
+    graph.Add(RoomKeyframe(world, seen_from, truth[k], k, path, config));
+  }
+  LoopCloser closer(config);
+  EXPECT_FALSE(closer.Search(graph, 0.0, nullptr));
+  EXPECT_GT(closer.counts().candidates, 0u);
+  EXPECT_TRUE(graph.closures().empty());
+}
+
+TEST(RefineClosures, LinksTheNearbyTraversalsOnceTheLoopIsClosed) {
+  const PipelineConfig config;
+  const std::vector<Pose2> truth = LoopPath();
+  KeyframeGraph graph = DriftedLoop(config, truth);
+  LoopCloser closer(config);
+  ASSERT_TRUE(closer.Search(graph, 0.0, nullptr));
+  graph.Reoptimize();
+  const std::vector<RefinedClosure> found = RefineClosures(
+      graph, config.loop_closure, config.loop_icp, config.match_noise, config.local_map.voxel_size);
+  ASSERT_GE(found.size(), 2u);
+  for (const RefinedClosure& r : found) {
+    EXPECT_EQ(r.edge.kind, EdgeKind::kLoopClosure);
+    ExpectTrueRelativePose(r.edge, truth);
+    // Only pairs within refine_radius in the closed-loop estimate.
+    const double d =
+        (graph.pose(r.edge.from.value).translation() - graph.pose(r.edge.to.value).translation())
+            .norm();
+    EXPECT_LE(d, config.loop_closure.refine_radius);
+  }
+}
+
+}  // namespace
+}  // namespace slam2d::pipeline

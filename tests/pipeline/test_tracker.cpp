@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+// Tracking against the local map in the room world, with exact ground truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "local_map.h"
+#include "stage_world.h"
+#include "tracker.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+/// The robot's true path: across the room and turning.
+Pose2 TruePose(int i) { return Pose2(2.0 + 0.05 * i, 3.0 + 0.01 * i, 0.2 + 0.01 * i); }
+
+/// Odometry that reports 5 % more motion than the truth and turns 2 % less.
+Pose2 BiasedOdometry(int i) {
+  const Pose2 d = TruePose(0).between(TruePose(i));
+  return TruePose(0) * Pose2(1.05 * d.x(), 1.05 * d.y(), 0.98 * d.theta());
+}
+
+struct Recorder : PipelineObserver {
+  int matches = 0;
+  std::size_t moved = 0;
+  void OnTrackingMatch(const TrackingMatchEvent& e) override { matches += e.usable; }
+  void OnMovedPoints(double, const PointCloud2& p) override { moved += p.size(); }
+};
+
+TEST(Tracker, CorrectsBiasedOdometryAgainstTheLocalMap) {
+  const PipelineConfig config;
+  const testing::World world = testing::RoomWorld();
+  KeyframeGraph graph(config);
+  LocalMap map(config);
+  Tracker tracker(config);
+  tracker.Start(BiasedOdometry(0));
+  graph.Add(RoomKeyframe(world, TruePose(0), TruePose(0), 0, 0.0, config));
+  map.Rebuild(graph);
+  Recorder rec;
+  double worst = 0.0, worst_theta = 0.0;
+  for (int i = 1; i <= 40; ++i) {
+    const LaserScan scan = RoomScan(world, TruePose(i), BiasedOdometry(i), i);
+    const TrackedScan t = tracker.Track(scan, Preprocess(scan, config.preprocess), true, map,
+                                        static_cast<double>(i), &rec);
+    ASSERT_EQ(t.outcome, TrackingOutcome::kMatched) << i;
+    ASSERT_TRUE(t.match_information.has_value());
+    const Pose2 err = TruePose(i).between(t.T_world);
+    worst = std::max(worst, err.translation().norm());
+    worst_theta = std::max(worst_theta, std::abs(err.theta()));
+    if (i % 5 == 0) {  // a keyframe every 5 scans, at the tracked pose
+      KeyframeInput kf =
+          RoomKeyframe(world, TruePose(i), t.T_world, i, tracker.path_distance(), config);
+      graph.Add(std::move(kf));
+      map.Rebuild(graph);
+    }
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(worst_theta, 0.005);
+  // Odometry alone is 5 % long: 0.1 m off over the 2 m driven; tracking is within 1 cm.
+  EXPECT_GT(TruePose(40).between(BiasedOdometry(40)).translation().norm(), 0.09);
+  EXPECT_LT(TruePose(40).between(tracker.pose()).translation().norm(), 0.01);
+  EXPECT_NEAR(tracker.path_distance(),
+              (TruePose(40).translation() - TruePose(0).translation()).norm(), 0.02);
+  EXPECT_EQ(rec.matches, 40);
+  EXPECT_EQ(rec.moved, 0u);
+  EXPECT_EQ(tracker.counts().icp_failures, 0u);
+}
+
+TEST(Tracker, LeavesOutWhatTheKeyframesSawThrough) {
+  const PipelineConfig config;
+  const testing::World world = testing::RoomWorld();
+  KeyframeGraph graph(config);
+  LocalMap map(config);
+  Tracker tracker(config);
+  tracker.Start(TruePose(4));
+  for (int k = 0; k < 3; ++k) {
+    graph.Add(RoomKeyframe(world, TruePose(2 * k), TruePose(2 * k), 2 * k, 0.1 * k, config));
+  }
+  map.Rebuild(graph);
+  // A person (a 0.3 m box) now stands 1.5 m ahead, where the keyframes saw the far wall.
+  testing::World with_person = world;
+  const Eigen::Vector2d ahead = TruePose(5) * Eigen::Vector2d(1.5, 0.0);
+  testing::AddBox(with_person, ahead.x() - 0.15, ahead.y() - 0.15, ahead.x() + 0.15,
+                  ahead.y() + 0.15);
+  const LaserScan scan = RoomScan(with_person, TruePose(5), TruePose(5), 5);
+  const LaserScan empty = RoomScan(world, TruePose(5), TruePose(5), 5);
+  std::size_t on_person = 0;  // beams the box shortened
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+    on_person += scan.ranges[i] < empty.ranges[i] - 0.5f;
+  Recorder rec;
+  const TrackedScan t =
+      tracker.Track(scan, Preprocess(scan, config.preprocess), true, map, 5.0, &rec);
+  ASSERT_EQ(t.outcome, TrackingOutcome::kMatched);
+  ASSERT_GT(on_person, 5u);
+  // The voxel filter merges some of the person's returns: at least half of them, and nothing
+  // else, are left out.
+  EXPECT_GE(t.moved_points.size(), on_person / 2);
+  EXPECT_LE(t.moved_points.size(), on_person);
+  for (const auto& p : t.moved_points) {
+    const Eigen::Vector2d w = TruePose(5) * p;
+    EXPECT_LT((w - ahead).lpNorm<Eigen::Infinity>(), 0.2) << w.transpose();
+  }
+  EXPECT_EQ(rec.moved, t.moved_points.size());
+  EXPECT_LT(TruePose(5).between(t.T_world).translation().norm(), 0.01);
+}
+
+TEST(Tracker, FollowsTheKeyframeTheBackEndMoved) {
+  const PipelineConfig config;
+  Tracker tracker(config);
+  tracker.Start(Pose2(1.0, 2.0, 0.5));
+  const Pose2 before(0.5, 1.5, 0.2), after(0.7, 1.1, 0.35);
+  tracker.Follow(before, after);
+  // The scan keeps its pose relative to the keyframe.
+  EXPECT_TRUE(after.between(tracker.pose()).isApprox(before.between(Pose2(1.0, 2.0, 0.5)), 1e-12));
+}
+
+TEST(Tracker, PlacesAScanWithoutPointsByOdometry) {
+  const PipelineConfig config;
+  Tracker tracker(config);
+  tracker.Start(Pose2(0.0, 0.0, 0.0));
+  LocalMap map(config);
+  LaserScan scan;
+  scan.odometry = Pose2(0.3, 0.1, 0.05);
+  const TrackedScan t = tracker.Track(scan, {}, false, map, 0.1, nullptr);
+  EXPECT_EQ(t.outcome, TrackingOutcome::kTooFewPoints);
+  EXPECT_TRUE(t.T_world.isApprox(scan.odometry, 1e-12));
+  EXPECT_EQ(tracker.counts().icp_failures, 1u);
+  EXPECT_NEAR(tracker.path_distance(), std::hypot(0.3, 0.1), 1e-12);
+}
+
+}  // namespace
+}  // namespace slam2d::pipeline
