@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "slam2d/sim/lidar.h"
@@ -27,10 +28,41 @@ Moments Stats(const std::vector<double>& v) {
 TEST(Rng, IsReproducibleAndPortable) {
   Rng a(42), b(42);
   for (int i = 0; i < 100; ++i) ASSERT_EQ(a.Uniform(), b.Uniform());
-  // mt19937_64's 10000th output for the default seed is fixed by the standard.
-  std::mt19937_64 e;
-  e.discard(9999);
-  EXPECT_EQ(e(), 9981545732273789042ull);
+  // Rng(5489) runs mt19937_64 from its default seed, whose 10000th output the C++ standard
+  // fixes at 9981545732273789042: Uniform() is its top 53 bits, Index(n) (no rejection below
+  // 2^64 - 2^64 mod n) the output mod n. Each call takes one output.
+  Rng u(5489), k(5489);
+  for (int i = 0; i < 9999; ++i) {
+    u.Uniform();
+    k.Index(1000);
+  }
+  EXPECT_EQ(u.Uniform(), 4873801627086811.0 / 9007199254740992.0);  // (x >> 11) / 2^53
+  EXPECT_EQ(k.Index(1000), 42u);                                    // x mod 1000
+}
+
+TEST(Rng, StreamSeedsAreSplitMix64) {
+  // SplitMix64 (Steele, Lea, Flood 2014) from state 0 gives 0xe220a8397b1dcdaf,
+  // 0x6e789e6aa1b965f4, 0x06c45d188009454f: StreamSeed(0, k) is its output k + 1.
+  EXPECT_EQ(StreamSeed(0, 0), 0xe220a8397b1dcdafull);
+  EXPECT_EQ(StreamSeed(0, 1), 0x6e789e6aa1b965f4ull);
+  EXPECT_EQ(StreamSeed(0, 2), 0x06c45d188009454full);
+  EXPECT_NE(StreamSeed(1, 0), StreamSeed(0, 0));
+}
+
+TEST(Rng, IndexAndBernoulliAreUniform) {
+  Rng rng(8);
+  const int n = 70000, bins = 7;
+  std::vector<int> count(bins, 0);
+  for (int i = 0; i < n; ++i) ++count[rng.Index(bins)];
+  // Pearson chi-square, 6 degrees of freedom: P(chi2 > 22.46) = 0.001.
+  double chi2 = 0.0;
+  for (int c : count) chi2 += (c - n / bins) * (c - n / bins) / static_cast<double>(n / bins);
+  EXPECT_LT(chi2, 22.46);
+  int heads = 0;
+  for (int i = 0; i < n; ++i) heads += rng.Bernoulli(0.3);
+  EXPECT_NEAR(heads / static_cast<double>(n), 0.3, 4 * std::sqrt(0.3 * 0.7 / n));
+  Rng never(1);
+  for (int i = 0; i < 1000; ++i) ASSERT_FALSE(never.Bernoulli(0.0));
 }
 
 TEST(Rng, UniformAndNormalHaveTheirMoments) {
@@ -106,6 +138,71 @@ TEST(Lidar, NoReturnIsStoredExactlyAtMaxRangeAndRealReturnsStayBelow) {
   EXPECT_DOUBLE_EQ(FlaserLidar(181).angle_increment, 3.14159265358979323846 / 180.0);
 }
 
+/// Every reading of 300 scans from the centre of a 10 m pillar (every true range 10 m).
+std::vector<float> ReadingsInsideCircle(const LidarOptions& o, std::uint64_t seed) {
+  World w;
+  w.pillars.push_back({{0, 0}, 10.0, 0});
+  const RayCaster caster(w);
+  Rng rng(seed);
+  std::vector<float> all;
+  for (int s = 0; s < 300; ++s) {
+    for (float r : SimulateScan(caster, Pose2(0, 0, 0.1 * s), o, rng)) all.push_back(r);
+  }
+  return all;
+}
+
+LidarOptions QuietLidar() {
+  LidarOptions o = FlaserLidar(181, 30.0);
+  o.range_sigma = 0.0;
+  o.range_resolution = 0.0;
+  o.dropout_probability = 0.0;
+  o.spurious_probability = 0.0;
+  o.people_per_scan = 0.0;
+  return o;
+}
+
+TEST(Lidar, SpuriousReturnsAreUniformBelowTheTrueRange) {
+  LidarOptions o = QuietLidar();
+  o.spurious_probability = 0.3;
+  std::vector<double> spurious;
+  const std::vector<float> all = ReadingsInsideCircle(o, 12);
+  for (float r : all) {
+    if (r != 10.0f) spurious.push_back(r);  // the true range casts to exactly 10.0f
+  }
+  const double n = static_cast<double>(all.size());
+  EXPECT_NEAR(spurious.size() / n, 0.3, 4 * std::sqrt(0.3 * 0.7 / n));
+  // Uniform on [min_range, 10): mean 5.025 m, sd 9.95 / sqrt(12) = 2.872 m.
+  const Moments m = Stats(spurious);
+  const double se = 2.872 / std::sqrt(static_cast<double>(spurious.size()));
+  EXPECT_NEAR(m.mean, 0.5 * (o.min_range + 10.0), 4 * se);
+  EXPECT_NEAR(m.sd, (10.0 - o.min_range) / std::sqrt(12.0), 0.04);  // se 0.010
+  for (double r : spurious) ASSERT_GE(r, o.min_range - 1e-6);
+  // A quarter of the interval holds a quarter of them.
+  std::size_t low = 0;
+  for (double r : spurious) low += r < o.min_range + 0.25 * (10.0 - o.min_range);
+  EXPECT_NEAR(low / static_cast<double>(spurious.size()), 0.25, 0.015);  // se 0.0034
+}
+
+TEST(Lidar, ReadingsAreRoundedAndRealReturnsStayBelowNoReturn) {
+  // max_range just past the wall: a real return is clamped to max_range - 2 cm = 9.99 m, and
+  // rounded to 1 cm, so it reads 9.99 m when the noisy range is at least 9.985 m: with sigma
+  // 5 cm, P(noise >= -1.5 cm) = Phi(0.3) = 0.6179 of the readings.
+  LidarOptions o = QuietLidar();
+  o.max_range = 10.01;
+  o.range_sigma = 0.05;
+  o.range_resolution = 0.01;
+  const std::vector<float> all = ReadingsInsideCircle(o, 13);
+  std::size_t clamped = 0;
+  for (float r : all) {
+    ASSERT_LE(r, 9.99f + 1e-5f);  // never "no return" (10.01), never above the clamp
+    const double steps = static_cast<double>(r) / 0.01;
+    ASSERT_NEAR(steps, std::round(steps), 1e-3) << r;  // a multiple of the resolution
+    clamped += std::abs(r - 9.99f) < 1e-5f;
+  }
+  const double n = static_cast<double>(all.size());
+  EXPECT_NEAR(clamped / n, 0.6179, 4 * std::sqrt(0.6179 * 0.3821 / n));
+}
+
 TEST(OdometryModel, DecomposeAndComposeAreInverse) {
   const Pose2 a(1, 2, 0.3), b(2.5, 1.2, -2.0);
   const Pose2 rel = OdometryCompose(OdometryDecompose(a, b));
@@ -147,6 +244,66 @@ TEST(OdometryModel, StandingStillDoesNotDrift) {
   Rng rng(1);
   for (const Pose2& p : SimulateOdometry(truth, OdometryNoise{}, rng))
     EXPECT_TRUE(p.isApprox(Pose2(), 1e-15));
+}
+
+TEST(OdometryModel, SystematicErrorsScaleDistanceAndTurn) {
+  OdometryNoise n;
+  n.alpha1 = n.alpha2 = n.alpha3 = n.alpha4 = 0.0;  // the scale errors alone
+  Trajectory straight, turn;
+  for (int k = 0; k <= 10; ++k) {
+    straight.push_back({0.1 * k, Pose2(2.0, 1.0, 0.3) * Pose2(0.5 * k, 0.0, 0.0)});
+    turn.push_back({0.1 * k, Pose2(2.0, 1.0, 0.1 * k)});
+  }
+  Rng rng(2);
+  const std::vector<Pose2> a = SimulateOdometry(straight, n, rng);
+  ASSERT_EQ(a.size(), straight.size());
+  EXPECT_TRUE(a.back().isApprox(Pose2(1.01 * 5.0, 0.0, 0.0), 1e-12)) << a.back();
+  const Pose2 start(-3.0, 4.0, 2.0);
+  const std::vector<Pose2> b = SimulateOdometry(turn, n, rng, start);
+  EXPECT_TRUE(b.front().isApprox(start, 1e-15));
+  EXPECT_TRUE(b.back().isApprox(start * Pose2(0.0, 0.0, 0.99 * 1.0), 1e-12)) << b.back();
+}
+
+TEST(OdometryModel, OneSimulatedStepHasTheComposedDistribution) {
+  // A 1 m step straight ahead, rot1 = rot2 = 0: rot1', rot2' ~ N(0, a2), trans' ~ 1 + N(0, a3),
+  // composed (trans' cos rot1', trans' sin rot1', rot1' + rot2'). For a normal angle,
+  // E[cos] = exp(-a2 / 2) and E[sin^2] = (1 - exp(-2 a2)) / 2.
+  OdometryNoise n;
+  n.alpha1 = n.alpha4 = 0.0;
+  n.alpha2 = 0.01;
+  n.alpha3 = 0.02;
+  n.translation_scale = n.rotation_scale = 1.0;
+  const Trajectory truth = {{0.0, Pose2(1.0, 2.0, 0.5)},
+                            {0.1, Pose2(1.0, 2.0, 0.5) * Pose2(1.0, 0.0, 0.0)}};
+  Rng rng(21);
+  const int draws = 100000;
+  std::vector<double> x, y, th;
+  for (int i = 0; i < draws; ++i) {
+    const Pose2 p = SimulateOdometry(truth, n, rng)[1];
+    x.push_back(p.x());
+    y.push_back(p.y());
+    th.push_back(p.theta());
+  }
+  const Moments mx = Stats(x), my = Stats(y), mt = Stats(th);
+  const double se = 1.0 / std::sqrt(static_cast<double>(draws));
+  EXPECT_NEAR(mx.mean, std::exp(-0.5 * n.alpha2), 4 * mx.sd * se);  // 0.99501, not 1
+  EXPECT_NEAR(my.mean, 0.0, 4 * my.sd * se);
+  EXPECT_NEAR(my.sd, std::sqrt((1.0 + n.alpha3) * 0.5 * (1.0 - std::exp(-2.0 * n.alpha2))),
+              0.01 * my.sd);
+  EXPECT_NEAR(mt.mean, 0.0, 4 * mt.sd * se);
+  EXPECT_NEAR(mt.sd, std::sqrt(2.0 * n.alpha2), 0.01 * mt.sd);
+}
+
+TEST(OdometryModel, HeadingDriftIsARandomWalkOverTheSteps) {
+  // 20 straight steps of 0.25 m: the heading is the sum of 40 independent N(0, a2 t^2) turns.
+  OdometryNoise n;
+  n.alpha2 = 0.01;
+  Trajectory truth;
+  for (int k = 0; k <= 20; ++k) truth.push_back({0.1 * k, Pose2(0.25 * k, 0.0, 0.0)});
+  Rng rng(22);
+  std::vector<double> th;
+  for (int i = 0; i < 20000; ++i) th.push_back(SimulateOdometry(truth, n, rng).back().theta());
+  EXPECT_NEAR(Stats(th).sd, std::sqrt(2.0 * 20 * n.alpha2 * 0.25 * 0.25), 0.02 * 0.158);
 }
 
 }  // namespace
