@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "room_world.h"
 #include "slam2d/core/error.h"
@@ -10,6 +11,10 @@
 
 namespace slam2d {
 namespace {
+
+/// The one error PclVoxelDownsample gives in a build without PCL (frontend/src/preprocess.cpp).
+constexpr const char* kBuiltWithoutPcl =
+    "PclVoxelDownsample: slam2d_frontend was built without PCL";
 
 bool Less(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
@@ -51,8 +56,10 @@ TEST(VoxelDownsample, AgreesWithPclVoxelGrid) {
   PointCloud2 pcl_points;
   try {
     pcl_points = PclVoxelDownsample(pts, 0.05);
-  } catch (const Error&) {
-    GTEST_SKIP() << "built without PCL";
+  } catch (const Error& e) {
+    // Only a build without PCL may skip; any other error on the PCL path fails.
+    if (std::string(e.what()) == kBuiltWithoutPcl) GTEST_SKIP() << e.what();
+    FAIL() << "PclVoxelDownsample: " << e.what();
   }
   auto ours = VoxelDownsample(pts, 0.05);
   ASSERT_EQ(ours.size(), pcl_points.size());

@@ -9,6 +9,8 @@
 
 #include "motion_model.h"
 #include "slam2d/frontend/correlative_matcher.h"
+#include "slam2d/sim/odometry_model.h"
+#include "slam2d/sim/random.h"
 
 namespace slam2d::pipeline {
 namespace {
@@ -150,14 +152,60 @@ TEST(MotionModel, MatchCovarianceOfSingularInformationIsLargeInTheNullDirection)
   EXPECT_NEAR(cov(1, 1), 1e-4 + 0.01 * 0.01, 1e-6);
 }
 
-TEST(MotionModel, OdometryCovarianceGrowsWithMotion) {
+TEST(MotionModel, OdometryCovarianceCoversTheSimulatedOdometry) {
+  // The odometry the simulator makes (sim::SampleOdometryMotion, Thrun et al. 2005, Table 5.6,
+  // with its scale errors) sampled through the composition: for each true increment
+  // T_prev_curr, the error in the frame of curr, delta^-1 * measured, has a mean square (bias
+  // included) per axis that OdometryCovariance covers. Each of its terms matters: without the
+  // per-metre terms the 1 m step, without the per-radian one the turn on the spot, falls
+  // outside. The model has no translation noise from rotation (Table 5.6's alpha4): on the
+  // spot only its 1 cm floor stands against the simulator's 1.24 cm rms per axis, so there
+  // the heading alone is checked.
   const OdometryNoise noise;
+  const sim::OdometryNoise simulated;
+  sim::Rng rng(17);
+  struct Motion {
+    Pose2 delta;
+    bool check_translation;
+  };
+  for (const Motion& m :
+       {Motion{Pose2(1.0, 0.0, 0.0), true}, Motion{Pose2(0.05, 0.0, 0.01), true},
+        Motion{Pose2(0.3, 0.05, 0.4), true}, Motion{Pose2(0.0, 0.0, 0.8), false},
+        Motion{Pose2(0.5, -0.2, -0.3), true}, Motion{Pose2(2.0, 0.3, 1.2), true}}) {
+    const Eigen::Vector3d u = sim::OdometryDecompose(Pose2(), m.delta);
+    Eigen::Vector3d mean_square = Eigen::Vector3d::Zero();
+    const int draws = 20000;
+    for (int k = 0; k < draws; ++k) {
+      const Pose2 measured = sim::OdometryCompose(sim::SampleOdometryMotion(u, simulated, rng));
+      mean_square += m.delta.between(measured).vector().cwiseAbs2();
+    }
+    mean_square /= draws;
+    const Eigen::Vector3d variance = OdometryCovariance(m.delta, noise).diagonal();
+    for (int i = m.check_translation ? 0 : 2; i < 3; ++i) {
+      EXPECT_LT(mean_square(i), variance(i))
+          << "axis " << i << " of " << m.delta << ": simulated rms " << std::sqrt(mean_square(i))
+          << ", modelled sigma " << std::sqrt(variance(i));
+    }
+  }
+}
+
+TEST(MotionModel, OdometryCovarianceGrowsFromTheFloorsWithMotion) {
+  const OdometryNoise noise;
+  // At rest the simulated odometry does not move at all; the model keeps its floors, so the
+  // information stays finite.
   const Eigen::Matrix3d still = OdometryCovariance(Pose2(), noise);
-  const Eigen::Matrix3d moved = OdometryCovariance(Pose2(1.0, 0.0, 0.5), noise);
-  EXPECT_NEAR(std::sqrt(still(0, 0)), noise.translation_floor, 1e-12);
-  EXPECT_NEAR(std::sqrt(moved(0, 0)), noise.translation_noise + noise.translation_floor, 1e-12);
-  EXPECT_NEAR(std::sqrt(moved(2, 2)),
-              0.5 * noise.rotation_noise + noise.translation_rotation_noise + noise.rotation_floor, 1e-12);
+  EXPECT_EQ(still, Eigen::Vector3d(noise.translation_floor * noise.translation_floor,
+                                   noise.translation_floor * noise.translation_floor,
+                                   noise.rotation_floor * noise.rotation_floor)
+                       .asDiagonal()
+                       .toDenseMatrix());
+  // Longer and sharper motions are less certain on every axis, whatever their direction.
+  const Eigen::Vector3d one = OdometryCovariance(Pose2(1.0, 0.0, 0.5), noise).diagonal();
+  for (const Pose2& more : {Pose2(2.0, 0.0, 0.5), Pose2(0.0, -1.5, -0.5), Pose2(1.0, 0.0, -0.9)}) {
+    const Eigen::Vector3d d = OdometryCovariance(more, noise).diagonal();
+    EXPECT_TRUE((d.array() >= one.array()).all() && (d.array() > one.array()).any())
+        << more << ": " << d.transpose() << " vs " << one.transpose();
+  }
 }
 
 }  // namespace

@@ -51,21 +51,29 @@ ShippedRun ReadShipped(const std::string& name) {
 /// truth. Tolerances: measured ATE RMSE with the defaults on 2026-12-13 (office 0.042 m,
 /// corridor 0.146 m, building 0.088 m; odometry 0.72, 1.26, 2.51 m) with a margin. Loop
 /// closures with EvaluateLoopClosures' defaults, measured 2026-12-13 at 296cf0f: precision
-/// office 105/105, corridor 88/88 (81 partial), building 228/228, asserted at the 99 %;
-/// keyframe recall office 145/164 = 0.88, building 248/253 = 0.98; revisit recall office 9/10,
-/// building 3/3, each less a margin (office two revisits: the front/back-end work in progress
-/// gave 8/10 the same day; building one). The corridor, driven to the end and back, has no
-/// revisit within 90 degrees of heading; at any heading (the pipeline closes those in the
-/// corridor) keyframe recall was office 172/244 = 0.70, corridor 275/276, building 252/257.
+/// office 105/105, corridor 88/88 (81 partial), building 228/228, asserted at 99 %; keyframe
+/// recall office 145/164 = 0.88, building 248/253 = 0.98; revisit recall office 9/10, building
+/// 3/3, each less a margin (office two revisits, as 8/10 was also measured; building one). At
+/// any heading keyframe recall was office 172/244 = 0.70, building 252/257.
+/// The corridor, driven to the end and back, has no revisit within 90 degrees of heading (0/0:
+/// its recall would be 1 by definition), so its recall is scored at any heading: measured
+/// 2026-12-20 at ba8bf9f, 77/77 closures correct (74 partial), keyframe recall 271/276 = 0.98,
+/// floor 0.95; revisit recall 1/1 (the drive back, found or not), floor 1.
 struct ShippedCase {
   const char* name;
   double max_ate;              ///< m
   double min_gain_over_odom;   ///< odometry ATE / SLAM ATE at least this
   double min_closure_precision;
+  double revisit_max_angle;  ///< rad; the recall floors below count revisits within it
   double min_keyframe_recall;
   double min_revisit_recall;
   double min_keyframe_recall_any_heading;
 };
+
+void PrintTo(const ShippedCase& c, std::ostream* os) { *os << c.name; }
+
+constexpr double kQuarterTurn = std::numbers::pi / 2.0;  // EvaluateLoopClosures' default
+constexpr double kHalfTurn = std::numbers::pi;           // any heading
 
 class PipelineShipped : public ::testing::TestWithParam<ShippedCase> {};
 
@@ -85,7 +93,9 @@ TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
 
   // Loop closures against the exact ground truth, with the definitions and defaults of
   // EvaluateLoopClosures (partial corridor closures are scored across their axis only).
-  const LoopClosureQuality q = EvaluateLoopClosures(run.graph, data.ground_truth);
+  LoopClosureQualityOptions scoring;
+  scoring.revisit_max_angle = c.revisit_max_angle;
+  const LoopClosureQuality q = EvaluateLoopClosures(run.graph, data.ground_truth, scoring);
   std::cout << c.name << ": loop closures " << q << "\n";
   for (const IncorrectClosure& w : q.incorrect) {
     std::cout << "  incorrect " << w.from << " -> " << w.to << ": " << w.translation_error << " m, "
@@ -95,6 +105,7 @@ TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
   ASSERT_GT(q.closures, 0u);
   EXPECT_EQ(q.unscored, 0u);  // every keyframe has a true pose
   EXPECT_GE(q.precision, c.min_closure_precision);
+  ASSERT_GT(q.revisit_keyframes, 0u);  // no floor on a ratio that is 1 by definition
   EXPECT_GE(q.keyframe_recall, c.min_keyframe_recall);
   EXPECT_GE(q.revisit_recall, c.min_revisit_recall);
   LoopClosureQualityOptions any_heading;
@@ -104,11 +115,12 @@ TEST_P(PipelineShipped, BeatsOdometryWithinTolerance) {
   EXPECT_GE(qa.keyframe_recall, c.min_keyframe_recall_any_heading);
 }
 
-INSTANTIATE_TEST_SUITE_P(Data, PipelineShipped,
-                         ::testing::Values(ShippedCase{"office", 0.10, 5.0, 0.99, 0.85, 0.7, 0.65},
-                                           ShippedCase{"corridor", 0.30, 3.0, 0.99, 0.0, 0.0, 0.95},
-                                           ShippedCase{"building", 0.25, 8.0, 0.99, 0.95, 0.66, 0.95}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Data, PipelineShipped,
+    ::testing::Values(ShippedCase{"office", 0.10, 5.0, 0.99, kQuarterTurn, 0.85, 0.7, 0.65},
+                      ShippedCase{"corridor", 0.30, 3.0, 0.99, kHalfTurn, 0.95, 1.0, 0.95},
+                      ShippedCase{"building", 0.25, 8.0, 0.99, kQuarterTurn, 0.95, 0.66, 0.95}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(PipelineSim, CorridorMatchesAreFlaggedDegenerate) {
   const auto sim = SimulateWorld("corridor", 800, 5);

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "shared_data.h"
 #include "slam2d/core/graph_io.h"
 #include "slam2d/core/loop_closure_quality.h"
+#include "slam2d/core/pose2.h"
 #include "slam2d/core/trajectory.h"
 
 namespace {
@@ -96,8 +98,6 @@ TEST(Cli, EvalScoresARunsLoopClosuresAsTheLibraryDoes) {
   const nlohmann::json lc = ParseJson(ev.output)["loop_closures"];
   ASSERT_TRUE(lc.is_object()) << ev.output;
   EXPECT_GT(lc["closures"].get<int>(), 0);
-  EXPECT_GE(lc["precision"].get<double>(), 0.0);
-  EXPECT_LE(lc["precision"].get<double>(), 1.0);
 
   // The library on the same files: graph.g2o stamped from keyframes.tum (node-id order).
   slam2d::PoseGraph graph = slam2d::ReadGraph((out / "run" / "graph.g2o").string()).graph;
@@ -133,6 +133,81 @@ TEST(Cli, EvalScoresARunsLoopClosuresAsTheLibraryDoes) {
   EXPECT_EQ(old.code, 0) << old.output;
   EXPECT_NE(old.output.find("no keyframes.tum"), std::string::npos) << old.output;
   EXPECT_FALSE(ParseJson(old.output).contains("loop_closures"));
+}
+
+/// A hand-made run: 20 keyframes 2 m apart round a 10 m square (heading along the way), then
+/// 8 more retracing its first 8 poses 0.1 m to the left, 1 s apart. Odometry edges are exact.
+std::vector<slam2d::Pose2> SquareLapPoses() {
+  std::vector<slam2d::Pose2> poses;
+  const double quarter = 1.5707963267948966;
+  const slam2d::Pose2 corners[4] = {
+      {0, 0, 0}, {10, 0, quarter}, {10, 10, 2 * quarter}, {0, 10, -quarter}};
+  for (int k = 0; k < 20; ++k) poses.push_back(corners[k / 5] * slam2d::Pose2(2.0 * (k % 5), 0, 0));
+  for (int k = 0; k < 8; ++k) poses.push_back(poses[k] * slam2d::Pose2(0.0, 0.1, 0.0));
+  return poses;
+}
+
+std::string G2oEdge(int from, int to, const slam2d::Pose2& z, double info_x) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "EDGE_SE2 %d %d %.12f %.12f %.12f %g 0 0 100 0 100\n", from, to,
+                z.x(), z.y(), z.theta(), info_x);
+  return buf;
+}
+
+TEST(Cli, EvalScoresHandMadeLoopClosuresExactly) {
+  const fs::path dir = TempDir("hand_loops");
+  fs::create_directories(dir / "run");
+  const std::vector<slam2d::Pose2> poses = SquareLapPoses();
+  slam2d::Trajectory stamped;
+  std::string g2o;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    stamped.push_back({10.0 + static_cast<double>(k), poses[k]});
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "VERTEX_SE2 %zu %.12f %.12f %.12f\n", k, poses[k].x(),
+                  poses[k].y(), poses[k].theta());
+    g2o += buf;
+  }
+  const auto truth = [&](int a, int b) { return poses[a].between(poses[b]); };
+  for (int k = 0; k + 1 < static_cast<int>(poses.size()); ++k)
+    g2o += G2oEdge(k, k + 1, truth(k, k + 1), 100);
+  // Five closures, each against the exact relative pose: exact, right (0 -> 20); 5 m off along
+  // an axis its information leaves free (std 100 m): right, partial (1 -> 21); 0.5 m off
+  // sideways: wrong (3 -> 23); 0.14 m and 0.02 rad off: right (7 -> 27); 0.1 rad off: wrong
+  // (0 -> 10). Against the 0.3 m / 3 degree tolerances, precision 3/5.
+  g2o += G2oEdge(0, 20, truth(0, 20), 100);
+  g2o += G2oEdge(1, 21, truth(1, 21) * slam2d::Pose2(5.0, 0.0, 0.0), 1e-4);
+  g2o += G2oEdge(3, 23, truth(3, 23) * slam2d::Pose2(0.0, 0.5, 0.0), 100);
+  g2o += G2oEdge(7, 27, truth(7, 27) * slam2d::Pose2(0.1, -0.1, 0.02), 100);
+  g2o += G2oEdge(0, 10, truth(0, 10) * slam2d::Pose2(0.0, 0.0, 0.1), 100);
+  std::ofstream(dir / "run" / "graph.g2o") << g2o;
+  slam2d::WriteTum((dir / "run" / "keyframes.tum").string(), stamped);
+  slam2d::WriteTum((dir / "run" / "trajectory.tum").string(), stamped);
+  slam2d::WriteTum((dir / "gt.tum").string(), stamped);
+
+  const RunResult ev = RunSlam2d("eval " + (dir / "run").string() + " --gt " +
+                                 (dir / "gt.tum").string() + " --json");
+  ASSERT_EQ(ev.code, 0) << ev.output;
+  const nlohmann::json lc = ParseJson(ev.output)["loop_closures"];
+  ASSERT_TRUE(lc.is_object()) << ev.output;
+  EXPECT_EQ(lc["closures"].get<int>(), 5);
+  EXPECT_EQ(lc["scored"].get<int>(), 5);
+  EXPECT_EQ(lc["correct"].get<int>(), 3);
+  EXPECT_EQ(lc["partial"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(lc["precision"].get<double>(), 0.6);
+  ASSERT_EQ(lc["incorrect"].size(), 2u) << lc.dump();
+  EXPECT_EQ(lc["incorrect"][0]["from"].get<int>(), 3);
+  EXPECT_NEAR(lc["incorrect"][0]["translation_error_m"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(lc["incorrect"][1]["to"].get<int>(), 10);
+  EXPECT_NEAR(lc["incorrect"][1]["rotation_error_deg"].get<double>(),
+              0.1 * 180.0 / std::numbers::pi, 1e-9);
+  // Recall: keyframes 20..27 each revisit one first-lap keyframe 0.1 m away (a different one
+  // each, so 8 revisits); correct closures end at 20, 21 and 27, and within +-2 keyframes of
+  // one lie all but 24 (22..26 holds none): 7/8.
+  EXPECT_EQ(lc["revisit_keyframes"].get<int>(), 8);
+  EXPECT_EQ(lc["recalled_keyframes"].get<int>(), 7);
+  EXPECT_DOUBLE_EQ(lc["keyframe_recall"].get<double>(), 0.875);
+  EXPECT_EQ(lc["revisits"].get<int>(), 8);
+  EXPECT_DOUBLE_EQ(lc["revisit_recall"].get<double>(), 0.875);
 }
 
 TEST(Cli, OfficeMapFromGroundTruthPosesMatchesTheTrueRaster) {
