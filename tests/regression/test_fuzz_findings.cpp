@@ -87,8 +87,7 @@ Outcome Fails(std::size_t line, std::string message) {
 }
 Outcome Reads(std::vector<std::string> records) { return {false, 0, {}, std::move(records)}; }
 
-/// Expected outcome per file, "<reader>/<file>". A PARAM value is free text (kept as read);
-/// a laser offset that is not a finite number leaves the offset as it was.
+/// Expected outcome per file, "<reader>/<file>". A PARAM value is free text, kept as read.
 const std::map<std::string, Outcome>& Expected() {
   static const std::map<std::string, Outcome> expected = {
       {"carmen/p1.clf", Reads({"PARAM robot_frontlaser_offset=abc"})},
@@ -102,7 +101,7 @@ const std::map<std::string, Outcome>& Expected() {
       {"carmen/p8.clf", Fails(1, "ROBOTLASER1: needs 24 fields, found 10")},
       {"carmen/p9.clf", Fails(1, "RAWLASER1: needs 13 fields, found 14")},
       // Ranges of +-1e39 m are beyond a float: they are read as non-finite readings, which
-      // preprocessing drops, never as a finite wrong range.
+      // preprocessing's range gate drops, never as a finite wrong range.
       {"carmen/p10.clf", Reads({"FLASER 2 beams, 0 finite, step 1.5708 rad"})},
       {"carmen/p11.clf", Reads({"PARAM robot_frontlaser_offset=0.1 0.2 0.3"})},
       {"carmen/p12.clf", Reads({"PARAM laser_front_laser_resolution=abc"})},
