@@ -19,15 +19,4 @@ args=()
 "$slam2d" run "$out/sim/log.clf.gz" -o "$out/run" --no-map "${args[@]}" > /dev/null
 "$slam2d" eval "$out/run" --relations "$out/sim/relations" --gt "$out/sim/groundtruth.tum" --json \
   > "$out/run/eval.json"
-python3 - "$out/run" <<'PY'
-import json, sys
-d = sys.argv[1]
-e = json.load(open(d + "/eval.json")); r = json.load(open(d + "/report.json"))
-t = e["relations"]["translation_m"]["abs"]; q = e["relations"]["rotation_deg"]["abs"]
-lq = e["loop_closures"]; lc = r["loop_closures"]
-print("| dataset | relations m (mean ± std) | rotation ° | ATE RMSE m | loop-closure precision (incorrect) | keyframe recall | loop closures (online+refined) | wall s | real time |")
-print("|---|---|---|---|---|---|---|---|---|")
-print(f"| campus | {t['mean']:.4f} ± {t['std']:.4f} | {q['mean']:.3f} | {e['ate']['translation_m']['rmse']:.3f} | "
-      f"{lq['precision']:.4f} ({lq['scored'] - lq['correct']}) | {lq['keyframe_recall']:.3f} | "
-      f"{lc['accepted']}+{lc['added_by_refinement']} | {r['time_s']['total_wall']:.1f} | {r['real_time_factor']:.0f}x |")
-PY
+python3 "$root/bench/pipeline/tables.py" campus "$out/run"

@@ -18,39 +18,10 @@ Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E]]
   (m), sigma_theta += C + E * |angle| (rad): what a different match-noise model would predict.
 """
 import math
+import random
 import sys
 
-from relations_breakdown import read_relations
-
-
-def load_tum(path):
-    rows = []
-    for line in open(path):
-        if line.startswith("#") or not line.strip():
-            continue
-        f = line.split()
-        t, x, y, qz, qw = float(f[0]), float(f[1]), float(f[2]), float(f[6]), float(f[7])
-        rows.append((t, (x, y, 2.0 * math.atan2(qz, qw))))
-    return rows
-
-
-def between(a, b):
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return (c * dx + s * dy, -s * dx + c * dy, wrap(b[2] - a[2]))
-
-
-def compose(a, b):
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2]))
-
-
-def inverse(a):
-    return between(a, (0.0, 0.0, 0.0))
-
-
-def wrap(a):
-    return math.atan2(math.sin(a), math.cos(a))
+from slam2d_data import between, compose, inverse, read_g2o_edges, read_relations, read_tum_rows, wrap
 
 
 def matmul(a, b):
@@ -77,8 +48,6 @@ def adjoint(p):
     return [[c, -s, p[1]], [s, c, -p[0]], [0.0, 0.0, 1.0]]
 
 
-EXTRA = None
-
 
 def chain_covariance(edges, k1, k2):
     """Covariance of the chain k1 -> k2 in k2's frame: the sum of Ad(P^-1) S Ad(P^-1)^T, with P
@@ -97,7 +66,6 @@ def chain_covariance(edges, k1, k2):
 def check(samples=100000):
     """Three edges perturbed on the right by independent Gaussian noise, composed: the sample
     covariance of the end pose's error against chain_covariance, entry by entry."""
-    import random
     rng = random.Random(1)
     z = [(0.5, 0.1, 0.3), (0.4, -0.2, -0.5), (0.7, 0.05, 0.9)]
     var = [(1e-4, 4e-4, 2e-4), (2e-4, 1e-4, 5e-4), (3e-4, 2e-4, 1e-4)]
@@ -123,42 +91,45 @@ def check(samples=100000):
     return worst < 0.02
 
 
-def main():
-    global EXTRA
-    if sys.argv[1:] == ["--check"]:
-        sys.exit(0 if check() else 1)
-    if len(sys.argv) > 4:
-        EXTRA = [float(v) for v in sys.argv[4].split(",")]
-    out, relations_path = sys.argv[1], sys.argv[2]
-    min_kf = int(sys.argv[3]) if len(sys.argv) > 3 else 10
-    edges = {}  # to -> (measurement, covariance) of the sequential edge into it
-    for line in open(f"{out}/graph.g2o"):
-        f = line.split()
-        if not f or f[0] != "EDGE_SE2":
-            continue
-        i, j = int(f[1]), int(f[2])
+def sequential_edges(path, extra):
+    """to -> (measurement, covariance) of each sequential edge (j = i + 1) of a graph.g2o, with
+    extra = (a, b, c, e) or None: sigma_xy += a + b * distance, sigma_theta += c + e * |angle|."""
+    edges = {}
+    for i, j, z, info in read_g2o_edges(path):
         if j != i + 1:
             continue
-        z = (float(f[3]), float(f[4]), float(f[5]))
-        u = [float(v) for v in f[6:12]]
-        info = [[u[0], u[1], u[2]], [u[1], u[3], u[4]], [u[2], u[4], u[5]]]
         cov = inv3(info)
-        if EXTRA:
-            # Extra edge noise to try: sigma_xy += a + b * distance, sigma_theta += c + e * |angle|.
-            a, b, c, e = EXTRA
+        if extra:
+            a, b, c, e = extra
             d = math.hypot(z[0], z[1])
             cov[0][0] += (a + b * d) ** 2
             cov[1][1] += (a + b * d) ** 2
             cov[2][2] += (c + e * abs(z[2])) ** 2
         edges[j] = (z, cov)
-    traj = load_tum(f"{out}/trajectory.tum")
-    kfs = load_tum(f"{out}/keyframes.tum")
-    # Each scan's keyframe: the latest keyframe at or before it in file order.
+    return edges
+
+
+def scan_keyframes(traj, kfs):
+    """Each scan's keyframe: the latest keyframe at or before it in file order."""
     scan_kf, k = [], -1
     for t, _ in traj:
         if k + 1 < len(kfs) and t == kfs[k + 1][0]:
             k += 1
         scan_kf.append(max(k, 0))
+    return scan_kf
+
+
+def main():
+    if sys.argv[1:] == ["--check"]:
+        sys.exit(0 if check() else 1)
+    if len(sys.argv) not in (3, 4, 5):
+        sys.exit(__doc__)
+    out, relations_path = sys.argv[1], sys.argv[2]
+    min_kf = int(sys.argv[3]) if len(sys.argv) > 3 else 10
+    extra = [float(v) for v in sys.argv[4].split(",")] if len(sys.argv) > 4 else None
+    edges = sequential_edges(f"{out}/graph.g2o", extra)
+    traj = read_tum_rows(f"{out}/trajectory.tum")
+    scan_kf = scan_keyframes(traj, read_tum_rows(f"{out}/keyframes.tum"))
     index = {}
     for n, (t, _) in enumerate(traj):
         index.setdefault(t, n)
@@ -175,18 +146,16 @@ def main():
         if k2 - k1 < min_kf or any(j not in edges for j in range(k1 + 1, k2 + 1)):
             continue
         cov = chain_covariance(edges, k1, k2)
-        rel_est = between(traj[a][1], traj[b][1])
-        e = between(rel_gt, rel_est)  # right error, in the second scan's frame
+        e = between(rel_gt, between(traj[a][1], traj[b][1]))  # right error, in the second scan's frame
+        e = (e[0], e[1], wrap(e[2]))
         ci = inv3(cov)
         m2 = sum(e[r] * ci[r][c] * e[c] for r in range(3) for c in range(3))
-        for lo, hi in bins:
-            if lo <= k2 - k1 < hi:
-                st = acc[(lo, hi)]
-                st[0] += 1
-                st[1] += m2
-                st[2] += e[2] ** 2 / cov[2][2]
-                st[3] += e[2] ** 2
-                st[4] += cov[2][2]
+        st = next(acc[(lo, hi)] for lo, hi in bins if lo <= k2 - k1 < hi)
+        st[0] += 1
+        st[1] += m2
+        st[2] += e[2] ** 2 / cov[2][2]
+        st[3] += e[2] ** 2
+        st[4] += cov[2][2]
     print("| keyframes apart | relations | over-confidence, sigma (sqrt(mean m2 / 3)) | heading z RMS | heading error RMS deg | chain heading sigma RMS deg |")
     print("|---|---|---|---|---|---|")
     for (lo, hi), (n, m2, z2, e2, v) in acc.items():

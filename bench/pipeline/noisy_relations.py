@@ -16,7 +16,7 @@ import os
 import random
 import sys
 
-from relations_breakdown import between, read_odometry, read_tum
+from slam2d_data import between, read_odometry, read_tum
 
 
 def main():

@@ -6,23 +6,14 @@ For each dataset in both, over the runs present in both: the mean, median and wo
 the mean of the paired difference B - A with its standard error, and in how many runs B is
 better. A difference within about two standard errors is not evidence either way.
 
-Usage: paired.py DIR_A DIR_B [DIR_A2 DIR_B2 ...]   (more pairs pool their runs: the three
+Usage: paired.py DIR_A DIR_B [DIR_A2 DIR_B2 ...]   (more pairs pool their runs: several
 draw sets, or seed studies of several odometry errors)
 """
-import json
 import os
 import statistics
 import sys
 
-
-def metrics(path):
-    e = json.load(open(path))
-    m = {"relations m": e["relations"]["translation_m"]["abs"]["mean"],
-         "rotation deg": e["relations"]["rotation_deg"]["abs"]["mean"]}
-    ate = e.get("ate", {}).get("translation_m", {}).get("rmse")
-    if ate is not None:
-        m["ATE m"] = ate
-    return m
+from slam2d_data import eval_metrics
 
 
 def summary(values):
@@ -41,7 +32,7 @@ def main():
                 pa = os.path.join(a_dir, run, name, "eval.json")
                 pb = os.path.join(b_dir, run, name, "eval.json")
                 if os.path.isfile(pa) and os.path.isfile(pb):
-                    pairs.setdefault(name, []).append((metrics(pa), metrics(pb)))
+                    pairs.setdefault(name, []).append((eval_metrics(pa), eval_metrics(pb)))
     if not pairs:
         sys.exit("no RUN/DATASET/eval.json present in both directories of a pair")
     print("| dataset | metric | runs | A: mean (median, worst) | B: mean (median, worst) | B - A (± s.e.) | B better |")

@@ -25,7 +25,7 @@ import math
 import random
 import sys
 
-from relations_breakdown import between, read_odometry, read_relations, read_tum
+from slam2d_data import between, read_odometry, read_relations, read_tum
 
 
 def moments(a, b):

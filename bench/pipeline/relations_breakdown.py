@@ -17,63 +17,11 @@ Cartographer's compute_relations_metrics define it; the means it prints over all
 equal `slam2d eval`'s.
 """
 import collections
-import gzip
 import math
 import statistics
 import sys
 
-
-def flaser_records(path):
-    """The fields of each FLASER line of a CARMEN log (.gz or plain), in file order."""
-    opener = gzip.open if path.endswith(".gz") else open
-    with opener(path, "rt") as f:
-        for line in f:
-            fields = line.split()
-            if fields and fields[0] == "FLASER":
-                yield fields
-
-
-def read_odometry(path):
-    """FLASER ipc timestamp -> odometry pose (x, y, theta) stored with the scan."""
-    odom = {}
-    for fields in flaser_records(path):
-        rest = fields[2 + int(fields[1]):]
-        odom[float(rest[6])] = (float(rest[3]), float(rest[4]), float(rest[5]))
-    return odom
-
-
-def read_tum(path):
-    poses = {}
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            v = [float(x) for x in line.split()]
-            poses[v[0]] = (v[1], v[2], 2.0 * math.atan2(v[6], v[7]))
-    return poses
-
-
-def read_relations(path):
-    """(line number, t1, t2, (x, y, theta)) of each relation of a Kuemmerle et al. file."""
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
-            v = line.split()
-            if len(v) >= 8:
-                yield n, float(v[0]), float(v[1]), (float(v[2]), float(v[3]), float(v[7]))
-
-
-def between(a, b):
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return (c * dx + s * dy, -s * dx + c * dy, b[2] - a[2])
-
-
-def error(est, rel):
-    """Translation (m) and rotation (deg) of E = est * rel^-1."""
-    dth = est[2] - rel[2]
-    c, s = math.cos(dth), math.sin(dth)
-    t = math.hypot(est[0] - (c * rel[0] - s * rel[1]), est[1] - (s * rel[0] + c * rel[1]))
-    return t, abs(math.degrees(math.atan2(math.sin(dth), math.cos(dth))))
+from slam2d_data import between, read_odometry, read_relations, read_tum, relation_error
 
 
 def list_stretch(odom, traj, relations, t0, t1, min_s):
@@ -87,8 +35,8 @@ def list_stretch(odom, traj, relations, t0, t1, min_s):
         ra, rb = a - first, b - first
         if not (t0 <= min(ra, rb) and max(ra, rb) <= t1 and abs(b - a) >= min_s):
             continue
-        e = error(between(traj[a], traj[b]), rel)
-        o = error(between(odom[a], odom[b]), rel)
+        e = relation_error(between(traj[a], traj[b]), rel)
+        o = relation_error(between(odom[a], odom[b]), rel)
         print(f"| {ra:.1f} - {rb:.1f} | {e[0]:.3f} | {e[1]:.2f} | {o[0]:.3f} | {o[1]:.2f} |")
 
 
@@ -107,7 +55,7 @@ def main():
             sys.exit(f"{sys.argv[2]}:{n}: timestamp not in the log and the trajectory")
         est = between(traj[t1], traj[t2])
         go = between(odom[t1], odom[t2])
-        e, o = error(est, rel), error(go, rel)
+        e, o = relation_error(est, rel), relation_error(go, rel)
         rows.append((abs(t2 - t1), e, o, (rel[0] - go[0], rel[1] - go[1]),
                      math.degrees(rel[2] - go[2]), rel[0], est[0], go[0], rel[1], est[1]))
     n = len(rows)
