@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Readers for the files the bench/pipeline tools work on, and the SE(2) arithmetic they share.
 
-- CARMEN logs (.clf / .log, optionally .gz): each FLASER record's beams and the odometry pose
-  stored with the scan, keyed by the scan's ipc timestamp (as `slam2d run` stamps its output).
+- CARMEN logs (.clf / .log, optionally .gz): each FLASER record, its ipc timestamp (the stamp
+  `slam2d run` gives the scan's pose) and the odometry pose stored with the scan.
 - TUM trajectories (`stamp x y z qx qy qz qw`): planar poses (x, y, theta).
 - Relations files (Kuemmerle et al. 2009: `t1 t2 x y z roll pitch yaw`).
 - graph.g2o's EDGE_SE2 lines, and the JSON of `slam2d run` (report.json) and
@@ -74,18 +74,9 @@ def read_odometry(path):
     odom = {}
     for n, fields in flaser_records(path):
         rest = fields[2 + int(fields[1]):]
-        v = _floats(path, n, rest[3:7])
-        odom[v[3]] = (v[0], v[1], v[2])
+        v = _floats(path, n, rest[3:6])
+        odom[flaser_stamp(path, n, fields)] = (v[0], v[1], v[2])
     return odom
-
-
-def read_ranges(path):
-    """FLASER ipc timestamp -> the scan's ranges (m), right to left."""
-    scans = {}
-    for n, fields in flaser_records(path):
-        count = int(fields[1])
-        scans[flaser_stamp(path, n, fields)] = _floats(path, n, fields[2:2 + count])
-    return scans
 
 
 # --- TUM, relations, g2o -------------------------------------------------------------------
