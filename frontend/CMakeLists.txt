@@ -5,12 +5,15 @@ find_package(nanoflann REQUIRED)
 find_package(PCL 1.10 QUIET COMPONENTS common filters)
 
 add_library(slam2d_frontend STATIC
+  src/branch_and_bound.cpp
+  src/correlative_lattice.cpp
   src/correlative_matcher.cpp
   src/free_space.cpp
   src/icp.cpp
   src/icp_information.cpp
   src/icp_point_to_line.cpp
   src/kd_tree.cpp
+  src/likelihood_grid.cpp
   src/point_cloud.cpp
   src/preprocess.cpp
 )
