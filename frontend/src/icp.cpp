@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <ostream>
+#include <string>
 
 namespace slam2d {
 
@@ -219,12 +220,12 @@ IcpResult PolishAgain(const PointCloud2& source, const KdTree2& target, const Ic
   return result;
 }
 
-IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
-                const IcpOptions& options, TargetNormals* shared_normals,
-                CorrespondenceSearch* shared_search) {
-  IcpResult result;
-  result.T_target_source = guess;
-  if (!guess.vector().allFinite()) {
+namespace {
+
+/// Why the inputs cannot be aligned, as a failed result, if they cannot.
+std::optional<IcpResult> InputProblem(const PointCloud2& source, const KdTree2& target,
+                                      const IcpOptions& options, const IcpResult& result) {
+  if (!result.T_target_source.vector().allFinite()) {
     return Fail(result, IcpStatus::kInvalidGuess, "initial guess is not finite");
   }
   if (!ValidOptions(options)) {
@@ -241,33 +242,45 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
     if (!p.allFinite())
       return Fail(result, IcpStatus::kTooFewPoints, "source has a non-finite point");
   }
+  return std::nullopt;
+}
 
-  Pose2 T = guess;
+/// Where the point-to-point iterations ended.
+struct PointToPointRun {
+  Pose2 T;
+  std::vector<Correspondence> pairs;  ///< of the last iteration, at its gate
+  int iterations = 0;
+  double final_gate = 0.0;  ///< gate of the last iteration that had enough pairs
+  bool converged = false;
+  std::string failure;  ///< non-empty: an iteration had too few pairs
+};
+
+/// Point-to-point iterations from `guess` with a gate that shrinks with the inlier RMSE,
+/// until the step or the relative change of the MSE is small.
+PointToPointRun IteratePointToPoint(const PointCloud2& source, const KdTree2& target,
+                                    const Pose2& guess, const IcpOptions& options,
+                                    CorrespondenceSearch& search, std::size_t min_pairs) {
+  PointToPointRun run;
+  run.T = guess;
   double gate = options.max_correspondence_distance;
   double previous_mse = -1.0;
-  std::vector<Correspondence> pairs;
-  std::optional<CorrespondenceSearch> own_search;
-  CorrespondenceSearch& search =
-      CorrespondenceSearch::SharedOrOwn(shared_search, own_search, source, target);
-  const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    result.iterations = iteration;
-    pairs = TrimCorrespondences(search.Find(T, gate), options.trim_fraction);
-    if (pairs.size() < min_pairs) {
-      result.T_target_source = T;
-      return Fail(result, IcpStatus::kTooFewCorrespondences,
-                  std::to_string(pairs.size()) + " correspondences within " + std::to_string(gate) +
-                      " m at iteration " + std::to_string(iteration) + " (need " +
-                      std::to_string(min_pairs) + ")");
+    run.iterations = iteration;
+    run.pairs = TrimCorrespondences(search.Find(run.T, gate), options.trim_fraction);
+    if (run.pairs.size() < min_pairs) {
+      run.failure = std::to_string(run.pairs.size()) + " correspondences within " +
+                    std::to_string(gate) + " m at iteration " + std::to_string(iteration) +
+                    " (need " + std::to_string(min_pairs) + ")";
+      return run;
     }
     double sum_sq = 0.0;
-    for (const Correspondence& c : pairs) sum_sq += c.distance_sq;
-    const double mse = sum_sq / static_cast<double>(pairs.size());
+    for (const Correspondence& c : run.pairs) sum_sq += c.distance_sq;
+    const double mse = sum_sq / static_cast<double>(run.pairs.size());
 
-    const Pose2 step = SolveRigid(
-        AccumulatePairs(source, target.points(), T, pairs, options.kernel, options.kernel_scale));
-    T = step * T;
-    result.final_gate = gate;
+    const Pose2 step = SolveRigid(AccumulatePairs(source, target.points(), run.T, run.pairs,
+                                                  options.kernel, options.kernel_scale));
+    run.T = step * run.T;
+    run.final_gate = gate;
 
     const bool small_step = step.translation().norm() < options.translation_epsilon &&
                             std::abs(step.theta()) < options.rotation_epsilon;
@@ -277,7 +290,7 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
     const double new_gate = std::clamp(options.gate_rmse_factor * std::sqrt(mse),
                                        options.min_correspondence_distance, gate);
     if (small_step || small_change) {
-      result.converged = true;
+      run.converged = true;
       break;
     }
     // A shrinking gate drops the worst pairs and so lowers the error: it can delay the
@@ -285,22 +298,11 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
     previous_mse = mse;
     gate = new_gate;
   }
+  return run;
+}
 
-  std::optional<TargetNormals> own_normals;
-  TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
-  if (result.converged && options.point_to_line_iterations > 0) {
-    T = RefinePointToLine(source, target, T, result.final_gate, options.point_to_line_iterations,
-                          options, &normals, &search);
-    pairs = TrimCorrespondences(search.Find(T, result.final_gate), options.trim_fraction);
-    if (pairs.size() < min_pairs) {
-      result.T_target_source = T;
-      return Fail(result, IcpStatus::kTooFewCorrespondences,
-                  std::to_string(pairs.size()) + " correspondences within " +
-                      std::to_string(result.final_gate) + " m after the point-to-line polish");
-    }
-  }
-  Score(source, target, T, pairs, options, normals, result);
-
+/// The status of a scored match: converged, not converged, or converged with low overlap.
+void SetStatus(const IcpOptions& options, IcpResult& result) {
   if (!result.converged) {
     result.status = IcpStatus::kMaxIterations;
     result.message =
@@ -313,6 +315,45 @@ IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& g
   } else {
     result.status = IcpStatus::kConverged;
   }
+}
+
+}  // namespace
+
+IcpResult Align(const PointCloud2& source, const KdTree2& target, const Pose2& guess,
+                const IcpOptions& options, TargetNormals* shared_normals,
+                CorrespondenceSearch* shared_search) {
+  IcpResult result;
+  result.T_target_source = guess;
+  if (auto failure = InputProblem(source, target, options, result)) return *failure;
+
+  std::optional<CorrespondenceSearch> own_search;
+  CorrespondenceSearch& search =
+      CorrespondenceSearch::SharedOrOwn(shared_search, own_search, source, target);
+  const std::size_t min_pairs = std::max<std::size_t>(options.min_correspondences, 3);
+  PointToPointRun run = IteratePointToPoint(source, target, guess, options, search, min_pairs);
+  result.iterations = run.iterations;
+  result.final_gate = run.final_gate;
+  result.converged = run.converged;
+  if (!run.failure.empty()) {
+    result.T_target_source = run.T;
+    return Fail(result, IcpStatus::kTooFewCorrespondences, run.failure);
+  }
+
+  std::optional<TargetNormals> own_normals;
+  TargetNormals& normals = TargetNormals::SharedOrOwn(shared_normals, own_normals, target, options);
+  if (result.converged && options.point_to_line_iterations > 0) {
+    run.T = RefinePointToLine(source, target, run.T, result.final_gate,
+                              options.point_to_line_iterations, options, &normals, &search);
+    run.pairs = TrimCorrespondences(search.Find(run.T, result.final_gate), options.trim_fraction);
+    if (run.pairs.size() < min_pairs) {
+      result.T_target_source = run.T;
+      return Fail(result, IcpStatus::kTooFewCorrespondences,
+                  std::to_string(run.pairs.size()) + " correspondences within " +
+                      std::to_string(result.final_gate) + " m after the point-to-line polish");
+    }
+  }
+  Score(source, target, run.T, run.pairs, options, normals, result);
+  SetStatus(options, result);
   return result;
 }
 
