@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "slam2d/core/error.h"
 
@@ -47,6 +48,98 @@ void CheckOptions(const OccupancyGridOptions& o) {
   }
   if (!(o.clamp_min < 0.0 && o.clamp_max > 0.0 && o.log_odds_hit > 0.0 && o.log_odds_miss < 0.0)) {
     throw Error("occupancy grid: need clamp_min < 0 < clamp_max, log_odds_hit > 0 > log_odds_miss");
+  }
+}
+
+/// World bounds of a scan: the sensor and the end of every traced beam.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> ScanBounds(const LaserScan& scan,
+                                                       const OccupancyGridOptions& options,
+                                                       const BeamDirections& beams,
+                                                       const Eigen::Vector2d& o, double c,
+                                                       double s) {
+  Eigen::Vector2d lo = o, hi = o;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    Beam kind;
+    const double len = TraceLength(scan, options, scan.ranges[i], &kind);
+    if (len < 0.0) continue;
+    const Eigen::Vector2d e = o + len * beams.Turned(i, c, s);
+    lo = lo.cwiseMin(e);
+    hi = hi.cwiseMax(e);
+  }
+  return {lo, hi};
+}
+
+/// A scan's beams in grid coordinates: the sensor at (gx, gy) cells, the beams turned by the
+/// sensor's heading (c, s: its cosine and sine).
+struct ScanRays {
+  const BeamDirections& beams;
+  double c, s;
+  double gx, gy;
+  double inv_res;  ///< cells per m
+  int width, height;
+
+  /// The cell beam i reaches after `len` m, clamped to the grid.
+  void EndCell(std::size_t i, double len, int* ex, int* ey) const {
+    const Eigen::Vector2d d = beams.Turned(i, c, s);
+    const double px = gx + len * inv_res * d.x();
+    const double py = gy + len * inv_res * d.y();
+    *ex = std::clamp(static_cast<int>(std::floor(px)), 0, width - 1);
+    *ey = std::clamp(static_cast<int>(std::floor(py)), 0, height - 1);
+  }
+};
+
+/// The log-odds updates of one scan: each cell changes at most once per scan (its stamp then
+/// equals `cur`).
+struct CellUpdates {
+  float* L;
+  std::uint32_t* S;
+  std::ptrdiff_t W;  ///< cells per row
+  std::uint32_t cur;
+  float hit, miss, lmin, lmax;
+
+  void Hit(std::ptrdiff_t k) {
+    if (S[k] != cur) {
+      S[k] = cur;
+      L[k] = std::min(L[k] + hit, lmax);
+    }
+  }
+  void Miss(std::ptrdiff_t k) {
+    if (S[k] != cur) {
+      S[k] = cur;
+      L[k] = std::max(L[k] + miss, lmin);
+    }
+  }
+};
+
+/// Free space along a beam from the sensor cell (inclusive) to the end cell (exclusive for a
+/// hit; inclusive for a "no return", which stops at the first cell believed occupied), by
+/// Bresenham.
+void TraceFree(CellUpdates& cells, int sx, int sy, int ex, int ey, bool no_return) {
+  const std::ptrdiff_t W = cells.W;
+  int dx = ex - sx, dy = ey - sy;
+  const std::ptrdiff_t step_x = dx >= 0 ? 1 : -1;
+  const std::ptrdiff_t step_y = dy >= 0 ? W : -W;
+  dx = std::abs(dx);
+  dy = std::abs(dy);
+  std::ptrdiff_t k = sy * W + sx;
+  // Walk along the major axis; `err` decides when to take a minor-axis step.
+  const bool x_major = dx >= dy;
+  const int major = x_major ? dx : dy, minor = x_major ? dy : dx;
+  const std::ptrdiff_t step_major = x_major ? step_x : step_y;
+  const std::ptrdiff_t step_minor = x_major ? step_y : step_x;
+  int err = major / 2;
+  const int steps = no_return ? major + 1 : major;
+  for (int t = 0; t < steps; ++t) {
+    // A "no return" may be a dropout in front of a wall: it stops at the first cell
+    // believed occupied rather than erode the wall and clear space behind it.
+    if (no_return && cells.L[k] > 0.0f) break;
+    cells.Miss(k);
+    k += step_major;
+    err -= minor;
+    if (err < 0) {
+      k += step_minor;
+      err += major;
+    }
   }
 }
 
@@ -161,90 +254,40 @@ void OccupancyGrid::InsertScan(const Pose2& T_world_robot, const LaserScan& scan
   beams_.Update(scan);
   const double c = std::cos(T_world_sensor.theta()), s = std::sin(T_world_sensor.theta());
   const Eigen::Vector2d o = T_world_sensor.translation();
-
-  // Bounds of this scan, then grow once if needed.
-  Eigen::Vector2d lo = o, hi = o;
-  for (std::size_t i = 0; i < n; ++i) {
-    Beam kind;
-    const double len = TraceLength(scan, options_, scan.ranges[i], &kind);
-    if (len < 0.0) continue;
-    const Eigen::Vector2d e = o + len * beams_.Turned(i, c, s);
-    lo = lo.cwiseMin(e);
-    hi = hi.cwiseMax(e);
-  }
-  EnsureCovers(lo, hi);
+  const auto [lo, hi] = ScanBounds(scan, options_, beams_, o, c, s);
+  EnsureCovers(lo, hi);  // grows once if needed
 
   ++scans_;
-  const auto cur = static_cast<std::uint32_t>(scans_);
   const double inv_res = 1.0 / options_.resolution;
   const double gx = (o.x() - origin_.x()) * inv_res, gy = (o.y() - origin_.y()) * inv_res;
+  const ScanRays rays{beams_, c, s, gx, gy, inv_res, width_, height_};
   const int sx = std::clamp(static_cast<int>(std::floor(gx)), 0, width_ - 1);
   const int sy = std::clamp(static_cast<int>(std::floor(gy)), 0, height_ - 1);
-  const auto hit = static_cast<float>(options_.log_odds_hit);
-  const auto miss = static_cast<float>(options_.log_odds_miss);
-  const auto lmin = static_cast<float>(options_.clamp_min);
-  const auto lmax = static_cast<float>(options_.clamp_max);
-  float* const L = log_odds_.data();
-  std::uint32_t* const S = stamp_.data();
-  const std::ptrdiff_t W = width_;
-
-  auto endpoint = [&](std::size_t i, double len, int* ex, int* ey) {
-    const Eigen::Vector2d d = beams_.Turned(i, c, s);
-    const double px = gx + len * inv_res * d.x();
-    const double py = gy + len * inv_res * d.y();
-    *ex = std::clamp(static_cast<int>(std::floor(px)), 0, width_ - 1);
-    *ey = std::clamp(static_cast<int>(std::floor(py)), 0, height_ - 1);
-  };
+  CellUpdates cells{log_odds_.data(),
+                    stamp_.data(),
+                    width_,
+                    static_cast<std::uint32_t>(scans_),
+                    static_cast<float>(options_.log_odds_hit),
+                    static_cast<float>(options_.log_odds_miss),
+                    static_cast<float>(options_.clamp_min),
+                    static_cast<float>(options_.clamp_max)};
   // Pass 1: endpoints. A cell hit by any beam of this scan is not also cleared by another.
   for (std::size_t i = 0; i < n; ++i) {
     Beam kind;
     const double len = TraceLength(scan, options_, scan.ranges[i], &kind);
     if (kind != Beam::kHit) continue;
     int ex, ey;
-    endpoint(i, len, &ex, &ey);
-    const std::ptrdiff_t k = ey * W + ex;
-    if (S[k] != cur) {
-      S[k] = cur;
-      L[k] = std::min(L[k] + hit, lmax);
-    }
+    rays.EndCell(i, len, &ex, &ey);
+    cells.Hit(static_cast<std::ptrdiff_t>(ey) * cells.W + ex);
   }
-  // Pass 2: free space along each beam (Bresenham, sensor cell inclusive, endpoint cell
-  // exclusive for hits and inclusive for "no return" clearing, which stops at occupied cells).
+  // Pass 2: free space along each beam.
   for (std::size_t i = 0; i < n; ++i) {
     Beam kind;
     const double len = TraceLength(scan, options_, scan.ranges[i], &kind);
     if (len < 0.0) continue;
     int ex, ey;
-    endpoint(i, len, &ex, &ey);
-    int dx = ex - sx, dy = ey - sy;
-    const std::ptrdiff_t step_x = dx >= 0 ? 1 : -1;
-    const std::ptrdiff_t step_y = dy >= 0 ? W : -W;
-    dx = std::abs(dx);
-    dy = std::abs(dy);
-    std::ptrdiff_t k = sy * W + sx;
-    // Walk along the major axis; `err` decides when to take a minor-axis step.
-    const bool x_major = dx >= dy;
-    const int major = x_major ? dx : dy, minor = x_major ? dy : dx;
-    const std::ptrdiff_t step_major = x_major ? step_x : step_y;
-    const std::ptrdiff_t step_minor = x_major ? step_y : step_x;
-    int err = major / 2;
-    const bool no_return = kind != Beam::kHit;
-    const int steps = no_return ? major + 1 : major;
-    for (int t = 0; t < steps; ++t) {
-      // A "no return" may be a dropout in front of a wall: it stops at the first cell
-      // believed occupied rather than erode the wall and clear space behind it.
-      if (no_return && L[k] > 0.0f) break;
-      if (S[k] != cur) {
-        S[k] = cur;
-        L[k] = std::max(L[k] + miss, lmin);
-      }
-      k += step_major;
-      err -= minor;
-      if (err < 0) {
-        k += step_minor;
-        err += major;
-      }
-    }
+    rays.EndCell(i, len, &ex, &ey);
+    TraceFree(cells, sx, sy, ex, ey, kind != Beam::kHit);
   }
 }
 
