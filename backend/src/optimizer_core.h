@@ -11,6 +11,8 @@
 
 namespace slam2d::detail {
 
+struct RunState;  // one Run's iteration state (optimizer_core.cpp)
+
 /// Pattern, symbolic factorisation and buffers for one graph structure (node/edge set and
 /// fixed set). Rebuilt by the owner when the structure changes; values may change freely.
 class OptimizerCore {
@@ -36,6 +38,24 @@ class OptimizerCore {
   bool SolveWithReusedFactor(double lambda, const PcgOptions& pcg, int& iterations);
   void UpdateDamping(bool scale_by_diagonal);
   void ApplyStep(PoseGraph& graph, const Eigen::VectorXd& dx, double scale);
+  /// LM's first lambda: tau, or tau * max diag(H) without Marquardt's scaling.
+  double InitialLambda(const OptimizerOptions& options) const;
+  /// Refills H and b at the current poses unless the last step already did (GN), with the
+  /// LM damping of the new H.
+  void Relinearize(const PoseGraph& graph, const OptimizerOptions& options, RunState& s,
+                   IterationStats& st, OptimizationSummary& sum);
+  /// Solves (H + lambda D) dx = -b into dx_: by PCG on the reused factor after a small
+  /// accepted step, else (or when PCG falls short) by a new factorisation. False when the
+  /// factorisation finds H + lambda D not positive definite.
+  bool SolveStep(const OptimizerOptions& options, RunState& s, IterationStats& st,
+                 OptimizationSummary& sum);
+  /// Applies dx_, evaluates the cost there, keeps or undoes the step (LM's gain ratio) and
+  /// tests convergence.
+  void TakeStep(PoseGraph& graph, const OptimizerOptions& options, RunState& s, IterationStats& st,
+                OptimizationSummary& sum);
+  /// LM: Nielsen's gain-ratio test of the step to a point of robust cost `next_robust`;
+  /// updates lambda and restores the saved poses when it rejects.
+  bool AcceptLmStep(PoseGraph& graph, RunState& s, double next_robust);
 
   NormalEquations eq_;
   SparseCholesky chol_;
@@ -43,8 +63,8 @@ class OptimizerCore {
   Eigen::VectorXd dx_, rhs_;
   std::vector<Pose2> saved_;
   std::vector<double> damping_;  // LM: D in (H + lambda D) dx = -b
-  bool factor_valid_ = false;  // chol_ holds a factorisation (maybe of earlier values)
-  bool exact_factor_ = false;  // the factor is of the undamped H at the current poses
+  bool factor_valid_ = false;    // chol_ holds a factorisation (maybe of earlier values)
+  bool exact_factor_ = false;    // the factor is of the undamped H at the current poses
 };
 
 }  // namespace slam2d::detail
