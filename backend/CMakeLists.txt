@@ -11,6 +11,7 @@ add_library(slam2d_backend STATIC
   src/optimizer.cpp
   src/optimizer_core.cpp
   src/pcg.cpp
+  src/permuted_pattern.cpp
   src/robust_kernel.cpp
   src/spanning_tree.cpp
   src/sparse_cholesky.cpp

@@ -2,27 +2,20 @@
 // The only file that includes cholmod.h.
 #include "slam2d/backend/sparse_cholesky.h"
 
-#include <amd.h>
 #include <cholmod.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "block_cholesky.h"
+#include "permuted_pattern.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d {
-
-namespace {
-// The pattern of `block` x `block` blocks of an upper-triangle pattern: a block is in it when
-// any of its entries is, the diagonal block always; rows sorted within each block column.
-struct BlockPattern {
-  std::vector<int> col_ptr, row_idx;
-};
-}  // namespace
 
 struct SparseCholesky::Impl {
   FactorMethod method;
@@ -33,7 +26,7 @@ struct SparseCholesky::Impl {
   cholmod_dense* X = nullptr;
   cholmod_dense* Y = nullptr;
   cholmod_dense* E = nullptr;
-  std::vector<int> perm;      // permuted unknown k is original unknown perm[k]
+  std::vector<int> perm;       // permuted unknown k is original unknown perm[k]
   std::vector<double> values;  // the caller's values, in the caller's pattern order
   std::vector<int> target;     // values[k] goes to A->x[target[k]] (A = P H P^T, upper)
   int n = 0;
@@ -48,7 +41,7 @@ struct SparseCholesky::Impl {
   std::vector<double> blocks;                     // 9 per block of the pattern
   bool block_analysed = false;
   std::vector<double> work;  // a right-hand side in the permuted order
-  bool patterned = false;  // SetPattern was called
+  bool patterned = false;    // SetPattern was called
 
   explicit Impl(FactorMethod m) : method(m) {
     cholmod_start(&c);
@@ -81,9 +74,8 @@ struct SparseCholesky::Impl {
     }
     return n >= kSupernodalMinDimension;
   }
-  // The permuted block pattern and where each value goes, for the 3x3-block factorisation.
-  void SetBlockPattern(const BlockPattern& bp, const std::vector<int>& bperm,
-                       std::span<const int> col_ptr, std::span<const int> row_idx);
+  // The permuted matrix CHOLMOD factorises in its natural order.
+  void SetCholmodPattern(const detail::PermutedPattern& permuted);
 };
 
 SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
@@ -91,55 +83,13 @@ SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
-namespace {
-
-BlockPattern BlockPatternOf(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
-                            int block) {
-  const int nb = n / block;
-  BlockPattern bp;
-  bp.col_ptr.assign(static_cast<std::size_t>(nb) + 1, 0);
-  bp.row_idx.reserve(static_cast<std::size_t>(col_ptr[n] / (block * block) + nb));
-  std::vector<int> seen(static_cast<std::size_t>(nb), -1);
-  for (int cb = 0; cb < nb; ++cb) {
-    const std::size_t first = bp.row_idx.size();
-    seen[cb] = cb;
-    bp.row_idx.push_back(cb);
-    for (int c = cb * block; c < (cb + 1) * block; ++c) {
-      for (int k = col_ptr[c]; k < col_ptr[c + 1]; ++k) {
-        const int rb = row_idx[k] / block;
-        if (seen[rb] != cb) {
-          seen[rb] = cb;
-          bp.row_idx.push_back(rb);
-        }
-      }
-    }
-    std::sort(bp.row_idx.begin() + static_cast<std::ptrdiff_t>(first), bp.row_idx.end());
-    bp.col_ptr[cb + 1] = static_cast<int>(bp.row_idx.size());
-  }
-  return bp;
-}
-
-// AMD on the block graph: permuted block k is original block result[k].
-std::vector<int> BlockAmd(const BlockPattern& bp) {
-  const int nb = static_cast<int>(bp.col_ptr.size()) - 1;
-  std::vector<int> bperm(static_cast<std::size_t>(nb));
-  double control[AMD_CONTROL], info[AMD_INFO];
-  amd_defaults(control);
-  if (amd_order(nb, bp.col_ptr.data(), bp.row_idx.data(), bperm.data(), control, info) < AMD_OK) {
-    throw Error("AMD ordering failed");
-  }
-  return bperm;
-}
-
-}  // namespace
-
 // CHOLMOD's simplicial factorisation of an upper-triangle matrix with a fill-reducing
 // permutation P transposes it twice into fresh memory on every call (cholmod_factorize.c);
 // with the natural ordering it reads the matrix as it is. So the permutation is applied here,
-// once per pattern: A holds the upper triangle of P H P^T, and each Factorize only scatters
-// the new values through `target`.
-void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
-                                std::span<const int> row_idx, int block) {
+// once per pattern: A holds the upper triangle of P H P^T (the block factorisation its 3x3
+// blocks), and each Factorize only scatters the new values through `target`.
+void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                                int block) {
   Impl& m = *impl_;
   if (n < 0 || block <= 0 || n % block != 0 || col_ptr.size() != static_cast<std::size_t>(n) + 1 ||
       row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
@@ -153,120 +103,33 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr,
   m.FreeAll();
   m.patterned = false;
   m.n = n;
-  const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
-  m.values.assign(nnz, 0.0);
-  const BlockPattern bp = BlockPatternOf(n, col_ptr, row_idx, block);
-  const std::vector<int> bperm = n > 0 ? BlockAmd(bp) : std::vector<int>{};
-  m.perm.resize(static_cast<std::size_t>(n));
-  for (std::size_t k = 0; k < bperm.size(); ++k) {
-    for (int d = 0; d < block; ++d) m.perm[k * block + d] = bperm[k] * block + d;
-  }
+  m.values.assign(static_cast<std::size_t>(col_ptr[n]), 0.0);
+  const detail::BlockPattern bp = detail::BlockPatternOf(n, col_ptr, row_idx, block);
+  const std::vector<int> bperm = n > 0 ? detail::BlockAmd(bp) : std::vector<int>{};
+  m.perm = detail::ExpandBlockPermutation(bperm, block);
   m.use_block = use_block;
   if (m.use_block) {
-    m.SetBlockPattern(bp, bperm, col_ptr, row_idx);
-    m.patterned = true;
-    return;
+    detail::PermutedPattern blocks = detail::PermuteBlocks3(bp, bperm, col_ptr, row_idx);
+    m.block_col_ptr = std::move(blocks.col_ptr);
+    m.block_row_idx = std::move(blocks.row_idx);
+    m.block_target = std::move(blocks.target);
+    m.blocks.assign(9 * m.block_row_idx.size(), 0.0);
+    m.work.assign(static_cast<std::size_t>(n), 0.0);
+  } else {
+    m.SetCholmodPattern(detail::PermuteUpper(n, col_ptr, row_idx, m.perm));
   }
-  std::vector<int> inverse(n);
-  for (int k = 0; k < n; ++k) inverse[m.perm[k]] = k;
-
-  m.A = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
-                                &m.c);
-  if (m.A == nullptr) throw Error("CHOLMOD could not allocate the matrix");
-  int* p = static_cast<int*>(m.A->p);
-  int* rows = static_cast<int*>(m.A->i);
-  // Entry (i, j) of H moves to (inverse[i], inverse[j]), kept in the upper triangle: count
-  // the entries per new column, place them, then sort each (short) column by row.
-  std::fill_n(p, n + 1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
-      ++p[std::max(inverse[row_idx[k]], inverse[j]) + 1];
-    }
-  }
-  for (int j = 0; j < n; ++j) p[j + 1] += p[j];
-  std::vector<int> next(p, p + n);
-  std::vector<int> source(nnz);  // original position of each permuted entry
-  for (int j = 0; j < n; ++j) {
-    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
-      const int a = inverse[row_idx[k]], b = inverse[j];
-      const int slot = next[std::max(a, b)]++;
-      rows[slot] = std::min(a, b);
-      source[slot] = k;
-    }
-  }
-  std::vector<std::pair<int, int>> column;  // (row, source) of one column
-  m.target.assign(nnz, 0);
-  for (int c = 0; c < n; ++c) {
-    column.clear();
-    for (int q = p[c]; q < p[c + 1]; ++q) column.emplace_back(rows[q], source[q]);
-    std::sort(column.begin(), column.end());
-    for (std::size_t t = 0; t < column.size(); ++t) {
-      rows[p[c] + static_cast<int>(t)] = column[t].first;
-      m.target[column[t].second] = p[c] + static_cast<int>(t);
-    }
-  }
-  if (nnz > 0) std::fill_n(static_cast<double*>(m.A->x), nnz, 0.0);
-  m.B = cholmod_zeros(n, 1, CHOLMOD_REAL, &m.c);
   m.patterned = true;
 }
 
-void SparseCholesky::Impl::SetBlockPattern(const BlockPattern& bp, const std::vector<int>& bperm,
-                                           std::span<const int> col_ptr,
-                                           std::span<const int> row_idx) {
-  // Block (R, C) of H moves to (inverse[R], inverse[C]), kept in the upper triangle (as its
-  // transpose when the permutation swaps the two): count per new column, place, sort.
-  const int nb = static_cast<int>(bperm.size());
-  std::vector<int> inverse(static_cast<std::size_t>(nb));
-  for (int k = 0; k < nb; ++k) inverse[bperm[k]] = k;
-  block_col_ptr.assign(static_cast<std::size_t>(nb) + 1, 0);
-  for (int cb = 0; cb < nb; ++cb) {
-    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) {
-      ++block_col_ptr[std::max(inverse[bp.row_idx[t]], inverse[cb]) + 1];
-    }
-  }
-  for (int k = 0; k < nb; ++k) block_col_ptr[k + 1] += block_col_ptr[k];
-  const std::size_t nblocks = bp.row_idx.size();
-  block_row_idx.assign(nblocks, 0);
-  std::vector<int> next(block_col_ptr.begin(), block_col_ptr.end() - 1);
-  std::vector<int> source(nblocks);  // which block of bp each permuted block is
-  for (int cb = 0; cb < nb; ++cb) {
-    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) {
-      const int a = inverse[bp.row_idx[t]], b = inverse[cb];
-      const int slot = next[std::max(a, b)]++;
-      block_row_idx[slot] = std::min(a, b);
-      source[slot] = t;
-    }
-  }
-  std::vector<int> slot_of(nblocks);  // bp's block t is permuted block slot_of[t]
-  std::vector<std::pair<int, int>> column;
-  for (int c = 0; c < nb; ++c) {
-    column.clear();
-    for (int q = block_col_ptr[c]; q < block_col_ptr[c + 1]; ++q) {
-      column.emplace_back(block_row_idx[q], source[q]);
-    }
-    std::sort(column.begin(), column.end());
-    for (std::size_t t = 0; t < column.size(); ++t) {
-      const int q = block_col_ptr[c] + static_cast<int>(t);
-      block_row_idx[q] = column[t].first;
-      slot_of[column[t].second] = q;
-    }
-  }
-  // Where each of the caller's entries lands: 9 doubles per block, column-major.
-  std::vector<int> position(static_cast<std::size_t>(nb), -1);  // block row -> t, per column
-  block_target.resize(values.size());
-  for (int cb = 0; cb < nb; ++cb) {
-    for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) position[bp.row_idx[t]] = t;
-    for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
-      for (int k = col_ptr[c]; k < col_ptr[c + 1]; ++k) {
-        const int r = row_idx[k], rb = r / 3;
-        const bool swapped = inverse[rb] > inverse[cb];
-        block_target[k] = 9 * slot_of[position[rb]] +
-                          (swapped ? c % 3 + 3 * (r % 3) : r % 3 + 3 * (c % 3));
-      }
-    }
-  }
-  blocks.assign(9 * nblocks, 0.0);
-  work.assign(static_cast<std::size_t>(n), 0.0);
+void SparseCholesky::Impl::SetCholmodPattern(const detail::PermutedPattern& permuted) {
+  const std::size_t nnz = values.size();
+  A = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, &c);
+  if (A == nullptr) throw Error("CHOLMOD could not allocate the matrix");
+  std::copy(permuted.col_ptr.begin(), permuted.col_ptr.end(), static_cast<int*>(A->p));
+  std::copy(permuted.row_idx.begin(), permuted.row_idx.end(), static_cast<int*>(A->i));
+  target = permuted.target;
+  if (nnz > 0) std::fill_n(static_cast<double*>(A->x), nnz, 0.0);
+  B = cholmod_zeros(n, 1, CHOLMOD_REAL, &c);
 }
 
 std::span<double> SparseCholesky::values() {
@@ -293,7 +156,7 @@ bool SparseCholesky::Factorize() {
     const auto t0 = std::chrono::steady_clock::now();
     m.c.nmethods = 1;
     m.c.method[0].ordering = CHOLMOD_NATURAL;  // A is already permuted
-    m.c.postorder = 0;                          // and AMD's order is already postordered
+    m.c.postorder = 0;                         // and AMD's order is already postordered
     m.c.supernodal = m.UseSupernodal() ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     m.c.final_ll = 0;
     m.L = cholmod_analyze(m.A, &m.c);
