@@ -1,20 +1,14 @@
 # SPDX-License-Identifier: MIT
-# slam2d_core: poses, scans, the pose graph, dataset I/O, grids, metrics. Eigen (+ zlib) only.
+# slam2d_core: poses, scans, the pose graph, dataset I/O, occupancy grids and their images.
 add_library(slam2d_core STATIC
-  src/alignment.cpp
   src/atomic_file.cpp
   src/carmen.cpp
   src/error.cpp
-  src/error_statistics.cpp
   src/graph_io.cpp
   src/laser_scan.cpp
   src/line_reader.cpp
-  src/loop_closure_quality.cpp
   src/map_image.cpp
   src/map_png.cpp
-  src/map_quality.cpp
-  src/metrics.cpp
-  src/plot_png.cpp
   src/occupancy_grid.cpp
   src/pose2.cpp
   src/pose_graph.cpp
@@ -22,7 +16,6 @@ add_library(slam2d_core STATIC
   src/process_memory.cpp
   src/relations.cpp
   src/trajectory.cpp
-  src/trajectory_errors.cpp
 )
 add_library(slam2d::core ALIAS slam2d_core)
 target_include_directories(slam2d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,18 +14,18 @@
 #include <string>
 
 #include "commands.h"
-#include "slam2d/core/alignment.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
-#include "slam2d/core/loop_closure_quality.h"
 #include "slam2d/core/map_image.h"
-#include "slam2d/core/map_quality.h"
-#include "slam2d/core/metrics.h"
-#include "slam2d/core/plot_png.h"
 #include "slam2d/core/pose_lookup.h"
 #include "slam2d/core/relations.h"
 #include "slam2d/core/trajectory.h"
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/alignment.h"
+#include "slam2d/eval/loop_closure_quality.h"
+#include "slam2d/eval/map_quality.h"
+#include "slam2d/eval/metrics.h"
+#include "slam2d/eval/plot_png.h"
+#include "slam2d/eval/trajectory_errors.h"
 
 namespace slam2d::tools {
 namespace {

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "slam2d/core/alignment.h"
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/alignment.h"
+#include "slam2d/eval/trajectory_errors.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"

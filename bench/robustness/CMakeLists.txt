@@ -5,7 +5,7 @@ if(NOT TARGET slam2d_backend)
   return()
 endif()
 add_executable(slam2d_bench_robustness bench_robustness.cpp false_closures.cpp)
-target_link_libraries(slam2d_bench_robustness PRIVATE slam2d_backend slam2d_core)
+target_link_libraries(slam2d_bench_robustness PRIVATE slam2d_backend slam2d_eval slam2d_core)
 target_compile_definitions(slam2d_bench_robustness PRIVATE
   SLAM2D_DEFAULT_SHARED_DATA="${SLAM2D_DEFAULT_SHARED_DATA}"
   SLAM2D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-#include "slam2d/core/alignment.h"
+#include "slam2d/eval/alignment.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d::bench {

@@ -2,16 +2,10 @@
 slam2d_add_tests(slam2d_core_tests
   test_bad_input.cpp
   test_io_roundtrip.cpp
-  test_loop_closure_quality.cpp
-  test_metrics.cpp
-  test_metrics_ate.cpp
-  test_metrics_data.cpp
-  test_metrics_plot.cpp
   test_pose2.cpp
   test_process_memory.cpp
   test_shared_datasets.cpp
   test_map_grid.cpp
   test_map_image.cpp
-  test_map_quality.cpp
 )
 target_link_libraries(slam2d_core_tests PRIVATE slam2d_core)

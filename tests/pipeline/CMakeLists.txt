@@ -10,4 +10,4 @@ slam2d_add_tests(slam2d_pipeline_tests
 )
 target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src
                                                          ${PROJECT_SOURCE_DIR}/tests/frontend)
-target_link_libraries(slam2d_pipeline_tests PRIVATE slam2d_pipeline slam2d_sim)
+target_link_libraries(slam2d_pipeline_tests PRIVATE slam2d_pipeline slam2d_sim slam2d_eval)

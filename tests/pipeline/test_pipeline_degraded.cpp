@@ -9,7 +9,7 @@
 
 #include "pipeline_test_util.h"
 #include "slam2d/core/laser_scan.h"
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #include "slam2d/sim/builtin_worlds.h"
 #include "slam2d/sim/simulator.h"

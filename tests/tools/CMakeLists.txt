@@ -6,6 +6,6 @@ slam2d_add_tests(slam2d_tools_tests
   ${PROJECT_SOURCE_DIR}/tools/pipeline_config_yaml.cpp
 )
 target_include_directories(slam2d_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(slam2d_tools_tests PRIVATE slam2d_pipeline yaml-cpp)
+target_link_libraries(slam2d_tools_tests PRIVATE slam2d_pipeline slam2d_eval yaml-cpp)
 target_compile_definitions(slam2d_tools_tests PRIVATE SLAM2D_EXE="$<TARGET_FILE:slam2d>")
 add_dependencies(slam2d_tools_tests slam2d)

@@ -12,7 +12,7 @@
 
 #include "shared_data.h"
 #include "slam2d/core/graph_io.h"
-#include "slam2d/core/loop_closure_quality.h"
+#include "slam2d/eval/loop_closure_quality.h"
 #include "slam2d/core/pose2.h"
 #include "slam2d/core/trajectory.h"
 

@@ -8,7 +8,7 @@
 
 #include "slam2d/core/error.h"
 #include "slam2d/core/map_png.h"
-#include "slam2d/core/plot_png.h"
+#include "slam2d/eval/plot_png.h"
 
 namespace slam2d {
 namespace {

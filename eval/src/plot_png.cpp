@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/plot_png.h"
+#include "slam2d/eval/plot_png.h"
 
 #include <zlib.h>
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "slam2d/core/error.h"
-#include "slam2d/core/map_quality.h"
+#include "slam2d/eval/map_quality.h"
 
 namespace slam2d {
 namespace {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "slam2d/core/error_statistics.h"
-#include "slam2d/core/metrics.h"
 #include "slam2d/core/pose_lookup.h"
+#include "slam2d/eval/error_statistics.h"
+#include "slam2d/eval/metrics.h"
 
 namespace slam2d {
 namespace {

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "slam2d/core/error_statistics.h"
 #include "slam2d/core/pose2.h"
 #include "slam2d/core/trajectory.h"
+#include "slam2d/eval/error_statistics.h"
 
 namespace slam2d {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/loop_closure_quality.h"
+#include "slam2d/eval/loop_closure_quality.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <random>
 
-#include "slam2d/core/alignment.h"
 #include "slam2d/core/error.h"
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/alignment.h"
+#include "slam2d/eval/trajectory_errors.h"
 
 namespace slam2d {
 namespace {

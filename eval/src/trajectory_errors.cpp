@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/trajectory_errors.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 
-#include "slam2d/core/alignment.h"
 #include "slam2d/core/error.h"
+#include "slam2d/eval/alignment.h"
 
 namespace slam2d {
 

@@ -8,8 +8,8 @@
 
 #include "shared_data.h"
 #include "slam2d/core/carmen.h"
-#include "slam2d/core/metrics.h"
 #include "slam2d/core/relations.h"
+#include "slam2d/eval/metrics.h"
 
 namespace slam2d {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/map_quality.h"
+#include "slam2d/eval/map_quality.h"
 
 #include <algorithm>
 #include <cmath>

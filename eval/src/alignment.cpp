@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/alignment.h"
+#include "slam2d/eval/alignment.h"
 
 #include <cmath>
 #include <string>

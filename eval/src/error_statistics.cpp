@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/error_statistics.h"
+#include "slam2d/eval/error_statistics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "slam2d/core/metrics.h"
+#include "slam2d/eval/metrics.h"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "slam2d/core/loop_closure_quality.h"
+#include "slam2d/eval/loop_closure_quality.h"
 
 namespace slam2d {
 namespace {

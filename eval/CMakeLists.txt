@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# slam2d_eval: trajectory and map evaluation (relations metric, ATE/RPE, alignment, error
+# statistics, loop-closure and map quality) and plots. Used by tools/, tests and benchmarks;
+# core never depends on it.
+add_library(slam2d_eval STATIC
+  src/alignment.cpp
+  src/error_statistics.cpp
+  src/loop_closure_quality.cpp
+  src/map_quality.cpp
+  src/metrics.cpp
+  src/plot_png.cpp
+  src/trajectory_errors.cpp
+)
+add_library(slam2d::eval ALIAS slam2d_eval)
+target_include_directories(slam2d_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slam2d_eval PUBLIC slam2d_core PRIVATE ZLIB::ZLIB)
+slam2d_warnings(slam2d_eval)
