@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 # slam2d_core: poses, scans, the pose graph, dataset I/O, occupancy grids and their images.
+# Eigen is public; zlib (gzip logs) and libpng (PNG images, in src/rgb_image.cpp and
+# src/map_png.cpp) are private.
 add_library(slam2d_core STATIC
   src/atomic_file.cpp
   src/carmen.cpp
@@ -15,11 +17,11 @@ add_library(slam2d_core STATIC
   src/pose_lookup.cpp
   src/process_memory.cpp
   src/relations.cpp
+  src/rgb_image.cpp
   src/trajectory.cpp
 )
 add_library(slam2d::core ALIAS slam2d_core)
 target_include_directories(slam2d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB)
 find_package(PNG REQUIRED)
-target_link_libraries(slam2d_core PRIVATE PNG::PNG)
+target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB PNG::PNG)
 slam2d_warnings(slam2d_core)

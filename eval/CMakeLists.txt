@@ -13,5 +13,5 @@ add_library(slam2d_eval STATIC
 )
 add_library(slam2d::eval ALIAS slam2d_eval)
 target_include_directories(slam2d_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_eval PUBLIC slam2d_core PRIVATE ZLIB::ZLIB)
+target_link_libraries(slam2d_eval PUBLIC slam2d_core)
 slam2d_warnings(slam2d_eval)

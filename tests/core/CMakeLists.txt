@@ -4,6 +4,7 @@ slam2d_add_tests(slam2d_core_tests
   test_io_roundtrip.cpp
   test_pose2.cpp
   test_process_memory.cpp
+  test_rgb_image.cpp
   test_shared_datasets.cpp
   test_map_grid.cpp
   test_map_image.cpp

@@ -3,17 +3,14 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
-#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "slam2d/core/map_image.h"
+#include "slam2d/core/rgb_image.h"
 
 namespace slam2d {
-
-using Rgb = std::array<std::uint8_t, 3>;
 
 /// A world-frame line segment (m), e.g. a loop-closure edge between two node positions.
 using Segment2d = std::pair<Eigen::Vector2d, Eigen::Vector2d>;
