@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 # slam2d_core: poses, scans, the pose graph, dataset I/O, occupancy grids and their images.
-# Eigen is public; zlib (gzip logs) and libpng (PNG images, in src/rgb_image.cpp and
-# src/map_png.cpp) are private.
+# Eigen is public; zlib (gzip logs), libpng (PNG images) and yaml-cpp (map_server YAML, in
+# src/map_yaml_reader.cpp only) are private.
+find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)
 add_library(slam2d_core STATIC
   src/atomic_file.cpp
   src/carmen.cpp
@@ -11,6 +13,7 @@ add_library(slam2d_core STATIC
   src/line_reader.cpp
   src/map_image.cpp
   src/map_png.cpp
+  src/map_yaml_reader.cpp
   src/occupancy_grid.cpp
   src/pose2.cpp
   src/pose_graph.cpp
@@ -22,6 +25,5 @@ add_library(slam2d_core STATIC
 )
 add_library(slam2d::core ALIAS slam2d_core)
 target_include_directories(slam2d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-find_package(PNG REQUIRED)
-target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB PNG::PNG)
+target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB PNG::PNG yaml-cpp)
 slam2d_warnings(slam2d_core)

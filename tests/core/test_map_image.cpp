@@ -86,6 +86,17 @@ TEST(MapImage, ReadsHandWrittenRosYamlWithCommentsQuotesAndNegate) {
   EXPECT_EQ(m.at(0, 0), 0);    // black, negated -> free
   EXPECT_EQ(m.at(1, 0), 100);  // white, negated -> occupied
   EXPECT_DOUBLE_EQ(m.origin.y(), -2.0);
+
+  // Any YAML map_server accepts: a block-style origin list, quoted numbers, unknown keys,
+  // a document marker.
+  Spit(dir / "b.yaml",
+       "---\nimage: 'm.pgm'\nresolution: \"0.05\"\norigin:\n  - 1.5\n  - -2.5\n  - 0.0\n"
+       "extra:\n  nested: [1, 2]\nnegate: true\n");
+  const MapImage b = ReadMapYaml((dir / "b.yaml").string());
+  EXPECT_DOUBLE_EQ(b.resolution, 0.05);
+  EXPECT_DOUBLE_EQ(b.origin.x(), 1.5);
+  EXPECT_DOUBLE_EQ(b.origin.y(), -2.5);
+  EXPECT_EQ(b.at(1, 0), 100);  // negate: true
 }
 
 TEST(MapImage, PngImageReadsBackWithTheSameClasses) {
@@ -140,6 +151,24 @@ TEST(MapImage, BadInputThrowsParseErrorWithFileAndLine) {
   expect_error("image: nope.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n", ":1: map image not found");
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmode: weird\n", ":4: unknown mode");
   expect_error("image: ok.pgm\nimage: ok.pgm\n", ":2: duplicate key");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0\n", "bad YAML");
+  expect_error("image: ok.pgm\nresolution: 0.05\n  origin: [0, 0, 0]\n", ":3: bad YAML");
+  expect_error("", ":0: empty map YAML");
+  expect_error("- image\n- ok.pgm\n", ":1: expected `key: value` lines");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: 0\n", ":3: origin must be a list");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, x, 0]\n", ":3: bad origin value 'x'");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, [1], 0]\n", ":3: bad origin value");
+  expect_error("image: ok.pgm\nresolution: [0.05]\norigin: [0, 0, 0]\n", ":2: bad resolution");
+  expect_error("image: ok.pgm\nresolution: .inf\norigin: [0, 0, 0]\n", ":2: bad resolution");
+  expect_error("image: {a: 1}\nresolution: 0.05\norigin: [0, 0, 0]\n", ":1: image must be a");
+  expect_error("image: ''\nresolution: 0.05\norigin: [0, 0, 0]\n", ":1: empty image path");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 2\n",
+               ":4: negate must be 0 or 1");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.5\n"
+               "free_thresh: 0.6\n",
+               ":5: need 0 <= free_thresh < occupied_thresh <= 1");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: abc\n",
+               ":4: bad free_thresh 'abc'");
 
   // A truncated PGM names the image file.
   Spit(dir / "short.pgm", "P5\n10 10\n255\n\x01\x02");

@@ -32,8 +32,10 @@ struct MapYamlOptions {
 /// trinary), each atomically.
 void WriteMapPgmYaml(const std::string& prefix, const MapImage& map, const MapYamlOptions& options = {});
 
-/// Reads a map_server YAML and the PGM it names (trinary interpretation with its
-/// thresholds); throws ParseError naming the file and line on bad input.
+/// Reads a map_server YAML (any YAML: flow or block lists, quotes, comments; keys other than
+/// image, resolution, origin, negate, occupied_thresh, free_thresh and mode are ignored) and
+/// the PGM or PNG image it names, interpreted as nav2's map_io does (trinary, scale or raw
+/// mode with the file's thresholds). Throws ParseError naming the file and line on bad input.
 MapImage ReadMapYaml(const std::string& yaml_path);
 
 }  // namespace slam2d
