@@ -8,4 +8,4 @@ slam2d_add_tests(slam2d_eval_tests
   test_metrics_data.cpp
   test_metrics_plot.cpp
 )
-target_link_libraries(slam2d_eval_tests PRIVATE slam2d_eval slam2d_core)
+target_link_libraries(slam2d_eval_tests PRIVATE slam2d_eval slam2d_core ZLIB::ZLIB)
