@@ -9,6 +9,7 @@ add_library(slam2d_eval STATIC
   src/map_quality.cpp
   src/metrics.cpp
   src/plot_png.cpp
+  src/stamped_graph.cpp
   src/trajectory_errors.cpp
 )
 add_library(slam2d::eval ALIAS slam2d_eval)

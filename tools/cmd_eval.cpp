@@ -10,12 +10,13 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "commands.h"
 #include "slam2d/core/error.h"
-#include "slam2d/core/graph_io.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/pose_lookup.h"
 #include "slam2d/core/relations.h"
@@ -25,12 +26,25 @@
 #include "slam2d/eval/map_quality.h"
 #include "slam2d/eval/metrics.h"
 #include "slam2d/eval/plot_png.h"
+#include "slam2d/eval/stamped_graph.h"
 #include "slam2d/eval/trajectory_errors.h"
+
+namespace slam2d {
+// JSON of the evaluation results, each field under its name (found by nlohmann through ADL).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LoopClosureQuality, closures, scored, correct, partial, unscored,
+                                   precision, revisit_keyframes, recalled_keyframes,
+                                   keyframe_recall, revisits, recalled_revisits, revisit_recall)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapQuality, precision, recall, recall_observed, free_correct,
+                                   map_occupied, map_free, gt_occupied, gt_occupied_observed,
+                                   true_positives, gt_matched, free_matched)
+}  // namespace slam2d
 
 namespace slam2d::tools {
 namespace {
 
 using nlohmann::json;
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct EvalOptions {
   std::string estimate;   ///< TUM file or a `slam2d run` output directory
@@ -208,7 +222,7 @@ AteResult EvalGroundTruth(const EvalOptions& o, const Trajectory& estimate, cons
   if (!o.no_align) {
     t << "  alignment T_gt_est: x " << Fixed(ate.T_gt_est.x()) << " m, y "
       << Fixed(ate.T_gt_est.y()) << " m, theta "
-      << Fixed(ate.T_gt_est.theta() * 180.0 / 3.14159265358979323846) << " deg\n";
+      << Fixed(ate.T_gt_est.theta() * kDeg) << " deg\n";
   }
   StatsTable(t, ate.translation, ate.rotation);
   t << "rpe: delta " << o.delta << (metres ? " m" : " frames") << (o.all_pairs ? ", all pairs" : "")
@@ -219,32 +233,6 @@ AteResult EvalGroundTruth(const EvalOptions& o, const Trajectory& estimate, cons
 }
 
 // ---- Loop-closure precision and recall of a `slam2d run` directory against --gt ----
-/// The run's graph.g2o with its nodes stamped from keyframes.tum (node-id order, as `run`
-/// writes it); throws naming keyframes.tum when the two do not belong together.
-PoseGraph ReadStampedGraph(const std::string& graph_path, const std::string& keyframes_path) {
-  PoseGraph graph = ReadGraph(graph_path).graph;
-  const Trajectory keyframes = ReadTrajectoryOrExplain(keyframes_path, "keyframe trajectory");
-  if (keyframes.size() != graph.numNodes()) {
-    throw Error(keyframes_path + ": " + std::to_string(keyframes.size()) + " poses, but " +
-                graph_path + " has " + std::to_string(graph.numNodes()) +
-                " nodes (both must come from the same `slam2d run`)");
-  }
-  std::vector<Node*> nodes;
-  for (Node& n : graph.nodes()) nodes.push_back(&n);
-  std::sort(nodes.begin(), nodes.end(), [](const Node* a, const Node* b) { return a->id < b->id; });
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    if (!keyframes[k].pose.isApprox(nodes[k]->pose, 1e-3)) {
-      std::ostringstream msg;
-      msg << keyframes_path << ": pose " << k + 1 << " " << keyframes[k].pose << " is not node "
-          << nodes[k]->id << " of " << graph_path << " " << nodes[k]->pose
-          << " (both must come from the same `slam2d run`)";
-      throw Error(msg.str());
-    }
-    nodes[k]->timestamp = keyframes[k].timestamp;
-  }
-  return graph;
-}
-
 void EvalLoopClosures(const EvalOptions& o, const Trajectory& gt, EvalReport& report) {
   namespace fs = std::filesystem;
   const fs::path dir(o.estimate);
@@ -259,7 +247,6 @@ void EvalLoopClosures(const EvalOptions& o, const Trajectory& gt, EvalReport& re
   const LoopClosureQualityOptions lo;
   const LoopClosureQuality q =
       EvaluateLoopClosures(ReadStampedGraph(graph_path, keyframes_path), gt, lo);
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   json incorrect = json::array();
   for (const IncorrectClosure& c : q.incorrect) {
     incorrect.push_back({{"from", c.from.value},
@@ -268,36 +255,22 @@ void EvalLoopClosures(const EvalOptions& o, const Trajectory& gt, EvalReport& re
                          {"rotation_error_deg", c.rotation_error * kDeg},
                          {"partial", c.partial}});
   }
-  report.doc["loop_closures"] = {
-      {"graph", graph_path},
-      {"keyframes", keyframes_path},
-      {"max_translation_error_m", lo.max_translation_error},
-      {"max_rotation_error_deg", lo.max_rotation_error * kDeg},
-      {"unconstrained_std_m", lo.unconstrained_std},
-      {"revisit_radius_m", lo.revisit_radius},
-      {"revisit_max_angle_deg", lo.revisit_max_angle * kDeg},
-      {"min_path_distance_m", lo.min_path_distance},
-      {"recall_window_keyframes", lo.recall_window},
-      {"closures", q.closures},
-      {"scored", q.scored},
-      {"correct", q.correct},
-      {"partial", q.partial},
-      {"unscored", q.unscored},
-      {"precision", q.precision},
-      {"revisit_keyframes", q.revisit_keyframes},
-      {"recalled_keyframes", q.recalled_keyframes},
-      {"keyframe_recall", q.keyframe_recall},
-      {"revisits", q.revisits},
-      {"recalled_revisits", q.recalled_revisits},
-      {"revisit_recall", q.revisit_recall},
-      {"incorrect", incorrect},
-  };
+  json doc = q;  // the counts and ratios, under their field names
+  doc.update({{"graph", graph_path},
+              {"keyframes", keyframes_path},
+              {"max_translation_error_m", lo.max_translation_error},
+              {"max_rotation_error_deg", lo.max_rotation_error * kDeg},
+              {"unconstrained_std_m", lo.unconstrained_std},
+              {"revisit_radius_m", lo.revisit_radius},
+              {"revisit_max_angle_deg", lo.revisit_max_angle * kDeg},
+              {"min_path_distance_m", lo.min_path_distance},
+              {"recall_window_keyframes", lo.recall_window},
+              {"incorrect", incorrect}});
+  report.doc["loop_closures"] = doc;
   report.table << "loop closures vs " << o.gt << ": " << q << "\n";
 }
 
-// ---- Map-quality mode (`--map MAP.yaml --map-gt GT.yaml`, owned by the "map" engineer) ----
-// Add `void EvalMap(const EvalOptions& o, EvalReport& report)` here, filling report.doc["map"]
-// and report.table, and call it from Run() below where marked.
+// ---- Map quality (`--map MAP.yaml --map-gt GT.yaml`) ----
 void EvalMap(const EvalOptions& o, EvalReport& report) {
   if (o.map_gt.empty()) throw CLI::ValidationError("slam2d eval", "--map needs --map-gt GT.yaml");
   const MapImage map = ReadMapYaml(o.map);
@@ -305,20 +278,9 @@ void EvalMap(const EvalOptions& o, EvalReport& report) {
   MapQualityOptions mq;
   mq.tolerance_cells = o.map_tolerance_cells;
   const MapQuality q = CompareMaps(map, gt, mq);
-  report.doc["map"] = {{"map", o.map},
-                       {"map_gt", o.map_gt},
-                       {"tolerance_cells", mq.tolerance_cells},
-                       {"precision", q.precision},
-                       {"recall", q.recall},
-                       {"recall_observed", q.recall_observed},
-                       {"free_correct", q.free_correct},
-                       {"map_occupied", q.map_occupied},
-                       {"map_free", q.map_free},
-                       {"gt_occupied", q.gt_occupied},
-                       {"gt_occupied_observed", q.gt_occupied_observed},
-                       {"true_positives", q.true_positives},
-                       {"gt_matched", q.gt_matched},
-                       {"free_matched", q.free_matched}};
+  json doc = q;
+  doc.update({{"map", o.map}, {"map_gt", o.map_gt}, {"tolerance_cells", mq.tolerance_cells}});
+  report.doc["map"] = doc;
   report.table << "map " << o.map << " vs " << o.map_gt << " (tolerance " << mq.tolerance_cells
                << " cell): " << q << "\n";
 }
@@ -361,9 +323,8 @@ void Run(const EvalOptions& o) {
     report.doc["estimate"] = {{"file", est_path}, {"poses", estimate.size()}};
     report.table << "estimate " << est_path << ": " << estimate.size() << " poses\n";
 
-    std::unique_ptr<RelationsMetric> relations;
-    if (!o.relations.empty())
-      relations = std::make_unique<RelationsMetric>(EvalRelations(o, estimate, report));
+    std::optional<RelationsMetric> relations;
+    if (!o.relations.empty()) relations = EvalRelations(o, estimate, report);
     if (!o.gt.empty()) {
       const Trajectory gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
       const AteResult ate = EvalGroundTruth(o, estimate, gt, report);
