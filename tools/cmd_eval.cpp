@@ -221,8 +221,7 @@ AteResult EvalGroundTruth(const EvalOptions& o, const Trajectory& estimate, cons
     << (o.no_align ? "not aligned" : "SE(2)-aligned (Umeyama)") << "\n";
   if (!o.no_align) {
     t << "  alignment T_gt_est: x " << Fixed(ate.T_gt_est.x()) << " m, y "
-      << Fixed(ate.T_gt_est.y()) << " m, theta "
-      << Fixed(ate.T_gt_est.theta() * kDeg) << " deg\n";
+      << Fixed(ate.T_gt_est.y()) << " m, theta " << Fixed(ate.T_gt_est.theta() * kDeg) << " deg\n";
   }
   StatsTable(t, ate.translation, ate.rotation);
   t << "rpe: delta " << o.delta << (metres ? " m" : " frames") << (o.all_pairs ? ", all pairs" : "")

@@ -36,7 +36,8 @@ std::string FormatDouble(double v) {
 
 }  // namespace
 
-void WriteMapPgmYaml(const std::string& prefix, const MapImage& map, const MapYamlOptions& options) {
+void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
+                     const MapYamlOptions& options) {
   if (map.width <= 0 || map.height <= 0 ||
       map.cells.size() != static_cast<std::size_t>(map.width) * map.height) {
     throw Error("WriteMapPgmYaml: map size " + std::to_string(map.width) + " x " +

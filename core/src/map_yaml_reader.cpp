@@ -62,7 +62,8 @@ class MapYaml {
   }
   /// A plain scalar value's text (quotes removed by YAML).
   std::string Text(const Entry& e, const char* what) const {
-    if (!e.value.IsScalar()) throw ParseError(path_, e.line, std::string(what) + " must be a value");
+    if (!e.value.IsScalar())
+      throw ParseError(path_, e.line, std::string(what) + " must be a value");
     return e.value.Scalar();
   }
   double Number(const YAML::Node& node, std::size_t line, const char* what) const {
@@ -111,9 +112,11 @@ Eigen::Vector2d ReadOrigin(const MapYaml& yaml) {
   if (!origin.value.IsSequence()) {
     throw ParseError(yaml.path(), origin.line, "origin must be a list [x, y, yaw]");
   }
-  if (origin.value.size() != 3) throw ParseError(yaml.path(), origin.line, "origin must have 3 values");
+  if (origin.value.size() != 3)
+    throw ParseError(yaml.path(), origin.line, "origin must have 3 values");
   double xyz[3];
-  for (std::size_t i = 0; i < 3; ++i) xyz[i] = yaml.Number(origin.value[i], origin.line, "origin value");
+  for (std::size_t i = 0; i < 3; ++i)
+    xyz[i] = yaml.Number(origin.value[i], origin.line, "origin value");
   if (std::abs(xyz[2]) > 1e-9) {
     throw ParseError(yaml.path(), origin.line, "rotated map origins (yaw != 0) are not supported");
   }
@@ -170,7 +173,8 @@ GrayImage ReadPgm(const std::string& path) {
   if (!in) throw ParseError(path, 0, "cannot open map image");
   std::string magic;
   in >> magic;
-  if (magic != "P5" && magic != "P2") throw ParseError(path, 1, "not a PGM (magic '" + magic + "')");
+  if (magic != "P5" && magic != "P2")
+    throw ParseError(path, 1, "not a PGM (magic '" + magic + "')");
   auto next_int = [&](const char* what) {
     in >> std::ws;
     while (in.peek() == '#') {
@@ -204,8 +208,9 @@ GrayImage ReadPgm(const std::string& path) {
     std::vector<unsigned char> raw(n * bpp);
     in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
     if (static_cast<std::size_t>(in.gcount()) != raw.size()) {
-      throw ParseError(path, 0, "PGM truncated: expected " + std::to_string(raw.size()) +
-                                    " pixel bytes, got " + std::to_string(in.gcount()));
+      throw ParseError(path, 0,
+                       "PGM truncated: expected " + std::to_string(raw.size()) +
+                           " pixel bytes, got " + std::to_string(in.gcount()));
     }
     for (std::size_t i = 0; i < n; ++i) {
       const long long v = bpp == 1 ? raw[i] : (raw[2 * i] << 8) | raw[2 * i + 1];

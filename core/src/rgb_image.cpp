@@ -33,8 +33,7 @@ Rgb RgbImage::at(int x, int y) const {
   return {rgb_[i], rgb_[i + 1], rgb_[i + 2]};
 }
 
-void RgbImage::DrawLine(double x0, double y0, double x1, double y1, const Rgb& c,
-                        int thickness) {
+void RgbImage::DrawLine(double x0, double y0, double x1, double y1, const Rgb& c, int thickness) {
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
   // Clamp far-away ends so the integer walk stays bounded.
   const double lim = 4.0 * std::max(width_, height_) + 16.0;

@@ -132,8 +132,8 @@ std::ostream& operator<<(std::ostream& os, const MapQuality& q) {
   return os << "precision " << q.precision << " (" << q.true_positives << "/" << q.map_occupied
             << "), recall " << q.recall << " (" << q.gt_matched << "/" << q.gt_occupied
             << "), observed recall " << q.recall_observed << " (" << q.gt_matched << "/"
-            << q.gt_occupied_observed << "), free correct " << q.free_correct << " (" << q.free_matched << "/" << q.map_free
-            << ")";
+            << q.gt_occupied_observed << "), free correct " << q.free_correct << " ("
+            << q.free_matched << "/" << q.map_free << ")";
 }
 
 }  // namespace slam2d

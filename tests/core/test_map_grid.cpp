@@ -89,7 +89,7 @@ TEST(OccupancyGrid, NoReturnStopsAtAKnownWall) {
   EXPECT_NEAR(grid.LogOddsAt(wall), 3 * 0.85, 1e-5);
   for (int i = 0; i < 10; ++i) grid.InsertScan(Pose2(0.01, 0.01, 0.0), OneBeam(80.0));  // dropouts
   EXPECT_NEAR(grid.LogOddsAt(wall), 3 * 0.85, 1e-5);  // not eroded
-  EXPECT_FALSE(grid.ObservedAt({3.0, 0.025}));       // nothing cleared behind it
+  EXPECT_FALSE(grid.ObservedAt({3.0, 0.025}));        // nothing cleared behind it
   EXPECT_LT(grid.LogOddsAt({1.0, 0.025}), 0.0);
 }
 
@@ -112,7 +112,8 @@ TEST(OccupancyGrid, GrowingGridEqualsPreSizedGrid) {
     s.angle_min = -std::numbers::pi / 2;
     s.angle_increment = std::numbers::pi / 90;
     s.max_range = 50.0;
-    for (int b = 0; b < 90; ++b) s.ranges.push_back(1.0f + 0.05f * static_cast<float>((b * 7 + i) % 40));
+    for (int b = 0; b < 90; ++b)
+      s.ranges.push_back(1.0f + 0.05f * static_cast<float>((b * 7 + i) % 40));
     scans.push_back({Pose2(0.5 * i, 0.3 * std::sin(0.3 * i), 0.2 * i), s});
   }
   const OccupancyGrid pre = BuildOccupancyGrid(scans);

@@ -57,9 +57,9 @@ TEST(MapImage, PgmYamlRoundTripKeepsClassesOrientationAndGeometry) {
   for (int i = 0; i < 12; ++i) EXPECT_EQ(static_cast<unsigned char>(px[i]), expect[i]) << i;
 
   const std::string yaml = Slurp(dir / "map.yaml");
-  for (const char* key : {"image: map.pgm", "resolution: 0.1", "origin: [-1.25, 2.5, 0.0]",
-                          "negate: 0", "occupied_thresh: 0.65", "free_thresh: 0.196",
-                          "mode: trinary"}) {
+  for (const char* key :
+       {"image: map.pgm", "resolution: 0.1", "origin: [-1.25, 2.5, 0.0]", "negate: 0",
+        "occupied_thresh: 0.65", "free_thresh: 0.196", "mode: trinary"}) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
   }
   const MapImage back = ReadMapYaml((dir / "map.yaml").string());
@@ -103,8 +103,9 @@ TEST(MapImage, PngImageReadsBackWithTheSameClasses) {
   const fs::path dir = TempDir("png");
   const MapImage src = SmallMap();
   WriteMapPng((dir / "m.png").string(), src, {});
-  Spit(dir / "m.yaml", "image: m.png\nresolution: 0.1\norigin: [-1.25, 2.5, 0.0]\nnegate: 0\n"
-                       "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  Spit(dir / "m.yaml",
+       "image: m.png\nresolution: 0.1\norigin: [-1.25, 2.5, 0.0]\nnegate: 0\n"
+       "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const MapImage back = ReadMapYaml((dir / "m.yaml").string());
   const std::vector<std::int8_t> classes = {-1, 0, 0, -1, 100, 100, 0, 0, 100, -1, -1, 0};
   EXPECT_EQ(back.cells, classes);
@@ -149,7 +150,8 @@ TEST(MapImage, BadInputThrowsParseErrorWithFileAndLine) {
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0]\n", ":3: origin must have 3");
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0.5]\n", ":3: rotated");
   expect_error("image: nope.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n", ":1: map image not found");
-  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmode: weird\n", ":4: unknown mode");
+  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nmode: weird\n",
+               ":4: unknown mode");
   expect_error("image: ok.pgm\nimage: ok.pgm\n", ":2: duplicate key");
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0\n", "bad YAML");
   expect_error("image: ok.pgm\nresolution: 0.05\n  origin: [0, 0, 0]\n", ":3: bad YAML");
@@ -164,9 +166,10 @@ TEST(MapImage, BadInputThrowsParseErrorWithFileAndLine) {
   expect_error("image: ''\nresolution: 0.05\norigin: [0, 0, 0]\n", ":1: empty image path");
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 2\n",
                ":4: negate must be 0 or 1");
-  expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.5\n"
-               "free_thresh: 0.6\n",
-               ":5: need 0 <= free_thresh < occupied_thresh <= 1");
+  expect_error(
+      "image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.5\n"
+      "free_thresh: 0.6\n",
+      ":5: need 0 <= free_thresh < occupied_thresh <= 1");
   expect_error("image: ok.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: abc\n",
                ":4: bad free_thresh 'abc'");
 
@@ -177,7 +180,8 @@ TEST(MapImage, BadInputThrowsParseErrorWithFileAndLine) {
     ReadMapYaml((dir / "s.yaml").string());
     ADD_FAILURE() << "truncated PGM accepted";
   } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("short.pgm:0: PGM truncated"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("short.pgm:0: PGM truncated"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(ReadMapYaml((dir / "missing.yaml").string()), ParseError);
   MapImage inconsistent = SmallMap();

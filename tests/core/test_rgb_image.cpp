@@ -27,8 +27,8 @@ int CountColor(const RgbImage& image, const Rgb& c) {
 
 TEST(RgbImage, EncodedImageDecodesToTheSamePixels) {
   RgbImage image(40, 30);
-  image.DrawLine(0.5, 10.5, 39.5, 10.5, kBlack);     // row 10
-  image.DrawLine(5.5, 0.5, 5.5, 29.5, kBlack, 3);    // a 3-px pen: columns 4..6
+  image.DrawLine(0.5, 10.5, 39.5, 10.5, kBlack);   // row 10
+  image.DrawLine(5.5, 0.5, 5.5, 29.5, kBlack, 3);  // a 3-px pen: columns 4..6
   image.Set(20, 20, {200, 10, 10});
   const std::string png = EncodePng(image);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));

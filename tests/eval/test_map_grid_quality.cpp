@@ -24,8 +24,8 @@ struct Wall {
 std::vector<Wall> World() {
   const double x0 = 0.013, y0 = 0.017, x1 = 10.013, y1 = 8.017;  // off the cell grid
   auto box = [](double ax, double ay, double bx, double by) {
-    return std::vector<Wall>{{{ax, ay}, {bx, ay}}, {{bx, ay}, {bx, by}},
-                             {{bx, by}, {ax, by}}, {{ax, by}, {ax, ay}}};
+    return std::vector<Wall>{
+        {{ax, ay}, {bx, ay}}, {{bx, ay}, {bx, by}}, {{bx, by}, {ax, by}}, {{ax, by}, {ax, ay}}};
   };
   std::vector<Wall> w = box(x0, y0, x1, y1);
   for (const Wall& p : box(4.27, 3.31, 5.77, 4.81)) w.push_back(p);

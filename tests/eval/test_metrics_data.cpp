@@ -158,7 +158,7 @@ Trajectory RawOdometry(const std::string& log) {
 struct Dataset {
   const char* log;
   const char* relations;
-  std::size_t scans;      ///< zcat LOG | grep -c ^FLASER
+  std::size_t scans;            ///< zcat LOG | grep -c ^FLASER
   std::size_t relations_count;  ///< wc -l RELATIONS
 };
 

@@ -56,7 +56,7 @@ TEST(PlotPng, MarkersAndTheZeroLineOfATimeSeries) {
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) EXPECT_EQ(image.at(10 + dx, 36 + dy), kRed) << dx << dy;
   }
-  EXPECT_EQ(image.at(90, 9), kRed);  // (4, 3)
+  EXPECT_EQ(image.at(90, 9), kRed);   // (4, 3)
   EXPECT_NE(image.at(50, 22), kRed);  // not joined
   EXPECT_NE(image.at(50, 23), kRed);
 }

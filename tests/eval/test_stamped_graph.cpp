@@ -38,9 +38,9 @@ RunFiles WriteRun(const std::string& name) {
   e.measurement = Pose2(1.0, 2.0, -0.25);
   g.AddEdge(e);
   WriteG2o(r.graph.string(), g);
-  WriteTum(r.keyframes.string(), {{10.0, Pose2(0.0, 0.0, 0.0)},
-                                  {11.5, Pose2(1.0, 2.0, -0.25)},
-                                  {13.0, Pose2(3.0, 1.0, 0.5)}});
+  WriteTum(
+      r.keyframes.string(),
+      {{10.0, Pose2(0.0, 0.0, 0.0)}, {11.5, Pose2(1.0, 2.0, -0.25)}, {13.0, Pose2(3.0, 1.0, 0.5)}});
   return r;
 }
 

@@ -12,13 +12,16 @@ namespace slam2d {
 /// Occupancy map in the nav_msgs/OccupancyGrid convention: cells row-major, row 0 at the
 /// bottom (smallest world y), value -1 unknown, 0 free ... 100 occupied.
 struct MapImage {
-  double resolution = 0.05;                         ///< m per cell
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< world (x, y) of the lower-left corner of cell (0, 0), m
-  int width = 0;                                    ///< cells along x
-  int height = 0;                                   ///< cells along y
-  std::vector<std::int8_t> cells;                   ///< width * height values
+  double resolution = 0.05;  ///< m per cell
+  Eigen::Vector2d origin =
+      Eigen::Vector2d::Zero();     ///< world (x, y) of the lower-left corner of cell (0, 0), m
+  int width = 0;                   ///< cells along x
+  int height = 0;                  ///< cells along y
+  std::vector<std::int8_t> cells;  ///< width * height values
 
-  std::int8_t at(int col, int row) const { return cells[static_cast<std::size_t>(row) * width + col]; }
+  std::int8_t at(int col, int row) const {
+    return cells[static_cast<std::size_t>(row) * width + col];
+  }
 };
 
 /// Thresholds and mode written to the YAML (ROS map_server / nav2 defaults).
@@ -30,7 +33,8 @@ struct MapYamlOptions {
 /// Writes `prefix`.pgm (binary P5; occupied 0, free 254, unknown 205; top row first) and
 /// `prefix`.yaml (image, resolution, origin, negate, occupied_thresh, free_thresh, mode:
 /// trinary), each atomically.
-void WriteMapPgmYaml(const std::string& prefix, const MapImage& map, const MapYamlOptions& options = {});
+void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
+                     const MapYamlOptions& options = {});
 
 /// Reads a map_server YAML (any YAML: flow or block lists, quotes, comments; keys other than
 /// image, resolution, origin, negate, occupied_thresh, free_thresh and mode are ignored) and

@@ -28,7 +28,8 @@ struct MapPngOptions {
 /// clipped. Throws slam2d::Error on an inconsistent map or a PNG encoding failure.
 void WriteMapPng(const std::string& path, const MapImage& map,
                  const std::vector<Eigen::Vector2d>& trajectory,
-                 const std::vector<Segment2d>& loop_closures = {}, const MapPngOptions& options = {});
+                 const std::vector<Segment2d>& loop_closures = {},
+                 const MapPngOptions& options = {});
 
 /// 8-bit grey image, top row first.
 struct PngGray {

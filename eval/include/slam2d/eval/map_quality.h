@@ -38,14 +38,15 @@ struct MapQuality {
   std::size_t map_free = 0;
   std::size_t gt_occupied = 0;
   std::size_t gt_occupied_observed = 0;  ///< of those, with a known map cell within the tolerance
-  std::size_t true_positives = 0;   ///< map occupied cells matched in the ground truth
-  std::size_t gt_matched = 0;       ///< ground-truth occupied cells matched in the map
-  std::size_t free_matched = 0;     ///< map free cells free in the ground truth
+  std::size_t true_positives = 0;        ///< map occupied cells matched in the ground truth
+  std::size_t gt_matched = 0;            ///< ground-truth occupied cells matched in the map
+  std::size_t free_matched = 0;          ///< map free cells free in the ground truth
 };
 
 /// Compares `map` with ground truth `gt` (e.g. a simulator's raster). Throws slam2d::Error on
 /// inconsistent maps (cells vs size, non-positive resolution) or a negative tolerance.
-MapQuality CompareMaps(const MapImage& map, const MapImage& gt, const MapQualityOptions& options = {});
+MapQuality CompareMaps(const MapImage& map, const MapImage& gt,
+                       const MapQualityOptions& options = {});
 
 std::ostream& operator<<(std::ostream& os, const MapQuality& q);
 
