@@ -7,7 +7,6 @@ add_library(slam2d_pipeline STATIC
   src/loop_closer.cpp
   src/loop_match.cpp
   src/motion_model.cpp
-  src/pipeline_config.cpp
   src/refiner.cpp
   src/slam_pipeline.cpp
   src/tracker.cpp

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/spanning_tree.h"
+#include "slam2d/config/enum_names.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
 
@@ -16,7 +17,7 @@ namespace {
 struct OptimizeArgs {
   std::string input;
   std::string output;
-  std::string solver = "lm";
+  std::string solver{NameOf(OptimizerOptions{}.solver)};
   int max_iterations = 100;
   std::string robust = "none";
   std::string robust_loops;
@@ -30,12 +31,10 @@ struct OptimizeArgs {
 
 void Run(const OptimizeArgs& a) {
   OptimizerOptions opt;
-  if (a.solver == "gn") {
-    opt.solver = Solver::kGaussNewton;
-  } else if (a.solver == "lm") {
-    opt.solver = Solver::kLevenbergMarquardt;
-  } else {
-    throw Error("--solver must be gn or lm, not '" + a.solver + "'");
+  try {
+    opt.solver = ParseEnum<Solver>(a.solver);
+  } catch (const Error& e) {
+    throw Error(std::string("--solver: ") + e.what());
   }
   if (a.max_iterations < 0) throw Error("--max-iterations must be >= 0");
   opt.max_iterations = a.max_iterations;

@@ -1,13 +1,33 @@
 // SPDX-License-Identifier: MIT
 #include "run_outputs.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
 
+#include "slam2d/config/stats_fields.h"
+#include "slam2d/core/atomic_file.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/map_png.h"
 #include "slam2d/core/occupancy_grid.h"
 
 namespace slam2d::tools {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
 
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const std::vector<LaserScan>& scans, const Trajectory& trajectory,
@@ -40,6 +60,41 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
   MapPngOptions png;
   png.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
   WriteMapPng((out / "map.png").string(), map, path, loops, png);
+}
+
+std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run) {
+  std::vector<std::string> warnings = stats.warnings;
+  if (run.bad_lines > 0) warnings.push_back(std::to_string(run.bad_lines) + " bad lines skipped");
+  return warnings;
+}
+
+void WriteRunReport(const std::string& path, const PipelineStats& s, const RunReport& run) {
+  nlohmann::json j;
+  for (const StatsField& f : PipelineStatsFields()) {
+    nlohmann::json& group = f.group.empty() ? j : j[std::string(f.group)];
+    std::visit([&](auto member) { group[std::string(f.key)] = s.*member; }, f.member);
+  }
+  j["input"] = run.input;
+  j["config"] = run.config;
+  j["partial"] = run.partial;
+  if (run.partial) {
+    j["partial_reason"] = "interrupted by a signal: the result covers the scans read so far";
+  }
+  const std::vector<double>& ms = s.optimization_ms;
+  j["reoptimizations"]["median_ms"] = Median(ms);
+  j["reoptimizations"]["p95_ms"] = Percentile(ms, 0.95);
+  j["reoptimizations"]["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+  j["time_s"]["read"] = run.read_s;
+  j["time_s"]["map"] = run.map_s;
+  j["time_s"]["total_wall"] = run.wall_s;
+  const double duration = s.last_timestamp - s.first_timestamp;
+  j["log_duration_s"] = duration;
+  j["real_time_factor"] = run.wall_s > 0 ? duration / run.wall_s : 0.0;
+  j["peak_memory_mb"] = run.peak_memory_mb;
+  j["input_issues"]["bad_lines_skipped"] = run.bad_lines;
+  j["input_issues"]["examples"] = run.bad_examples;
+  j["warnings"] = RunWarnings(s, run);
+  WriteFileAtomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }
 
 }  // namespace slam2d::tools

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The map outputs of `slam2d run`: map.pgm + map.yaml (ROS map_server) and map.png.
+// The outputs of `slam2d run` besides the trajectory and the graph: map.pgm + map.yaml (ROS
+// map_server) and map.png, and report.json.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -22,5 +24,24 @@ struct MapOutputOptions {
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const std::vector<LaserScan>& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options);
+
+/// What the command adds to the pipeline's statistics in report.json.
+struct RunReport {
+  std::string input;                      ///< the log
+  std::string config;                     ///< the config file, or "defaults"
+  bool partial = false;                   ///< interrupted by a signal
+  std::size_t bad_lines = 0;              ///< log lines skipped as unreadable
+  std::vector<std::string> bad_examples;  ///< the first few of them
+  double read_s = 0.0, map_s = 0.0, wall_s = 0.0;
+  double peak_memory_mb = 0.0;
+};
+
+/// The pipeline's warnings and the command's.
+std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run);
+
+/// Writes report.json at `path` (atomically): every PipelineStatsFields() entry under its
+/// group and key, the re-optimisation latencies, the log's duration and the real-time factor,
+/// and `run`.
+void WriteRunReport(const std::string& path, const PipelineStats& stats, const RunReport& run);
 
 }  // namespace slam2d::tools

@@ -1,11 +1,9 @@
 # SPDX-License-Identifier: MIT
-find_package(yaml-cpp REQUIRED)
 slam2d_add_tests(slam2d_tools_tests
   test_cli.cpp
   test_config_yaml.cpp
-  ${PROJECT_SOURCE_DIR}/tools/pipeline_config_yaml.cpp
 )
 target_include_directories(slam2d_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(slam2d_tools_tests PRIVATE slam2d_pipeline slam2d_eval yaml-cpp)
+target_link_libraries(slam2d_tools_tests PRIVATE slam2d_config slam2d_eval)
 target_compile_definitions(slam2d_tools_tests PRIVATE SLAM2D_EXE="$<TARGET_FILE:slam2d>")
 add_dependencies(slam2d_tools_tests slam2d)

@@ -79,7 +79,7 @@ struct OptimizerOptions {
   /// instead of failing.
   bool anchor_components = false;
   /// Called after every iteration.
-  std::function<void(const IterationStats&)> callback;
+  std::function<void(const IterationStats&)> callback{};
 
   void SetKernel(EdgeKind kind, RobustKernel kernel) { kernels[static_cast<int>(kind)] = kernel; }
   void SetAllKernels(RobustKernel kernel) { kernels.fill(kernel); }

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+// The table of the pipeline's parameters (see pipeline_parameters.h): loop closure's and the
+// back end's sections.
+#include "parameter_rows.h"
+
+namespace slam2d {
+namespace {
+
+using Lc = LoopClosureOptions;
+using Opt = OptimizerOptions;
+constexpr auto kLc = &PipelineConfig::loop_closure;
+constexpr auto kOpt = &PipelineConfig::optimizer;
+
+template <EdgeKind kind>
+ParameterRef KernelOf(PipelineConfig& c) {
+  return &c.optimizer.kernels[static_cast<std::size_t>(kind)];
+}
+
+void AddSearchRows(ParameterRows& rows) {
+  rows.insert(rows.end(), {
+    {"loop_closure", "enabled", At<kLc, &Lc::enabled>, "", "search for loop closures at all"},
+    {"loop_closure", "base_radius", At<kLc, &Lc::base_radius>, "m",
+     "candidates lie within base_radius + sigma_scale * sigma of the current pose (at most "
+     "max_radius), sigma the largest std of its marginal position covariance", 0, 1e3},
+    {"loop_closure", "uncertainty_scale", At<kLc, &Lc::uncertainty_scale>, "",
+     "the search radius, windows and gate use the marginal covariance scaled by this (4 = twice "
+     "the std): the scan matches' information is too confident about drift over long loops",
+     0.01, 1e4},
+    {"loop_closure", "accept_degenerate", At<kLc, &Lc::accept_degenerate>, "",
+     "keep degenerate (corridor) and ambiguous closures as partial constraints without their "
+     "axis; false rejects them"},
+    {"loop_closure", "chain_gate", At<kLc, &Lc::chain_gate>, "",
+     "gate each candidate with the covariance accumulated along the keyframe chain from it to "
+     "the current keyframe (an upper bound on their relative uncertainty) where that is smaller "
+     "than the current pose's marginal; the search radius and window keep the marginal"},
+    {"loop_closure", "sigma_scale", At<kLc, &Lc::sigma_scale>, "",
+     "the search radius grows by this many position stds (see base_radius)", 0, 100},
+    {"loop_closure", "max_radius", At<kLc, &Lc::max_radius>, "m",
+     "upper bound of the search radius", 0, 1e3},
+    {"loop_closure", "min_path_distance", At<kLc, &Lc::min_path_distance>, "m",
+     "keyframes closer than this along the travelled path are the recent chain, not loops",
+     0, 1e4},
+    {"loop_closure", "max_candidates", At<kLc, &Lc::max_candidates>, "",
+     "candidates verified per keyframe: the nearest of each earlier traversal", 0, 1000},
+    {"loop_closure", "skip_after_closure", At<kLc, &Lc::skip_after_closure>, "",
+     "a traversal tied by a closure within this many keyframes is not verified again", 0, 1000},
+    {"loop_closure", "submap_half_width", At<kLc, &Lc::submap_half_width>, "",
+     "a candidate's submap: its keyframe and this many neighbours on each side", 0, 100},
+    {"loop_closure", "submap_radius", At<kLc, &Lc::submap_radius>, "m",
+     "submap points farther than this from the candidate are dropped", 0.5, 1e3},
+  });
+}
+
+void AddVerificationRows(ParameterRows& rows) {
+  rows.insert(rows.end(), {
+    {"loop_closure", "min_inlier_ratio", At<kLc, &Lc::min_inlier_ratio>, "",
+     "a closure is accepted when loop_icp converged with at least this inlier ratio...", 0, 1},
+    {"loop_closure", "max_rmse", At<kLc, &Lc::max_rmse>, "m", "...at most this RMSE...", 0, 10},
+    {"loop_closure", "chi2_gate", At<kLc, &Lc::chi2_gate>, "chi2",
+     "...and the closure agrees with the graph: its Mahalanobis^2 residual against the current "
+     "estimate is below this (3 dof; 16.27 = 99.9 %)", 0, 1e9},
+    {"loop_closure", "icp_only_sigma", At<kLc, &Lc::icp_only_sigma>, "m",
+     "below this position std (and icp_only_sigma_theta) ICP from the estimate verifies a "
+     "candidate directly; above, a correlative search finds ICP's starting point", 0, 100},
+    {"loop_closure", "icp_only_sigma_theta", At<kLc, &Lc::icp_only_sigma_theta>, "rad",
+     "the heading std of that test", 0, 7},
+    {"loop_closure", "window_sigmas", At<kLc, &Lc::window_sigmas>, "",
+     "the correlative search covers +- this many stds, clamped to the windows below", 0, 100},
+    {"loop_closure", "min_linear_window", At<kLc, &Lc::min_linear_window>, "m",
+     "smallest half width of the search in x and y", 0, 100},
+    {"loop_closure", "max_linear_window", At<kLc, &Lc::max_linear_window>, "m",
+     "largest half width of the search in x and y", 0, 100},
+    {"loop_closure", "min_angular_window", At<kLc, &Lc::min_angular_window>, "rad",
+     "smallest half width of the search in heading", 0, 3.2},
+    {"loop_closure", "max_angular_window", At<kLc, &Lc::max_angular_window>, "rad",
+     "largest half width of the search in heading", 0, 3.2},
+    {"loop_closure", "min_correlative_score", At<kLc, &Lc::min_correlative_score>, "",
+     "a correlative match needs at least this mean likelihood of its points (in [0, 1])", 0, 1},
+    {"loop_closure", "ambiguity_distance", At<kLc, &Lc::ambiguity_distance>, "m",
+     "when the correlative search also finds a placement farther than this from its best one, "
+     "scoring at least ambiguity_ratio of it (a corridor with a row of identical doors), the "
+     "scan fits in two places: the closure is kept without the direction between them, as a "
+     "degenerate one is without its axis (0 = no test)", 0, 100},
+    {"loop_closure", "ambiguity_ratio", At<kLc, &Lc::ambiguity_ratio>, "",
+     "(see ambiguity_distance)", 0, 1},
+  });
+}
+
+void AddRefinementRows(ParameterRows& rows) {
+  rows.insert(rows.end(), {
+    {"loop_closure", "refine_radius", At<kLc, &Lc::refine_radius>, "m",
+     "after the online pass, ICP-only closures between keyframes within this of each other in "
+     "the closed-loop estimate (0 = no refinement)", 0, 100},
+    {"loop_closure", "refine_stride", At<kLc, &Lc::refine_stride>, "",
+     "every refine_stride-th keyframe is refined", 1, 1000},
+    {"loop_closure", "refine_max_correction", At<kLc, &Lc::refine_max_correction>, "m",
+     "a refinement closure is accepted when it corrects the estimate by less than this...",
+     0, 100},
+    {"loop_closure", "refine_max_correction_theta", At<kLc, &Lc::refine_max_correction_theta>,
+     "rad", "...and less than this in heading", 0, 3.2},
+    {"loop_closure", "kernel", At<kLc, &Lc::kernel>, "",
+     "robust kernel on the loop-closure edges in the final optimisation, where a false closure "
+     "is the one edge left with a large error"},
+  });
+}
+
+}  // namespace
+
+void AddLoopClosureRows(ParameterRows& rows) {
+  AddSearchRows(rows);
+  AddVerificationRows(rows);
+  AddGridRows<kLc, &Lc::grid>(rows, "loop_closure");
+  AddRefinementRows(rows);
+}
+
+void AddOptimizerRows(ParameterRows& rows) {
+  using Pcg = PcgOptions;
+  rows.insert(rows.end(), {
+    {"optimizer", "solver", At<kOpt, &Opt::solver>, "",
+     "gn (Gauss-Newton) or lm (Levenberg-Marquardt)"},
+    {"optimizer", "max_iterations", At<kOpt, &Opt::max_iterations>, "",
+     "iterations per re-optimisation", 1, 1000},
+    {"optimizer", "relative_chi2_tolerance", At<kOpt, &Opt::relative_chi2_tolerance>, "",
+     "stop when an accepted step lowers the robust cost by less than this fraction", 0, 1},
+    {"optimizer", "step_tolerance", At<kOpt, &Opt::step_tolerance>, "m, rad",
+     "stop when an accepted step's largest component is below this", 0, 1},
+    {"optimizer", "lm_scale_by_diagonal", At<kOpt, &Opt::lm_scale_by_diagonal>, "",
+     "Levenberg-Marquardt damps (H + lambda D): true D = diag(H) and lambda starts at lm_tau "
+     "(Marquardt's scaling); false D = I and lambda starts at lm_tau * max diag(H)"},
+    {"optimizer", "lm_tau", At<kOpt, &Opt::lm_tau>, "", "(see lm_scale_by_diagonal)", 1e-20, 1e6},
+    {"optimizer", "lm_max_rejections", At<kOpt, &Opt::lm_max_rejections>, "",
+     "Levenberg-Marquardt gives up after this many rejected steps in a row", 1, 1000},
+    {"optimizer", "odometry_kernel", KernelOf<EdgeKind::kOdometry>, "",
+     "robust kernel on odometry edges, in every optimisation"},
+    {"optimizer", "scan_match_kernel", KernelOf<EdgeKind::kScanMatch>, "",
+     "robust kernel on scan-match edges, in every optimisation"},
+    {"optimizer", "loop_closure_kernel", KernelOf<EdgeKind::kLoopClosure>, "",
+     "robust kernel on loop-closure edges in the re-optimisations on loop closure (none: a "
+     "closure that passed the gate may still have a large error in its own metric, and a "
+     "kernel would turn exactly those down before they act)"},
+    {"optimizer", "factor", At<kOpt, &Opt::factor_method>, "",
+     "the sparse Cholesky: block (slam2d's 3x3-block one), simplicial or supernodal "
+     "(CHOLMOD's), auto (block for pose graphs)"},
+    {"optimizer", "reuse_factor_below_step", At<kOpt, &Opt::reuse_factor_below_step>, "m, rad",
+     "once an accepted step's largest component is below this, the next system is first "
+     "solved by conjugate gradients preconditioned with the previous factor (0 = never)",
+     0, 1e6},
+    {"optimizer", "pcg_max_iterations", At<kOpt, &Opt::pcg, &Pcg::max_iterations>, "",
+     "conjugate-gradient iterations on a reused factor before factorising afresh", 1, 1000},
+    {"optimizer", "pcg_relative_tolerance", At<kOpt, &Opt::pcg, &Pcg::relative_tolerance>, "",
+     "conjugate gradients converged when |b - A x| <= this * |b|", 0, 1},
+    {"optimizer", "pcg_stop_when_too_slow", At<kOpt, &Opt::pcg, &Pcg::stop_when_too_slow>, "",
+     "give conjugate gradients up from the third iteration on when their rate so far predicts "
+     "more than pcg_max_iterations"},
+    {"optimizer", "anchor_components", At<kOpt, &Opt::anchor_components>, "",
+     "fix the first node of every disconnected component of the graph instead of failing"},
+    {"optimizer", "final_iterations", At<&PipelineConfig::final_iterations>, "",
+     "Levenberg-Marquardt iterations of the final optimisation", 0, 1000},
+  });
+}
+
+}  // namespace slam2d

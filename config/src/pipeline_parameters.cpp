@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+// The table of the pipeline's parameters (see pipeline_parameters.h): tracking's sections here,
+// loop closure's and the back end's in loop_parameters.cpp, ICP's and the likelihood field's
+// (shared by two sections each) in parameter_rows.h.
+#include "slam2d/config/pipeline_parameters.h"
+
+#include "parameter_rows.h"
+
+namespace slam2d {
+namespace {
+
+constexpr ParameterSection kSections[] = {
+    {"input", "Thresholds of the input checks. They only decide what is reported as degraded "
+              "(report.json, warnings); no estimate depends on them."},
+    {"preprocess", "How each scan becomes points: range gating, then the voxel filter, then the "
+                   "isolated-point filter."},
+    {"keyframes", "When a scan becomes a keyframe (a pose-graph node)."},
+    {"local_map", "The map each scan is tracked against: the merged points of the last keyframes."},
+    {"tracking_icp", "ICP of each scan against the local map, from odometry's guess."},
+    {"tracking_recovery",
+     "Re-search of a poor tracking match. A match that failed, or converged with an RMSE above "
+     "max_rmse, is searched again by the correlative matcher over a window around odometry's "
+     "guess against the local map; ICP from the best placement replaces it when that is a good "
+     "match (RMSE at most max_rmse, no fewer inliers)."},
+    {"tracking_polish", "A second, lighter point-to-line polish of a good tracking match."},
+    {"dynamic_filter",
+     "Points of a scan that the local map's keyframes saw through (something moved in there "
+     "since) are left out of tracking and of the keyframe made from the scan. The scan is "
+     "tracked first with all its points; when that match is good (RMSE at most "
+     "tracking_recovery.max_rmse) its points are tested where it placed them, and if any moved "
+     "the scan is tracked again from odometry's guess without them. The keyframe keeps them "
+     "apart: the local map uses them, loop closure does not."},
+    {"loop_icp", "ICP that verifies a loop-closure candidate against its submap."},
+    {"odometry_noise",
+     "Noise of the wheel odometry between two poses, used where ICP is degenerate or fails: "
+     "sigma_xy = translation_noise * distance + translation_floor, sigma_theta = rotation_noise * "
+     "|angle| + translation_rotation_noise * distance + rotation_floor."},
+    {"match_noise",
+     "Model error added to every scan-match covariance: ICP's Hessian covariance ignores "
+     "correlated and systematic errors and is far too confident on its own."},
+    {"loop_closure",
+     "Loop-closure candidate search and verification, and the dense refinement after the online "
+     "pass."},
+    {"optimizer",
+     "The back end's least squares. Each re-optimisation on a loop closure uses these; the final "
+     "optimisation is Levenberg-Marquardt with final_iterations, tolerances 1e-9 and "
+     "loop_closure.kernel on the loop closures."},
+};
+
+using In = InputChecks;
+using Pre = PreprocessOptions;
+using Kf = KeyframeOptions;
+using Lm = LocalMapOptions;
+using Rec = TrackingRecoveryOptions;
+using Dyn = DynamicFilterOptions;
+using Pts = DynamicPointOptions;
+constexpr auto kIn = &PipelineConfig::input;
+constexpr auto kPre = &PipelineConfig::preprocess;
+constexpr auto kKf = &PipelineConfig::keyframes;
+constexpr auto kLm = &PipelineConfig::local_map;
+constexpr auto kRec = &PipelineConfig::tracking_recovery;
+constexpr auto kDyn = &PipelineConfig::dynamic_filter;
+
+void AddInputAndMapRows(ParameterRows& rows) {
+  rows.insert(rows.end(), {
+    {"input", "max_time_gap", At<kIn, &In::max_time_gap>, "s",
+     "a longer forward step between consecutive scans' stamps is reported as a time gap (the "
+     "logger paused): the motion across it rests on odometry and one scan match", 0, 1e9},
+    {"input", "min_return_fraction", At<kIn, &In::min_return_fraction>, "",
+     "scans with returns on fewer than this fraction of their beams are reported as sparse "
+     "(tracked, but on few points)", 0, 1},
+    {"preprocess", "min_range", At<kPre, &Pre::min_range>, "m",
+     "shorter readings (the robot's body, dust) are dropped", 0, 1e3},
+    {"preprocess", "max_range", At<kPre, &Pre::max_range>, "m",
+     "longer readings and 'no return' ones are dropped; in the map they clear free space but "
+     "mark nothing", 0, 1e3},
+    {"preprocess", "voxel_filter", At<kPre, &Pre::voxel_filter>, "",
+     "which voxel filter evens out the point density: grid (slam2d's 2-D grid), pcl "
+     "(pcl::VoxelGrid, the same output, needs PCL at build time) or none"},
+    {"preprocess", "voxel_size", At<kPre, &Pre::voxel_size>, "m",
+     "edge of a square voxel; each voxel's points are replaced by their centroid (0 = no voxel "
+     "filter)", 0, 10},
+    {"preprocess", "isolated_min_neighbors", At<kPre, &Pre::isolated_min_neighbors>, "",
+     "points with fewer other points within isolated_radius are dropped (0 = off)", 0, 1e3},
+    {"preprocess", "isolated_radius", At<kPre, &Pre::isolated_radius>, "m",
+     "neighbourhood of the isolated-point filter", 0, 10},
+    {"keyframes", "min_translation", At<kKf, &Kf::min_translation>, "m",
+     "a scan that moved this far since the last keyframe is a new keyframe", 0, 100},
+    {"keyframes", "min_rotation", At<kKf, &Kf::min_rotation>, "rad",
+     "so is a scan that turned this far since the last keyframe", 0, 7},
+    {"local_map", "keyframes", At<kLm, &Lm::keyframes>, "",
+     "how many recent keyframes form the local map", 1, 1000},
+    {"local_map", "voxel_size", At<kLm, &Lm::voxel_size>, "m",
+     "voxel filter of the merged local map (0 = off)", 0, 10},
+  });
+}
+
+void AddTrackingRows(ParameterRows& rows) {
+  rows.insert(rows.end(), {
+    {"tracking_recovery", "enabled", At<kRec, &Rec::enabled>, "",
+     "search a poor tracking match again with the correlative matcher"},
+    {"tracking_recovery", "odometry_when_poor", At<kRec, &Rec::odometry_when_poor>, "",
+     "a match still poor after that (or with the search off) whose correction of odometry's "
+     "guess odometry's own noise cannot explain (chi2 above odometry_gate) is not used: the "
+     "scan is placed by odometry, as where ICP fails; a poor match odometry can explain is "
+     "still fused"},
+    {"tracking_recovery", "odometry_gate", At<kRec, &Rec::odometry_gate>, "chi2",
+     "that contradiction's Mahalanobis^2 against odometry's covariance (3 dof; 16.27 = "
+     "99.9 %)", 0, 1e9},
+    {"tracking_recovery", "max_rmse", At<kRec, &Rec::max_rmse>, "m",
+     "a tracking match with a larger ICP RMSE (or a failed one) is poor", 0, 10},
+    {"tracking_recovery", "linear_window", At<kRec, &Rec::linear_window>, "m",
+     "half width of the search in x and y around odometry's guess", 0, 100},
+    {"tracking_recovery", "angular_window", At<kRec, &Rec::angular_window>, "rad",
+     "half width of the search in heading", 0, 3.2},
+    {"tracking_recovery", "map_radius", At<kRec, &Rec::map_radius>, "m",
+     "the local-map points within this of the newest keyframe are searched", 0.5, 1e3},
+  });
+  AddGridRows<kRec, &Rec::grid>(rows, "tracking_recovery");
+  rows.insert(rows.end(), {
+    {"tracking_polish", "good_match_point_to_point_weight",
+     At<&PipelineConfig::tracking_polish, &TrackingPolishOptions::good_match_point_to_point_weight>,
+     "", "point-to-point weight of a second point-to-line polish of a tracking match whose RMSE "
+     "is at most tracking_recovery.max_rmse (the first keeps tracking_icp's). A lighter weight "
+     "keeps less of point-to-point's pull towards the local map's samples, which along a wall "
+     "seen at a grazing angle lie up to a sample spacing behind the true correspondence "
+     "(negative = no second polish)", -1, 100},
+    {"dynamic_filter", "enabled", At<kDyn, &Dyn::enabled>, "",
+     "leave the points the local map's keyframes saw through out of tracking and loop closure"},
+    {"dynamic_filter", "margin", At<kDyn, &Dyn::points, &Pts::margin>, "m",
+     "both beams beside a point must end this much beyond it to see through it", 0, 100},
+    {"dynamic_filter", "min_through", At<kDyn, &Dyn::points, &Pts::min_through>, "",
+     "keyframes that must see through a point (and more than hit it) for it to be left out",
+     1, 1000},
+  });
+}
+
+void AddNoiseRows(ParameterRows& rows) {
+  using On = OdometryNoise;
+  using Mn = MatchNoiseFloor;
+  constexpr auto kOn = &PipelineConfig::odometry_noise;
+  constexpr auto kMn = &PipelineConfig::match_noise;
+  rows.insert(rows.end(), {
+    {"odometry_noise", "translation_noise", At<kOn, &On::translation_noise>, "m/m",
+     "position std per metre travelled", 0, 10},
+    {"odometry_noise", "rotation_noise", At<kOn, &On::rotation_noise>, "rad/rad",
+     "heading std per radian turned", 0, 10},
+    {"odometry_noise", "translation_rotation_noise", At<kOn, &On::translation_rotation_noise>,
+     "rad/m", "heading std per metre travelled", 0, 10},
+    {"odometry_noise", "translation_floor", At<kOn, &On::translation_floor>, "m",
+     "position std added to every increment", 1e-6, 10},
+    {"odometry_noise", "rotation_floor", At<kOn, &On::rotation_floor>, "rad",
+     "heading std added to every increment", 1e-6, 10},
+    {"match_noise", "translation", At<kMn, &Mn::translation>, "m",
+     "position std added to every scan match", 0, 10},
+    {"match_noise", "rotation", At<kMn, &Mn::rotation>, "rad",
+     "heading std added to every scan match", 0, 10},
+  });
+}
+
+ParameterRows MakeRows() {
+  ParameterRows rows;
+  AddInputAndMapRows(rows);
+  AddIcpRows<&PipelineConfig::tracking_icp>(rows, "tracking_icp");
+  AddTrackingRows(rows);
+  AddIcpRows<&PipelineConfig::loop_icp>(rows, "loop_icp");
+  AddNoiseRows(rows);
+  AddLoopClosureRows(rows);
+  AddOptimizerRows(rows);
+  return rows;
+}
+
+}  // namespace
+
+std::span<const Parameter> PipelineParameters() {
+  static const ParameterRows rows = MakeRows();
+  return rows;
+}
+
+std::span<const ParameterSection> PipelineParameterSections() { return kSections; }
+
+}  // namespace slam2d

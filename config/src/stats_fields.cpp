@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+#include "slam2d/config/stats_fields.h"
+
+namespace slam2d {
+namespace {
+
+using S = PipelineStats;
+
+constexpr StatsField kFields[] = {
+    {"", "scans", &S::scans, "", "laser scans read"},
+    {"", "keyframes", &S::keyframes, "", "keyframes made (pose-graph nodes)"},
+    {"loop_closures", "candidates_verified", &S::loop_candidates, "",
+     "candidates verified (loop_closure.max_candidates per keyframe at most)"},
+    {"loop_closures", "accepted", &S::loop_closures, "", "closures accepted in the online pass"},
+    {"loop_closures", "added_by_refinement", &S::refined_closures, "",
+     "closures added by the dense refinement after the online pass"},
+    {"loop_closures", "refinement_degenerate_kept_partial", &S::refined_degenerate_partial, "",
+     "of those, degenerate ones kept without their axis"},
+    {"loop_closures", "gated_with_the_chain_covariance", &S::loop_chain_gated, "",
+     "candidates gated with the keyframe chain's covariance (loop_closure.chain_gate)"},
+    {"loop_closures", "rejected_by_icp", &S::loop_rejected_icp, "",
+     "rejected: ICP did not converge, or too little overlap, or too large an RMSE"},
+    {"loop_closures", "rejected_degenerate", &S::loop_rejected_degenerate, "",
+     "rejected: the match was degenerate (a corridor) and loop_closure.accept_degenerate is off"},
+    {"loop_closures", "degenerate_kept_partial", &S::loop_degenerate_partial, "",
+     "degenerate closures kept without their axis"},
+    {"loop_closures", "ambiguous_kept_partial", &S::loop_ambiguous_partial, "",
+     "ambiguous closures kept without the direction between their two placements"},
+    {"loop_closures", "rejected_ambiguous_beyond_half_period", &S::loop_rejected_alias, "",
+     "rejected: ambiguous, and correcting the estimate by half its alias period or more"},
+    {"loop_closures", "rejected_outside_search_window", &S::loop_rejected_outside_window, "",
+     "rejected: ICP carried the match out of the correlative search's window"},
+    {"loop_closures", "rejected_by_chi2_gate", &S::loop_rejected_gate, "",
+     "rejected: inconsistent with the graph (loop_closure.chi2_gate)"},
+    {"tracking", "icp_failures_placed_by_odometry", &S::tracking_icp_failures, "",
+     "scans whose tracking ICP failed, placed by odometry alone"},
+    {"tracking", "poor_matches_searched_again", &S::tracking_researched, "",
+     "poor tracking matches searched again (tracking_recovery)"},
+    {"tracking", "recovered_by_the_search", &S::tracking_recovered, "",
+     "of those, replaced by the search's better match"},
+    {"tracking", "poor_matches_placed_by_odometry", &S::tracking_poor_placed_by_odometry, "",
+     "poor matches contradicting odometry, placed by odometry (tracking_recovery.odometry_when_poor)"},
+    {"tracking", "good_matches_polished_again", &S::tracking_polished_again, "",
+     "good matches given a second polish (tracking_polish)"},
+    {"tracking", "moved_points_left_out", &S::moved_points, "",
+     "scan points left out of tracking and loop closure as seen through before (dynamic_filter)"},
+    {"tracking", "degenerate_matches", &S::degenerate_matches, "",
+     "scans whose tracking match was degenerate (leaned on odometry along the weak direction)"},
+    {"tracking", "scans_with_too_few_points", &S::empty_scans, "",
+     "scans with too few valid points to match"},
+    {"tracking", "scans_with_few_returns", &S::sparse_scans, "",
+     "scans with enough points but returns on few beams (input.min_return_fraction)"},
+    {"reoptimizations", "count", &S::optimizations, "", "re-optimisations on loop closure"},
+    {"time_s", "preprocess", &S::preprocess_s, "s", "turning scans into points"},
+    {"time_s", "tracking", &S::tracking_s, "s", "tracking scans against the local map"},
+    {"time_s", "loop_search", &S::loop_search_s, "s", "searching and verifying loop closures"},
+    {"time_s", "reoptimize", &S::optimize_s, "s", "re-optimising on loop closures"},
+    {"time_s", "final_optimize", &S::final_optimize_s, "s",
+     "the final optimisation and the refinement"},
+    {"input_issues", "timestamps_backwards", &S::timestamps_backwards, "",
+     "scans stamped earlier than the one before"},
+    {"input_issues", "beam_count_changes", &S::beam_count_changes, "",
+     "scans whose beam count differs from the one before"},
+    {"input_issues", "time_gaps", &S::time_gaps, "",
+     "forward steps between scans' stamps longer than input.max_time_gap"},
+    {"input_issues", "longest_time_gap_s", &S::longest_time_gap, "s",
+     "the longest forward step between consecutive scans' stamps"},
+};
+
+}  // namespace
+
+std::span<const StatsField> PipelineStatsFields() { return kFields; }
+
+}  // namespace slam2d
