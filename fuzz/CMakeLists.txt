@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # libFuzzer harnesses for every slam2d reader. A separate CMake project (the main build uses
-# GCC; libFuzzer needs clang) that builds only slam2d_core, slam2d_sim and the YAML config
-# reader, instrumented with -fsanitize=fuzzer-no-link,address,undefined:
+# GCC; libFuzzer needs clang) that builds only slam2d_core, slam2d_sim and slam2d_config (the
+# YAML config reader), instrumented with -fsanitize=fuzzer-no-link,address,undefined:
 #
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14
 #   cmake --build build-fuzz -j2
@@ -36,18 +36,18 @@ find_package(yaml-cpp REQUIRED)
 add_subdirectory(${SLAM2D_ROOT}/core core)
 add_subdirectory(${SLAM2D_ROOT}/sim sim)
 
-# The YAML config reader lives in tools/ and needs only ParseRobustKernel from the backend
-# and DefaultPipelineConfig (copied, see ${SLAM2D_ROOT}/pipeline/src/pipeline_config.cpp).
-add_library(slam2d_fuzz_config STATIC
-  ${SLAM2D_ROOT}/tools/pipeline_config_yaml.cpp
+# The config library (config/) links slam2d_pipeline for the option structs' headers; behind
+# them it calls only the back end's robust-kernel and factorisation names. Here a stand-in for
+# the pipeline gives it those headers and those two files (the front end and the back end
+# proper would need nanoflann, PCL and CHOLMOD).
+add_library(slam2d_fuzz_pipeline_headers STATIC
   ${SLAM2D_ROOT}/backend/src/robust_kernel.cpp
-  ${SLAM2D_ROOT}/backend/src/factor_method.cpp
-  ${SLAM2D_ROOT}/pipeline/src/pipeline_config.cpp)
-target_include_directories(slam2d_fuzz_config PUBLIC
-  ${SLAM2D_ROOT}/tools ${SLAM2D_ROOT}/pipeline/include ${SLAM2D_ROOT}/backend/include
-  ${SLAM2D_ROOT}/frontend/include)
-target_link_libraries(slam2d_fuzz_config PUBLIC slam2d_core yaml-cpp)
-slam2d_warnings(slam2d_fuzz_config)
+  ${SLAM2D_ROOT}/backend/src/factor_method.cpp)
+target_include_directories(slam2d_fuzz_pipeline_headers PUBLIC
+  ${SLAM2D_ROOT}/pipeline/include ${SLAM2D_ROOT}/backend/include ${SLAM2D_ROOT}/frontend/include)
+target_link_libraries(slam2d_fuzz_pipeline_headers PUBLIC slam2d_core)
+add_library(slam2d_pipeline ALIAS slam2d_fuzz_pipeline_headers)
+add_subdirectory(${SLAM2D_ROOT}/config config)
 
 set(SLAM2D_FUZZERS carmen g2o toro tum relations world config)
 foreach(name ${SLAM2D_FUZZERS})
@@ -57,4 +57,4 @@ foreach(name ${SLAM2D_FUZZERS})
   slam2d_warnings(fuzz_${name})
 endforeach()
 target_link_libraries(fuzz_world PRIVATE slam2d_sim)
-target_link_libraries(fuzz_config PRIVATE slam2d_fuzz_config)
+target_link_libraries(fuzz_config PRIVATE slam2d_config)

@@ -17,6 +17,7 @@ ParameterRef KernelOf(PipelineConfig& c) {
 }
 
 void AddSearchRows(ParameterRows& rows) {
+  // clang-format off
   rows.insert(rows.end(), {
     {"loop_closure", "enabled", At<kLc, &Lc::enabled>, "", "search for loop closures at all"},
     {"loop_closure", "base_radius", At<kLc, &Lc::base_radius>, "m",
@@ -49,9 +50,11 @@ void AddSearchRows(ParameterRows& rows) {
     {"loop_closure", "submap_radius", At<kLc, &Lc::submap_radius>, "m",
      "submap points farther than this from the candidate are dropped", 0.5, 1e3},
   });
+  // clang-format on
 }
 
 void AddVerificationRows(ParameterRows& rows) {
+  // clang-format off
   rows.insert(rows.end(), {
     {"loop_closure", "min_inlier_ratio", At<kLc, &Lc::min_inlier_ratio>, "",
      "a closure is accepted when loop_icp converged with at least this inlier ratio...", 0, 1},
@@ -84,9 +87,11 @@ void AddVerificationRows(ParameterRows& rows) {
     {"loop_closure", "ambiguity_ratio", At<kLc, &Lc::ambiguity_ratio>, "",
      "(see ambiguity_distance)", 0, 1},
   });
+  // clang-format on
 }
 
 void AddRefinementRows(ParameterRows& rows) {
+  // clang-format off
   rows.insert(rows.end(), {
     {"loop_closure", "refine_radius", At<kLc, &Lc::refine_radius>, "m",
      "after the online pass, ICP-only closures between keyframes within this of each other in "
@@ -102,6 +107,7 @@ void AddRefinementRows(ParameterRows& rows) {
      "robust kernel on the loop-closure edges in the final optimisation, where a false closure "
      "is the one edge left with a large error"},
   });
+  // clang-format on
 }
 
 }  // namespace
@@ -115,6 +121,7 @@ void AddLoopClosureRows(ParameterRows& rows) {
 
 void AddOptimizerRows(ParameterRows& rows) {
   using Pcg = PcgOptions;
+  // clang-format off
   rows.insert(rows.end(), {
     {"optimizer", "solver", At<kOpt, &Opt::solver>, "",
      "gn (Gauss-Newton) or lm (Levenberg-Marquardt)"},
@@ -157,6 +164,7 @@ void AddOptimizerRows(ParameterRows& rows) {
     {"optimizer", "final_iterations", At<&PipelineConfig::final_iterations>, "",
      "Levenberg-Marquardt iterations of the final optimisation", 0, 1000},
   });
+  // clang-format on
 }
 
 }  // namespace slam2d

@@ -12,17 +12,19 @@ namespace slam2d {
 
 using ParameterRows = std::vector<Parameter>;
 
-/// The member reached from a config by the member pointers `Path`: At<&PipelineConfig::loop_closure,
-/// &LoopClosureOptions::max_radius> is &c.loop_closure.max_radius.
+/// The member reached from a config by the member pointers `Path`:
+/// At<&PipelineConfig::loop_closure, &LoopClosureOptions::max_radius> is
+/// &c.loop_closure.max_radius.
 template <auto... Path>
 ParameterRef At(PipelineConfig& c) {
-  return &(c .* ... .* Path);
+  return &(c.*....*Path);
 }
 
 /// The correlative search's likelihood field at `Path` (a LikelihoodGridOptions).
 template <auto... Path>
 void AddGridRows(ParameterRows& rows, std::string_view section) {
   using G = LikelihoodGridOptions;
+  // clang-format off
   rows.insert(rows.end(), {
     {section, "grid_resolution", At<Path..., &G::resolution>, "m",
      "edge of a fine cell of the likelihood field the correlative search scores on", 0.005, 1},
@@ -36,12 +38,14 @@ void AddGridRows(ParameterRows& rows, std::string_view section) {
     {section, "grid_max_extent", At<Path..., &G::max_extent>, "m",
      "a target wider than this is an error (it bounds the field's memory)", 1, 1e5},
   });
+  // clang-format on
 }
 
 /// The ICP options at `Icp` (a member pointer to an IcpOptions of PipelineConfig).
 template <auto Icp>
 void AddIcpRows(ParameterRows& rows, std::string_view section) {
   using I = IcpOptions;
+  // clang-format off
   rows.insert(rows.end(), {
     {section, "max_iterations", At<Icp, &I::max_iterations>, "",
      "point-to-point iterations at most", 1, 1000},
@@ -93,6 +97,7 @@ void AddIcpRows(ParameterRows& rows, std::string_view section) {
      "weight of the point-to-point error in that polish, relative to point-to-line: it holds "
      "the pose along walls, where point-to-line observes nothing", 0, 1e6},
   });
+  // clang-format on
 }
 
 void AddLoopClosureRows(ParameterRows& rows);

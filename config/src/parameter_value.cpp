@@ -18,8 +18,9 @@ std::string FormatNumber(double v) {
   char buffer[400];
   const double magnitude = std::abs(v);
   const bool fixed = magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e7);
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v,
-                                       fixed ? std::chars_format::fixed : std::chars_format::scientific);
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, v,
+                    fixed ? std::chars_format::fixed : std::chars_format::scientific);
   if (ec != std::errc()) return "nan";
   std::string text(buffer, end);
   const std::size_t e = text.find('e');

@@ -10,10 +10,12 @@ namespace slam2d {
 namespace {
 
 constexpr ParameterSection kSections[] = {
-    {"input", "Thresholds of the input checks. They only decide what is reported as degraded "
-              "(report.json, warnings); no estimate depends on them."},
-    {"preprocess", "How each scan becomes points: range gating, then the voxel filter, then the "
-                   "isolated-point filter."},
+    {"input",
+     "Thresholds of the input checks. They only decide what is reported as degraded "
+     "(report.json, warnings); no estimate depends on them."},
+    {"preprocess",
+     "How each scan becomes points: range gating, then the voxel filter, then the "
+     "isolated-point filter."},
     {"keyframes", "When a scan becomes a keyframe (a pose-graph node)."},
     {"local_map", "The map each scan is tracked against: the merged points of the last keyframes."},
     {"tracking_icp", "ICP of each scan against the local map, from odometry's guess."},
@@ -62,6 +64,7 @@ constexpr auto kRec = &PipelineConfig::tracking_recovery;
 constexpr auto kDyn = &PipelineConfig::dynamic_filter;
 
 void AddInputAndMapRows(ParameterRows& rows) {
+  // clang-format off
   rows.insert(rows.end(), {
     {"input", "max_time_gap", At<kIn, &In::max_time_gap>, "s",
      "a longer forward step between consecutive scans' stamps is reported as a time gap (the "
@@ -93,9 +96,11 @@ void AddInputAndMapRows(ParameterRows& rows) {
     {"local_map", "voxel_size", At<kLm, &Lm::voxel_size>, "m",
      "voxel filter of the merged local map (0 = off)", 0, 10},
   });
+  // clang-format on
 }
 
 void AddTrackingRows(ParameterRows& rows) {
+  // clang-format off
   rows.insert(rows.end(), {
     {"tracking_recovery", "enabled", At<kRec, &Rec::enabled>, "",
      "search a poor tracking match again with the correlative matcher"},
@@ -116,7 +121,9 @@ void AddTrackingRows(ParameterRows& rows) {
     {"tracking_recovery", "map_radius", At<kRec, &Rec::map_radius>, "m",
      "the local-map points within this of the newest keyframe are searched", 0.5, 1e3},
   });
+  // clang-format on
   AddGridRows<kRec, &Rec::grid>(rows, "tracking_recovery");
+  // clang-format off
   rows.insert(rows.end(), {
     {"tracking_polish", "good_match_point_to_point_weight",
      At<&PipelineConfig::tracking_polish, &TrackingPolishOptions::good_match_point_to_point_weight>,
@@ -133,6 +140,7 @@ void AddTrackingRows(ParameterRows& rows) {
      "keyframes that must see through a point (and more than hit it) for it to be left out",
      1, 1000},
   });
+  // clang-format on
 }
 
 void AddNoiseRows(ParameterRows& rows) {
@@ -140,6 +148,7 @@ void AddNoiseRows(ParameterRows& rows) {
   using Mn = MatchNoiseFloor;
   constexpr auto kOn = &PipelineConfig::odometry_noise;
   constexpr auto kMn = &PipelineConfig::match_noise;
+  // clang-format off
   rows.insert(rows.end(), {
     {"odometry_noise", "translation_noise", At<kOn, &On::translation_noise>, "m/m",
      "position std per metre travelled", 0, 10},
@@ -156,6 +165,7 @@ void AddNoiseRows(ParameterRows& rows) {
     {"match_noise", "rotation", At<kMn, &Mn::rotation>, "rad",
      "heading std added to every scan match", 0, 10},
   });
+  // clang-format on
 }
 
 ParameterRows MakeRows() {

@@ -6,6 +6,7 @@ namespace {
 
 using S = PipelineStats;
 
+// clang-format off
 constexpr StatsField kFields[] = {
     {"", "scans", &S::scans, "", "laser scans read"},
     {"", "keyframes", &S::keyframes, "", "keyframes made (pose-graph nodes)"},
@@ -39,7 +40,8 @@ constexpr StatsField kFields[] = {
     {"tracking", "recovered_by_the_search", &S::tracking_recovered, "",
      "of those, replaced by the search's better match"},
     {"tracking", "poor_matches_placed_by_odometry", &S::tracking_poor_placed_by_odometry, "",
-     "poor matches contradicting odometry, placed by odometry (tracking_recovery.odometry_when_poor)"},
+     "poor matches contradicting odometry, placed by odometry "
+     "(tracking_recovery.odometry_when_poor)"},
     {"tracking", "good_matches_polished_again", &S::tracking_polished_again, "",
      "good matches given a second polish (tracking_polish)"},
     {"tracking", "moved_points_left_out", &S::moved_points, "",
@@ -66,6 +68,7 @@ constexpr StatsField kFields[] = {
     {"input_issues", "longest_time_gap_s", &S::longest_time_gap, "s",
      "the longest forward step between consecutive scans' stamps"},
 };
+// clang-format on
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 slam2d_add_tests(slam2d_tools_tests
   test_cli.cpp
   test_config_yaml.cpp
+  test_parameter_table.cpp
 )
 target_include_directories(slam2d_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(slam2d_tools_tests PRIVATE slam2d_config slam2d_eval)

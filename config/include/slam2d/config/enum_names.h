@@ -20,8 +20,8 @@ struct EnumName {
   std::string_view name;
 };
 
-std::span<const EnumName<Solver>> EnumNames(Solver);          ///< gn, lm
-std::span<const EnumName<IcpKernel>> EnumNames(IcpKernel);    ///< none, huber, cauchy
+std::span<const EnumName<Solver>> EnumNames(Solver);            ///< gn, lm
+std::span<const EnumName<IcpKernel>> EnumNames(IcpKernel);      ///< none, huber, cauchy
 std::span<const EnumName<VoxelFilter>> EnumNames(VoxelFilter);  ///< none, grid, pcl
 
 /// The choices joined for a message: "a, b or c".

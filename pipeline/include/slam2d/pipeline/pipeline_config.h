@@ -80,9 +80,9 @@ struct LoopClosureOptions {
   double max_radius = 8.0;         ///< m
   double min_path_distance = 4.0;  ///< m
   int max_candidates = 5;
-  int skip_after_closure = 4;      ///< keyframes
-  int submap_half_width = 3;       ///< keyframes
-  double submap_radius = 12.0;     ///< m
+  int skip_after_closure = 4;   ///< keyframes
+  int submap_half_width = 3;    ///< keyframes
+  double submap_radius = 12.0;  ///< m
   double min_inlier_ratio = 0.6;
   double max_rmse = 0.06;              ///< m
   double chi2_gate = 16.27;            ///< chi2, 3 dof
@@ -97,10 +97,10 @@ struct LoopClosureOptions {
   double ambiguity_distance = 0.5;     ///< m; 0 = no ambiguity test
   double ambiguity_ratio = 0.9;
   LikelihoodGridOptions grid;
-  double refine_radius = 1.0;                ///< m; 0 = no refinement
-  int refine_stride = 2;                     ///< keyframes
-  double refine_max_correction = 0.3;        ///< m
-  double refine_max_correction_theta = 0.1;  ///< rad
+  double refine_radius = 1.0;                         ///< m; 0 = no refinement
+  int refine_stride = 2;                              ///< keyframes
+  double refine_max_correction = 0.3;                 ///< m
+  double refine_max_correction_theta = 0.1;           ///< rad
   RobustKernel kernel{RobustKernelType::kDcs, 10.0};  ///< on loop closures, final optimisation
 };
 
