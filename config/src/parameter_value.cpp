@@ -44,6 +44,18 @@ std::string FactorChoices() {
   return JoinChoices(names, " or ");
 }
 
+/// The kernels' names as ToString spells them, without their parameter.
+std::string KernelChoices() {
+  std::vector<std::string> names;
+  for (RobustKernelType t : {RobustKernelType::kNone, RobustKernelType::kHuber,
+                             RobustKernelType::kCauchy, RobustKernelType::kDcs}) {
+    const std::string name = ToString(RobustKernel{t, 1.0});
+    names.push_back(name.substr(0, name.find(':')));
+  }
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  return JoinChoices(views, " or ") + ", optionally :param > 0";
+}
+
 }  // namespace
 
 std::string Parameter::name() const {
@@ -87,7 +99,7 @@ std::string ParameterRange(const Parameter& parameter) {
           range += ']';
           return range;
         } else if constexpr (std::is_same_v<T, RobustKernel>) {
-          return "none, huber, cauchy or dcs, optionally :param > 0";
+          return KernelChoices();
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
           return FactorChoices();
         } else {
