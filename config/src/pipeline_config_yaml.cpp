@@ -131,8 +131,6 @@ void ReadSection(const std::string& path, const std::string& section, const YAML
     if (!kv.second.IsScalar()) throw ParseError(path, line, name + ": expected a single value");
     try {
       Assign(*row, row->field(config), kv.second);
-    } catch (const ParseError&) {
-      throw;
     } catch (const Error& e) {
       throw ParseError(path, LineOf(kv.second), name + ": " + e.what());
     }
