@@ -85,7 +85,8 @@ void AddVerificationRows(ParameterRows& rows) {
      "scan fits in two places: the closure is kept without the direction between them, as a "
      "degenerate one is without its axis (0 = no test)", 0, 100},
     {"loop_closure", "ambiguity_ratio", At<kLc, &Lc::ambiguity_ratio>, "",
-     "(see ambiguity_distance)", 0, 1},
+     "the second placement's score, as a fraction of the best, from which the match is "
+     "ambiguous (see ambiguity_distance)", 0, 1},
   });
   // clang-format on
 }
@@ -124,7 +125,7 @@ void AddOptimizerRows(ParameterRows& rows) {
   // clang-format off
   rows.insert(rows.end(), {
     {"optimizer", "solver", At<kOpt, &Opt::solver>, "",
-     "gn (Gauss-Newton) or lm (Levenberg-Marquardt)"},
+     "Gauss-Newton (gn) or Levenberg-Marquardt (lm)"},
     {"optimizer", "max_iterations", At<kOpt, &Opt::max_iterations>, "",
      "iterations per re-optimisation", 1, 1000},
     {"optimizer", "relative_chi2_tolerance", At<kOpt, &Opt::relative_chi2_tolerance>, "",
@@ -134,7 +135,8 @@ void AddOptimizerRows(ParameterRows& rows) {
     {"optimizer", "lm_scale_by_diagonal", At<kOpt, &Opt::lm_scale_by_diagonal>, "",
      "Levenberg-Marquardt damps (H + lambda D): true D = diag(H) and lambda starts at lm_tau "
      "(Marquardt's scaling); false D = I and lambda starts at lm_tau * max diag(H)"},
-    {"optimizer", "lm_tau", At<kOpt, &Opt::lm_tau>, "", "(see lm_scale_by_diagonal)", 1e-20, 1e6},
+    {"optimizer", "lm_tau", At<kOpt, &Opt::lm_tau>, "",
+     "the initial damping (see lm_scale_by_diagonal)", 1e-20, 1e6},
     {"optimizer", "lm_max_rejections", At<kOpt, &Opt::lm_max_rejections>, "",
      "Levenberg-Marquardt gives up after this many rejected steps in a row", 1, 1000},
     {"optimizer", "odometry_kernel", KernelOf<EdgeKind::kOdometry>, "",

@@ -67,7 +67,7 @@ void AddIcpRows(ParameterRows& rows, std::string_view section) {
      "converged when one update moves less than this and turns less than rotation_epsilon...",
      0, 1},
     {section, "rotation_epsilon", At<Icp, &I::rotation_epsilon>, "rad",
-     "(see translation_epsilon)", 0, 1},
+     "the turn of that test (see translation_epsilon)", 0, 1},
     {section, "relative_error_epsilon", At<Icp, &I::relative_error_epsilon>, "",
      "...or when the inliers' mean squared error changes by less than this fraction", 0, 1},
     {section, "min_points", At<Icp, &I::min_points>, "",
