@@ -84,6 +84,13 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
   j["reoptimizations"]["median_ms"] = Median(ms);
   j["reoptimizations"]["p95_ms"] = Percentile(ms, 0.95);
   j["reoptimizations"]["max_ms"] = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+  // The search region's reach: its radius and correlative window, median and largest.
+  for (const auto& [key, values] : {std::pair{"search_radius_m", &s.loop_search_radii},
+                                    std::pair{"correlative_window_m", &s.loop_linear_windows}}) {
+    const std::vector<double> v(values->begin(), values->end());
+    j["loop_closures"][key] = {{"median", Median(v)},
+                               {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  }
   j["time_s"]["read"] = run.read_s;
   j["time_s"]["map"] = run.map_s;
   j["time_s"]["total_wall"] = run.wall_s;

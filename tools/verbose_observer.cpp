@@ -40,6 +40,9 @@ void VerboseObserver::OnLoopCandidate(const LoopCandidateEvent& e) {
     case LoopVerdict::kRejectedOutsideWindow:
       why = "outside window";
       break;
+    case LoopVerdict::kRejectedContext:
+      why = "context";
+      break;
     case LoopVerdict::kRejectedDegenerate:
       why = "degenerate";
       break;

@@ -9,19 +9,34 @@ keyframes (right perturbations, as the back end's edge error t2v(Z^-1 Xi^-1 Xj))
 the relation's error with it: the heading error in chain sigmas, and the Mahalanobis^2 of the
 whole error (3 dof: mean 3 if calibrated). Printed by chain length: how many times too
 confident the chain is, in sigma (the square root of mean Mahalanobis^2 / 3, and the RMS of the
-heading z-score). The loop-closure search and gate use this covariance (times
-loop_closure.uncertainty_scale) to decide how far to look.
+heading z-score), and how often the search region holds the true relative pose: its position
+within 3 sigma of the largest position sigma (the search radius) and its heading within 3 sigma
+(the angular window).
 
-Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E]]
+Usage: drift_calibration.py OUTDIR RELATIONS [MIN_KF [A,B,C,E | search]]
        drift_calibration.py --check   (the propagation against a Monte Carlo of a short chain)
-  A,B,C,E: extra noise to try on every edge before propagating, sigma_xy += A + B * distance
-  (m), sigma_theta += C + E * |angle| (rad): what a different match-noise model would predict.
+  A,B,C,E: extra noise on every edge before propagating, an independent error of sigma_xy =
+  A + B * distance (m) and sigma_theta = C + E * |angle| (rad): the loop-closure search's drift
+  model (LoopClosureOptions drift_translation_floor, drift_translation_rate,
+  drift_rotation_floor, drift_rotation_rate). `search` uses the pipeline's defaults of those.
 """
 import math
 import random
 import sys
 
 from slam2d_data import between, compose, inverse, read_g2o_edges, read_relations, read_tum_rows, wrap
+
+
+# The pipeline's default search drift model (pipeline_config.h, LoopClosureOptions::drift_*).
+SEARCH_DRIFT = [0.002, 0.01, 0.001, 0.01]
+
+
+def inside_search_region(e, cov):
+    """Whether error e lies within 3 sigma of the largest position sigma and 3 heading sigmas."""
+    tr = cov[0][0] + cov[1][1]
+    det = cov[0][0] * cov[1][1] - cov[0][1] ** 2
+    largest = 0.5 * tr + math.sqrt(max(0.0, 0.25 * tr * tr - det))
+    return math.hypot(e[0], e[1]) <= 3 * math.sqrt(largest) and abs(e[2]) <= 3 * math.sqrt(cov[2][2])
 
 
 def matmul(a, b):
@@ -126,7 +141,9 @@ def main():
         sys.exit(__doc__)
     out, relations_path = sys.argv[1], sys.argv[2]
     min_kf = int(sys.argv[3]) if len(sys.argv) > 3 else 10
-    extra = [float(v) for v in sys.argv[4].split(",")] if len(sys.argv) > 4 else None
+    extra = None
+    if len(sys.argv) > 4:
+        extra = SEARCH_DRIFT if sys.argv[4] == "search" else [float(v) for v in sys.argv[4].split(",")]
     edges = sequential_edges(f"{out}/graph.g2o", extra)
     traj = read_tum_rows(f"{out}/trajectory.tum")
     scan_kf = scan_keyframes(traj, read_tum_rows(f"{out}/keyframes.tum"))
@@ -134,7 +151,8 @@ def main():
     for n, (t, _) in enumerate(traj):
         index.setdefault(t, n)
     bins = [(min_kf, 30), (30, 100), (100, 300), (300, 10**9)]
-    acc = {b: [0, 0.0, 0.0, 0.0, 0.0] for b in bins}  # n, sum m2, sum z_th^2, sum err_th^2, sum var_th
+    # n, sum m2, sum z_th^2, sum err_th^2, sum var_th, inside the search region
+    acc = {b: [0, 0.0, 0.0, 0.0, 0.0, 0] for b in bins}
     for _, t1, t2, rel_gt in read_relations(relations_path):
         if t1 not in index or t2 not in index:
             continue
@@ -156,14 +174,15 @@ def main():
         st[2] += e[2] ** 2 / cov[2][2]
         st[3] += e[2] ** 2
         st[4] += cov[2][2]
-    print("| keyframes apart | relations | over-confidence, sigma (sqrt(mean m2 / 3)) | heading z RMS | heading error RMS deg | chain heading sigma RMS deg |")
-    print("|---|---|---|---|---|---|")
-    for (lo, hi), (n, m2, z2, e2, v) in acc.items():
+        st[5] += inside_search_region(e, cov)
+    print("| keyframes apart | relations | over-confidence, sigma (sqrt(mean m2 / 3)) | heading z RMS | heading error RMS deg | chain heading sigma RMS deg | inside the 3-sigma region |")
+    print("|---|---|---|---|---|---|---|")
+    for (lo, hi), (n, m2, z2, e2, v, inside) in acc.items():
         if n == 0:
             continue
         hi_s = "inf" if hi >= 10**9 else str(hi)
         print(f"| {lo}-{hi_s} | {n} | {math.sqrt(m2 / n / 3):.2f} | {math.sqrt(z2 / n):.2f} | "
-              f"{math.degrees(math.sqrt(e2 / n)):.3f} | {math.degrees(math.sqrt(v / n)):.3f} |")
+              f"{math.degrees(math.sqrt(e2 / n)):.3f} | {math.degrees(math.sqrt(v / n)):.3f} | {inside / n:.3f} |")
 
 
 if __name__ == "__main__":

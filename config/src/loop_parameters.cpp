@@ -22,11 +22,25 @@ void AddSearchRows(ParameterRows& rows) {
     {"loop_closure", "enabled", At<kLc, &Lc::enabled>, "", "search for loop closures at all"},
     {"loop_closure", "base_radius", At<kLc, &Lc::base_radius>, "m",
      "candidates lie within base_radius + sigma_scale * sigma of the current pose (at most "
-     "max_radius), sigma the largest std of its marginal position covariance", 0, 1e3},
+     "max_radius), sigma the largest position std of the search region: the back end's marginal "
+     "(times uncertainty_scale) at the last re-optimisation, propagated since along the keyframe "
+     "chain with each edge's covariance plus the drift model's (drift_*)", 0, 1e3},
     {"loop_closure", "uncertainty_scale", At<kLc, &Lc::uncertainty_scale>, "",
-     "the search radius, windows and gate use the marginal covariance scaled by this (4 = twice "
-     "the std): the scan matches' information is too confident about drift over long loops",
-     0.01, 1e4},
+     "the back end's marginal covariance, where the search region restarts after a closure, and "
+     "the chi2 gate's covariance are scaled by this (4 = twice the std)", 0.01, 1e4},
+    {"loop_closure", "drift_translation_floor", At<kLc, &Lc::drift_translation_floor>, "m",
+     "the search region's drift model: each chain edge adds an independent error of sigma_xy = "
+     "drift_translation_floor + drift_translation_rate * its length and sigma_theta = "
+     "drift_rotation_floor + drift_rotation_rate * |its turn|, the systematic error of scan "
+     "matching its covariance leaves out; calibrated so the 3-sigma region holds the true "
+     "relative pose of every ground-truth relation of Intel, ACES and the shipped worlds "
+     "(bench/pipeline/drift_calibration.py OUT RELATIONS 10 search)", 0, 10},
+    {"loop_closure", "drift_translation_rate", At<kLc, &Lc::drift_translation_rate>, "m/m",
+     "see drift_translation_floor", 0, 10},
+    {"loop_closure", "drift_rotation_floor", At<kLc, &Lc::drift_rotation_floor>, "rad",
+     "see drift_translation_floor", 0, 10},
+    {"loop_closure", "drift_rotation_rate", At<kLc, &Lc::drift_rotation_rate>, "rad/rad",
+     "see drift_translation_floor", 0, 10},
     {"loop_closure", "accept_degenerate", At<kLc, &Lc::accept_degenerate>, "",
      "keep degenerate (corridor) and ambiguous closures as partial constraints without their "
      "axis; false rejects them"},
@@ -37,7 +51,8 @@ void AddSearchRows(ParameterRows& rows) {
     {"loop_closure", "sigma_scale", At<kLc, &Lc::sigma_scale>, "",
      "the search radius grows by this many position stds (see base_radius)", 0, 100},
     {"loop_closure", "max_radius", At<kLc, &Lc::max_radius>, "m",
-     "upper bound of the search radius", 0, 1e3},
+     "safety bound of the search radius, far beyond any real drift: the search reaches as far "
+     "as the search region says", 0, 1e3},
     {"loop_closure", "min_path_distance", At<kLc, &Lc::min_path_distance>, "m",
      "keyframes closer than this along the travelled path are the recent chain, not loops",
      0, 1e4},
@@ -72,13 +87,29 @@ void AddVerificationRows(ParameterRows& rows) {
     {"loop_closure", "min_linear_window", At<kLc, &Lc::min_linear_window>, "m",
      "smallest half width of the search in x and y", 0, 100},
     {"loop_closure", "max_linear_window", At<kLc, &Lc::max_linear_window>, "m",
-     "largest half width of the search in x and y", 0, 100},
+     "safety bound of the search's half width in x and y", 0, 1e3},
     {"loop_closure", "min_angular_window", At<kLc, &Lc::min_angular_window>, "rad",
      "smallest half width of the search in heading", 0, 3.2},
     {"loop_closure", "max_angular_window", At<kLc, &Lc::max_angular_window>, "rad",
-     "largest half width of the search in heading", 0, 3.2},
+     "safety bound of the search's half width in heading", 0, 3.2},
     {"loop_closure", "min_correlative_score", At<kLc, &Lc::min_correlative_score>, "",
      "a correlative match needs at least this mean likelihood of its points (in [0, 1])", 0, 1},
+    {"loop_closure", "context_window", At<kLc, &Lc::context_window>, "m",
+     "a closure found with a correlative window wider than this (more than one period of a "
+     "building's repeating structure: doors 3-4 m apart, parallel corridors 5-10 m) is searched "
+     "again with the recent keyframes' points against the candidate's surroundings over the same "
+     "window, and kept only when that match is unambiguous and agrees with it (0 = no check)",
+     0, 1e3},
+    {"loop_closure", "context_path", At<kLc, &Lc::context_path>, "m",
+     "the context: the keyframes of the last this many metres of path, and the candidate's "
+     "keyframes within this many metres of path of it", 0, 1e4},
+    {"loop_closure", "context_radius", At<kLc, &Lc::context_radius>, "m",
+     "the recent keyframes' points within this of the newest keyframe", 0.5, 1e3},
+    {"loop_closure", "context_agreement", At<kLc, &Lc::context_agreement>, "m",
+     "the context's match agrees with the closure within this, in the directions the closure "
+     "observes...", 0, 100},
+    {"loop_closure", "context_agreement_theta", At<kLc, &Lc::context_agreement_theta>, "rad",
+     "...and this in heading", 0, 3.2},
     {"loop_closure", "ambiguity_distance", At<kLc, &Lc::ambiguity_distance>, "m",
      "when the correlative search also finds a placement farther than this from its best one, "
      "scoring at least ambiguity_ratio of it (a corridor with a row of identical doors), the "

@@ -33,6 +33,12 @@ constexpr StatsField kFields[] = {
      "rejected: ICP carried the match out of the correlative search's window"},
     {"loop_closures", "rejected_by_chi2_gate", &S::loop_rejected_gate, "",
      "rejected: inconsistent with the graph (loop_closure.chi2_gate)"},
+    {"loop_closures", "rejected_by_context_check", &S::loop_rejected_context, "",
+     "rejected: a wide search the recent keyframes' context did not confirm "
+     "(loop_closure.context_window)"},
+    {"loop_closures", "beyond_fixed_8m_3m_caps", &S::loop_beyond_fixed_caps, "",
+     "accepted closures out of reach of a fixed 8 m search radius and 3 m window: the candidate "
+     "farther than 8 m from the estimate, or a correction over 3 m"},
     {"tracking", "icp_failures_placed_by_odometry", &S::tracking_icp_failures, "",
      "scans whose tracking ICP failed, placed by odometry alone"},
     {"tracking", "poor_matches_searched_again", &S::tracking_researched, "",

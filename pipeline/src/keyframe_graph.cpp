@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "keyframe_graph.h"
 
+#include <cmath>
+
 #include "motion_model.h"
 #include "slam2d/frontend/preprocess.h"
 
@@ -9,6 +11,7 @@ namespace slam2d::pipeline {
 KeyframeGraph::KeyframeGraph(const PipelineConfig& config)
     : odometry_noise_(config.odometry_noise),
       match_noise_(config.match_noise),
+      loop_(config.loop_closure),
       optimizer_(config.optimizer) {}
 
 void KeyframeGraph::Add(KeyframeInput input) {
@@ -42,6 +45,8 @@ void KeyframeGraph::Add(KeyframeInput input) {
     optimizer_.AddEdge(e);
     kf.edge_cov = SafeInverse(e.information);
     newest_cov_ = PropagateCovariance(newest_cov_, T_prev, e.measurement, kf.edge_cov);
+    search_cov_ = PropagateCovariance(search_cov_, T_prev, e.measurement,
+                                      kf.edge_cov + DriftCovariance(e.measurement, loop_));
   }
   keyframes_.push_back(std::move(kf));
 }
@@ -55,6 +60,7 @@ void KeyframeGraph::Reoptimize() {
   optimizer_.Optimize();
   // The back end updates poses additively in the world frame: its marginal is world-frame.
   newest_cov_ = optimizer_.MarginalCovariance(keyframes_.back().id);
+  search_cov_ = loop_.uncertainty_scale * newest_cov_;
 }
 
 void KeyframeGraph::Optimize(const OptimizerOptions& options) { optimizer_.Optimize(options); }
@@ -64,8 +70,10 @@ PointCloud2 KeyframeGraph::Merge(std::size_t first, std::size_t last, const Pose
   const double radius_sq = radius * radius;
   PointCloud2 merged;
   auto add = [&](const PointCloud2& cloud, const Pose2& T) {
+    // T * p with the rotation's sine and cosine taken once per keyframe (same arithmetic).
+    const double c = std::cos(T.theta()), s = std::sin(T.theta());
     for (const auto& p : cloud) {
-      const Eigen::Vector2d q = T * p;
+      const Eigen::Vector2d q(T.x() + c * p.x() - s * p.y(), T.y() + s * p.x() + c * p.y());
       if (q.squaredNorm() <= radius_sq) merged.push_back(q);
     }
   };

@@ -71,6 +71,11 @@ class KeyframeGraph {
   /// The newest keyframe's world-frame covariance: propagated along the chain since the last
   /// re-optimisation, from the back end's marginal there.
   const Eigen::Matrix3d& newest_covariance() const { return newest_cov_; }
+  /// The region the loop-closure search covers around the newest keyframe (world frame): the
+  /// back end's marginal at the last re-optimisation times uncertainty_scale, propagated
+  /// since along the chain with each edge's covariance plus the drift model's
+  /// (LoopClosureOptions::drift_*). Calibrated: its 3-sigma region holds the true pose.
+  const Eigen::Matrix3d& search_covariance() const { return search_cov_; }
   const PoseGraph& graph() const { return optimizer_.graph(); }
   const std::vector<LoopClosure>& closures() const { return closures_; }
 
@@ -83,9 +88,11 @@ class KeyframeGraph {
  private:
   OdometryNoise odometry_noise_;
   MatchNoiseFloor match_noise_;
+  LoopClosureOptions loop_;
   IncrementalOptimizer optimizer_;
   std::deque<Keyframe> keyframes_;
   Eigen::Matrix3d newest_cov_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d search_cov_ = Eigen::Matrix3d::Zero();
   std::vector<LoopClosure> closures_;
 };
 

@@ -46,6 +46,27 @@ IcpStart FindIcpStart(const PointCloud2& points, const PointCloud2& submap, cons
   return s;
 }
 
+void Describe(const IcpStart& start, std::size_t current, std::size_t candidate, double sigma_xy,
+              double sigma_theta, LoopCandidateEvent& event) {
+  event.current = current;
+  event.candidate = candidate;
+  event.sigma_xy = sigma_xy;
+  event.sigma_theta = sigma_theta;
+  event.searched = start.searched;
+  event.score = start.score;
+  event.linear_window = start.searched ? start.window.linear_window : 0.0;
+  event.ambiguity = start.ambiguity.norm();
+}
+
+Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match);
+
+void DescribeMatch(const IcpResult& best, const Pose2& guess, LoopCandidateEvent& event) {
+  event.inlier_ratio = best.inlier_ratio;
+  event.rmse = best.rmse;
+  event.degenerate = best.degeneracy.degenerate;
+  event.correction = Correction(guess, best.T_target_source);
+}
+
 Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match) {
   Eigen::Vector3d r = guess.between(match).vector();
   r.z() = NormalizeAngle(r.z());
@@ -63,11 +84,12 @@ LoopCloser::LoopCloser(const PipelineConfig& config)
 bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver* observer) {
   const LoopClosureOptions& lc = options_;
   if (!lc.enabled || graph.size() < 2) return false;
-  const Eigen::Matrix3d& cov = graph.newest_covariance();
-  const double sigma = ScaledPositionSigma(cov, lc.uncertainty_scale);
-  const double sigma_theta = std::sqrt(lc.uncertainty_scale * std::max(0.0, cov(2, 2)));
+  const Eigen::Matrix3d& region = graph.search_covariance();
+  const double sigma = ScaledPositionSigma(region, 1.0);
+  const double sigma_theta = std::sqrt(std::max(0.0, region(2, 2)));
   const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
   const std::vector<std::size_t> chosen = Candidates(graph, radius);
+  if (!chosen.empty()) counts_.radii.push_back(static_cast<float>(radius));
   const std::vector<Eigen::Matrix3d> gate_covs = GateCovariances(graph, chosen);
   bool accepted = false;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
@@ -142,25 +164,16 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   const PointCloud2& points = graph[cur].points;
   PointCloud2 submap = CandidateSubmap(graph, c, lc, voxel_size_);
   ++counts_.candidates;
-  event.current = cur;
-  event.candidate = c;
-  event.sigma_xy = sigma_xy;
-  event.sigma_theta = sigma_theta;
   const IcpStart start = FindIcpStart(points, submap, guess, sigma_xy, sigma_theta, lc);
-  event.searched = start.searched;
-  event.score = start.score;
-  event.linear_window = start.searched ? start.window.linear_window : 0.0;
-  event.ambiguity = start.ambiguity.norm();
+  Describe(start, cur, c, sigma_xy, sigma_theta, event);
+  if (start.searched) counts_.linear_windows.push_back(static_cast<float>(event.linear_window));
   if (!start.found) {
     ++counts_.rejected_icp;
     return LoopVerdict::kRejectedCorrelative;
   }
   const KdTree2 target(std::move(submap));
   const IcpResult best = Align(points, target, start.pose, icp_);
-  event.inlier_ratio = best.inlier_ratio;
-  event.rmse = best.rmse;
-  event.degenerate = best.degeneracy.degenerate;
-  event.correction = Correction(guess, best.T_target_source);
+  DescribeMatch(best, guess, event);
   if (!UsableMatch(best) || best.inlier_ratio < lc.min_inlier_ratio || best.rmse > lc.max_rmse) {
     ++counts_.rejected_icp;
     return LoopVerdict::kRejectedIcp;
@@ -173,15 +186,15 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   Pose2 measured = best.T_target_source;
   Eigen::Matrix3d meas_cov = MatchCovariance(best.information, match_noise_);
   const bool ambiguous = !best.degeneracy.degenerate && start.ambiguity.norm() > 0.0;
+  Eigen::Vector2d unobserved = Eigen::Vector2d::Zero();
   if (best.degeneracy.degenerate || ambiguous) {
     if (!lc.accept_degenerate) {
       ++counts_.rejected_degenerate;
       return LoopVerdict::kRejectedDegenerate;
     }
-    const Eigen::Vector2d unobserved =
-        best.degeneracy.degenerate
-            ? best.degeneracy.weakest_translation.normalized()
-            : (measured.rotation().transpose() * start.ambiguity).normalized();
+    unobserved = best.degeneracy.degenerate
+                     ? best.degeneracy.weakest_translation.normalized()
+                     : (measured.rotation().transpose() * start.ambiguity).normalized();
     KeepObserved(guess, unobserved, measured, meas_cov);
   }
   event.correction = Correction(guess, measured);
@@ -209,12 +222,55 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
     ++counts_.rejected_gate;
     return LoopVerdict::kRejectedGate;
   }
+  // Last, as the dearest check: a wide search confirmed by the recent keyframes' context.
+  if (start.searched && lc.context_window > 0.0 &&
+      start.window.linear_window > lc.context_window &&
+      !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
+    ++counts_.rejected_context;
+    return LoopVerdict::kRejectedContext;
+  }
   graph.AddLoopClosure(LoopEdge(graph, c, cur, measured, meas_cov),
                        {graph[c].id, graph[cur].id, best.inlier_ratio, best.rmse, event.chi2});
-  ++counts_.accepted;
-  if (best.degeneracy.degenerate) ++counts_.degenerate_partial;
-  if (ambiguous) ++counts_.ambiguous_partial;
+  CountAccepted(guess, measured, best.degeneracy.degenerate, ambiguous);
   return LoopVerdict::kAccepted;
+}
+
+void LoopCloser::CountAccepted(const Pose2& guess, const Pose2& measured, bool degenerate,
+                               bool ambiguous) {
+  ++counts_.accepted;
+  // Out of reach of a fixed 8 m radius and 3 m window.
+  if (guess.translation().norm() > 8.0 || guess.between(measured).translation().norm() > 3.0) {
+    ++counts_.beyond_fixed_caps;
+  }
+  if (degenerate) ++counts_.degenerate_partial;
+  if (ambiguous) ++counts_.ambiguous_partial;
+}
+
+bool LoopCloser::ContextAgrees(const KeyframeGraph& graph, std::size_t c, const Pose2& guess,
+                               const Pose2& measured, const Eigen::Vector2d& unobserved,
+                               const CorrelativeOptions& window) const {
+  const LoopClosureOptions& lc = options_;
+  const std::size_t cur = graph.newest();
+  // The recent keyframes: the last context_path metres of path.
+  const double recent_from = graph[cur].path_distance - lc.context_path;
+  std::size_t first = cur;
+  while (first > 0 && graph[first - 1].path_distance >= recent_from) --first;
+  // The candidate's surroundings, short of the recent keyframes.
+  const double around = graph[c].path_distance;
+  std::size_t lo = c, hi = c;
+  while (lo > 0 && graph[lo - 1].path_distance >= around - lc.context_path) --lo;
+  while (hi + 1 < first && graph[hi + 1].path_distance <= around + lc.context_path) ++hi;
+  const PointCloud2 query =
+      graph.Merge(first, cur, graph.pose(cur).inverse(), lc.context_radius, 2.0 * voxel_size_);
+  const PointCloud2 target = graph.Merge(lo, hi, graph.pose(c).inverse(),
+                                         lc.context_radius + window.linear_window, voxel_size_);
+  const CorrelativeResult cr = MatchCorrelative(query, BuildLikelihoodGrid(target, lc.grid), guess, window);
+  if (!cr.found || cr.ambiguous) return false;
+  const Pose2 d = measured.between(cr.T_target_source);  // in the current keyframe's frame
+  Eigen::Vector2d t = d.translation();
+  if (unobserved.squaredNorm() > 0.0) t -= t.dot(unobserved) * unobserved;
+  return t.norm() <= lc.context_agreement &&
+         std::abs(NormalizeAngle(d.theta())) <= lc.context_agreement_theta;
 }
 
 }  // namespace slam2d::pipeline

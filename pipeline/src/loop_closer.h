@@ -15,7 +15,13 @@ namespace slam2d::pipeline {
 struct LoopClosureCounts {
   std::size_t candidates = 0, accepted = 0, rejected_icp = 0, rejected_degenerate = 0;
   std::size_t degenerate_partial = 0, ambiguous_partial = 0, rejected_alias = 0;
-  std::size_t rejected_outside_window = 0, rejected_gate = 0, chain_gated = 0;
+  std::size_t rejected_outside_window = 0, rejected_context = 0, rejected_gate = 0;
+  std::size_t chain_gated = 0;
+  /// Accepted closures whose candidate lay farther than 8 m from the estimate or whose
+  /// correction exceeded 3 m: out of reach of a fixed 8 m radius and 3 m window.
+  std::size_t beyond_fixed_caps = 0;
+  std::vector<float> radii;           ///< m, the candidate radius of each search with candidates
+  std::vector<float> linear_windows;  ///< m, the correlative window of each candidate searched
 };
 
 class LoopCloser {
@@ -43,6 +49,15 @@ class LoopCloser {
   /// uncertainty window brings ICP into its basin. The chi2 gate uses `gate_cov`.
   LoopVerdict TryCandidate(KeyframeGraph& graph, std::size_t c, double sigma_xy, double sigma_theta,
                            const Eigen::Matrix3d& gate_cov, LoopCandidateEvent& event);
+
+  /// Counts an accepted closure (`measured` against the estimate `guess`).
+  void CountAccepted(const Pose2& guess, const Pose2& measured, bool degenerate, bool ambiguous);
+  /// Whether the recent keyframes' context, searched over `window` against candidate `c`'s
+  /// surroundings from `guess`, confirms `measured` in the directions it observes (all but
+  /// `unobserved`, a unit vector in the current keyframe's frame, when non-zero).
+  bool ContextAgrees(const KeyframeGraph& graph, std::size_t c, const Pose2& guess,
+                     const Pose2& measured, const Eigen::Vector2d& unobserved,
+                     const CorrelativeOptions& window) const;
 
   LoopClosureOptions options_;
   IcpOptions icp_;

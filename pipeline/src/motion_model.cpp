@@ -66,6 +66,12 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
   return J1 * cov_a * J1.transpose() + ChainStepCovariance(T_world_b, T_world_b, increment_cov);
 }
 
+Eigen::Matrix3d DriftCovariance(const Pose2& delta, const LoopClosureOptions& o) {
+  const double sxy = o.drift_translation_floor + o.drift_translation_rate * delta.translation().norm();
+  const double sth = o.drift_rotation_floor + o.drift_rotation_rate * std::abs(delta.theta());
+  return Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+}
+
 double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov.topLeftCorner<2, 2>());
   return std::sqrt(scale * std::max(0.0, es.eigenvalues().maxCoeff()));

@@ -44,6 +44,11 @@ void KeepObserved(const Pose2& guess, const Eigen::Vector2d& unobserved, Pose2& 
 Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T_world_a,
                                     const Pose2& T_a_b, const Eigen::Matrix3d& increment_cov);
 
+/// The drift model's covariance of a chain edge measuring `delta` (its frame): independent
+/// errors of sigma drift_translation_floor + drift_translation_rate * |translation| on x and y
+/// and drift_rotation_floor + drift_rotation_rate * |angle| on the heading.
+Eigen::Matrix3d DriftCovariance(const Pose2& delta, const LoopClosureOptions& options);
+
 /// sqrt(scale * largest eigenvalue of cov's position block): the largest position sigma.
 double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale);
 

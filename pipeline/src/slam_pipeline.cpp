@@ -217,8 +217,12 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.loop_ambiguous_partial = lc.ambiguous_partial;
   s.loop_rejected_alias = lc.rejected_alias;
   s.loop_rejected_outside_window = lc.rejected_outside_window;
+  s.loop_rejected_context = lc.rejected_context;
   s.loop_rejected_gate = lc.rejected_gate;
   s.loop_chain_gated = lc.chain_gated;
+  s.loop_beyond_fixed_caps = lc.beyond_fixed_caps;
+  s.loop_search_radii = lc.radii;
+  s.loop_linear_windows = lc.linear_windows;
   s.refined_closures = refined;
   s.refined_degenerate_partial = refined_degenerate;
   s.optimizations = times.optimization_ms.size();

@@ -3,6 +3,8 @@
 // covariance against the back end's marginal, and merged points against brute force.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <random>
 
@@ -73,6 +75,55 @@ TEST(KeyframeGraph, PropagatedCovarianceIsTheBackEndsMarginalOnAChain) {
   const Eigen::Matrix3d marginal = g.newest_covariance();
   EXPECT_TRUE(propagated.isApprox(marginal, 1e-6)) << propagated << "\n\n" << marginal;
   EXPECT_GT(propagated(0, 0), 1e-4);  // not trivially zero
+}
+
+TEST(KeyframeGraph, SearchRegionHoldsMonteCarloChainsOfItsModel) {
+  // Chains whose every edge errs by a sample of its covariance plus the drift model's: the
+  // search region's 3-sigma radius (largest position sigma) and heading window hold the true
+  // end pose as often as a Gaussian of that covariance does, and its Mahalanobis^2 averages 3.
+  const PipelineConfig config;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Pose2> steps;
+  for (int k = 0; k < 60; ++k) steps.emplace_back(0.25, 0.02 * n(rng), 0.15 * n(rng));
+  const Eigen::Matrix3d info = SomeInformation(2e3);
+  KeyframeGraph g(config);
+  Pose2 T;
+  g.Add(Input(0, T, std::nullopt));
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    T = T * steps[k];
+    g.Add(Input(k + 1, T, info));
+  }
+  const Eigen::Matrix3d region = g.search_covariance();
+  const Eigen::Matrix3d region_inverse = region.inverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(region.topLeftCorner<2, 2>());
+  const double radius = 3.0 * std::sqrt(es.eigenvalues().maxCoeff());
+  const double window = 3.0 * std::sqrt(region(2, 2));
+  int inside = 0;
+  double m2 = 0.0;
+  const int samples = 4000;
+  for (int s = 0; s < samples; ++s) {
+    Pose2 sampled;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const Edge& e = g.graph().edges()[k];
+      const Eigen::Matrix3d cov =
+          e.information.inverse() + DriftCovariance(e.measurement, config.loop_closure);
+      const Eigen::Matrix3d L = cov.llt().matrixL();
+      const Eigen::Vector3d w = L * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      // The back end's edge error is a right perturbation of the measurement.
+      sampled = sampled * (steps[k] * Pose2(w.x(), w.y(), w.z()));
+    }
+    // The region is world-frame, as the back end's additive update of T's [x, y, theta].
+    Eigen::Vector3d d(sampled.x() - T.x(), sampled.y() - T.y(),
+                      NormalizeAngle(sampled.theta() - T.theta()));
+    inside += d.head<2>().norm() <= radius && std::abs(d.z()) <= window;
+    m2 += d.dot(region_inverse * d) / samples;
+  }
+  const double coverage = static_cast<double>(inside) / samples;
+  EXPECT_GT(coverage, 0.985);
+  EXPECT_NEAR(m2, 3.0, 0.3);
+  // The drift model widens the chain's own covariance (what the back end's marginal says).
+  EXPECT_GT(region(2, 2), 1.2 * g.newest_covariance()(2, 2));
 }
 
 TEST(KeyframeGraph, MergeMatchesBruteForce) {

@@ -146,8 +146,9 @@ TEST(ParameterTable, PipelineConfigIsTheTunedPipeline) {
 }
 
 TEST(StatsTable, EveryScalarMemberOfPipelineStatsHasARow) {
-  // optimization_ms, first_timestamp, last_timestamp and warnings reach report.json derived.
-  EXPECT_EQ(PipelineStatsFields().size() + 4, FieldCount<PipelineStats>());
+  // optimization_ms, loop_search_radii, loop_linear_windows, first_timestamp, last_timestamp
+  // and warnings reach report.json derived.
+  EXPECT_EQ(PipelineStatsFields().size() + 6, FieldCount<PipelineStats>());
 }
 
 TEST(StatsTable, RowsReadDistinctMembersUnderDistinctKeys) {

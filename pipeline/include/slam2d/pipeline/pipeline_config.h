@@ -77,7 +77,12 @@ struct LoopClosureOptions {
   bool accept_degenerate = true;
   bool chain_gate = true;
   double sigma_scale = 3.0;
-  double max_radius = 8.0;         ///< m
+  /// The search region's drift model (a sigma per chain edge; the table says how it is used).
+  double drift_translation_floor = 0.002;  ///< m per keyframe
+  double drift_translation_rate = 0.01;    ///< m per m
+  double drift_rotation_floor = 0.001;     ///< rad per keyframe
+  double drift_rotation_rate = 0.01;       ///< rad per rad
+  double max_radius = 50.0;                ///< m, safety bound
   double min_path_distance = 4.0;  ///< m
   int max_candidates = 5;
   int skip_after_closure = 4;   ///< keyframes
@@ -90,10 +95,16 @@ struct LoopClosureOptions {
   double icp_only_sigma_theta = 0.03;  ///< rad
   double window_sigmas = 3.0;
   double min_linear_window = 0.3;      ///< m
-  double max_linear_window = 3.0;      ///< m
+  double max_linear_window = 50.0;     ///< m, safety bound
   double min_angular_window = 0.1;     ///< rad
-  double max_angular_window = 0.5;     ///< rad
+  double max_angular_window = 3.14159265358979;  ///< rad, safety bound
   double min_correlative_score = 0.3;  ///< mean likelihood in [0, 1]
+  /// The context check of closures found by a wide search (the table says how it works).
+  double context_window = 3.0;            ///< m; 0 = no check
+  double context_path = 10.0;             ///< m of path
+  double context_radius = 15.0;           ///< m
+  double context_agreement = 0.3;         ///< m
+  double context_agreement_theta = 0.05;  ///< rad
   double ambiguity_distance = 0.5;     ///< m; 0 = no ambiguity test
   double ambiguity_ratio = 0.9;
   LikelihoodGridOptions grid;

@@ -41,6 +41,7 @@ enum class LoopVerdict {
   kRejectedDegenerate,     ///< degenerate or ambiguous, and partial closures are off
   kRejectedAlias,          ///< ambiguous, correcting by half its alias period or more
   kRejectedOutsideWindow,  ///< ICP carried the match out of the search window
+  kRejectedContext,        ///< a wide search the recent keyframes' context does not confirm
   kRejectedGate,           ///< inconsistent with the graph (chi2 gate)
 };
 
