@@ -7,7 +7,7 @@ and how far a trajectory has drifted when the robot first comes back to where it
 across the middle from the ring's west side to its east side, PARALLEL corridors on each side
 of it (the blocks of rooms between them BLOCK_MIN-BLOCK_MAX m deep), and CROSS corridors from
 the ring's south side to its north side. Every block of rooms has doors (recesses 0.9-1.2 m
-wide, 0.25 m deep) every DOOR_PERIOD +- 0.5 m along each side it turns to a corridor; a few
+wide, 0.25 m deep) every DOOR_PERIOD +- DOOR_JITTER m (0.5) along each side it turns to a corridor; a few
 doors stand open (1-3 m deep); the outer walls have pilasters every 4-9 m. The tour: the
 whole ring (the first revisit comes after about 2 (WIDTH + HEIGHT) m), then back through the
 main corridor, then out through the first northern parallel corridor and back along the main
@@ -18,11 +18,16 @@ truth (a scan within RADIUS m of a scan at least MIN_TRAVEL m of path earlier) a
 odometry (from the log), or a trajectory (TUM, one pose per scan), is off there: the error of
 the relative pose between the two scans, m and degrees.
 
+`near`: the poses of a trajectory whose scans' true positions lie within RADIUS m of the
+start, for a map of the corridor there from every pass (a pass not closed to the first one
+maps it a second time beside it).
+
 Usage: bench/pipeline/make_large_world.py world SEED [--width 320 --height 210 --corridor 2.5
-           --door-period 3.5 --parallel 1 --block-min 5 --block-max 10 --cross 2 --loops 3]
+           --door-period 3.5 --door-jitter 0.5 --parallel 1 --block-min 5 --block-max 10 --cross 2 --loops 3]
            > world.txt
        bench/pipeline/make_large_world.py drift SIM_DIR [TRAJECTORY.tum] [--radius 2]
-           [--min-travel 100]"""
+           [--min-travel 100]
+       bench/pipeline/make_large_world.py near SIM_DIR TRAJECTORY.tum [--radius 30] > near.tum"""
 import argparse
 import gzip
 import math
@@ -31,7 +36,7 @@ import random
 import sys
 
 
-def door_edge(a, b, period, rng, max_open_depth, open_fraction, corner_margin):
+def door_edge(a, b, period, jitter, rng, max_open_depth, open_fraction, corner_margin):
     """The points of a block edge from a to b (counter-clockwise around the block) with door
     recesses cut into the block (its inside is on the left of a -> b)."""
     (ax, ay), (bx, by) = a, b
@@ -49,23 +54,24 @@ def door_edge(a, b, period, rng, max_open_depth, open_fraction, corner_margin):
         p1 = (ax + dx * (s + w), ay + dy * (s + w))
         points += [p0, (p0[0] + nx * depth, p0[1] + ny * depth),
                    (p1[0] + nx * depth, p1[1] + ny * depth), p1]
-        s += rng.uniform(period - 0.5, period + 0.5)
+        s += rng.uniform(period - jitter, period + jitter)
     return points
 
 
-def block(x0, y0, x1, y1, period, rng):
+def block(x0, y0, x1, y1, period, jitter, rng):
     """A solid block of rooms with doors on every side."""
     corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
     points = []
     for i in range(4):
         a, b = corners[i], corners[(i + 1) % 4]
         across = (y1 - y0) if i % 2 == 0 else (x1 - x0)  # the block's depth behind this edge
-        points += door_edge(a, b, period, rng, min(3.0, across / 2 - 0.3), 0.08, 3.5)
+        points += door_edge(a, b, period, jitter, rng, min(3.0, across / 2 - 0.3), 0.08, 3.5)
     return "solid " + " ".join("%.3f %.3f" % p for p in points)
 
 
-def pilasters(width, height, rng):
-    """Small columns against the outer walls, 0.4 m wide and 0.3 m deep."""
+def pilasters(width, height, corridor, rng):
+    """Small columns against the outer walls, 0.4 m wide and 0.3 m deep, none in the ring's
+    corners (where the robot turns and may swing out)."""
     out = []
     for length, place in [(width, lambda s: (s, 0, s + 0.4, 0.3)),
                           (width, lambda s: (s, height - 0.3, s + 0.4, height)),
@@ -73,7 +79,8 @@ def pilasters(width, height, rng):
                           (height, lambda s: (width - 0.3, s, width, s + 0.4))]:
         s = rng.uniform(1, 5)
         while s < length - 1.5:
-            out.append("box %.3f %.3f %.3f %.3f" % place(s))
+            if corridor + 1 < s < length - corridor - 1.4:
+                out.append("box %.3f %.3f %.3f %.3f" % place(s))
             s += rng.uniform(4, 9)
     return out
 
@@ -131,8 +138,8 @@ def write_world(args):
     for j in range(len(rows) - 1):
         for i in range(len(cols) - 1):
             print(block(cols[i][1], rows[j][1], cols[i + 1][0], rows[j + 1][0],
-                        args.door_period, rng))
-    for line in pilasters(args.width, args.height, rng):
+                        args.door_period, args.door_jitter, rng))
+    for line in pilasters(args.width, args.height, args.corridor, rng):
         print(line)
     start, points = tour(rows, main, cols, args.loops, args.start_at_junction)
     print("start %.3f %.3f 0" % start)
@@ -211,6 +218,21 @@ def drift(args):
                                             abs(math.degrees(err[2]))))
 
 
+def near_start(args):
+    """The lines of a trajectory (TUM, one pose per scan) whose scan's true position lies
+    within `radius` of the start: `slam2d map` of them shows the corridor at the start once,
+    or twice where a pass back there was not closed to the first."""
+    gt = read_tum(args.sim_dir + "/groundtruth.tum")
+    lines = [line for line in open(args.trajectory) if line.split() and line[0] != "#"]
+    if len(lines) != len(gt):
+        sys.exit("%s: %d poses, the ground truth has %d (one per scan expected)"
+                 % (args.trajectory, len(lines), len(gt)))
+    x0, y0 = gt[0][0], gt[0][1]
+    for g, line in zip(gt, lines):
+        if math.hypot(g[0] - x0, g[1] - y0) <= args.radius:
+            sys.stdout.write(line)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -219,7 +241,9 @@ def main():
     w.add_argument("--width", type=float, default=320.0, help="m (west-east)")
     w.add_argument("--height", type=float, default=210.0, help="m (south-north)")
     w.add_argument("--corridor", type=float, default=2.5, help="corridor width, m")
-    w.add_argument("--door-period", type=float, default=3.5, help="m between doors (+-0.5)")
+    w.add_argument("--door-period", type=float, default=3.5, help="m between doors, on average")
+    w.add_argument("--door-jitter", type=float, default=0.5,
+                   help="m; the distance between doors is uniform in period +- this")
     w.add_argument("--parallel", type=int, default=1, help="parallel corridors each side")
     w.add_argument("--block-min", type=float, default=5.0, help="m between parallel corridors")
     w.add_argument("--block-max", type=float, default=10.0)
@@ -232,13 +256,21 @@ def main():
     d.add_argument("trajectory", nargs="?")
     d.add_argument("--radius", type=float, default=2.0, help="m")
     d.add_argument("--min-travel", type=float, default=100.0, help="m of path")
+    n = sub.add_parser("near", help="the trajectory's poses near the start (TUM, stdout)")
+    n.add_argument("sim_dir")
+    n.add_argument("trajectory")
+    n.add_argument("--radius", type=float, default=30.0, help="m")
     args = parser.parse_args()
     if args.command == "world":
         if args.corridor < 1.5 or args.block_min < 3 or args.block_max < args.block_min:
             parser.error("need --corridor >= 1.5, --block-min >= 3, --block-max >= --block-min")
+        if not 0 <= args.door_jitter < args.door_period - 1.2:
+            parser.error("need 0 <= --door-jitter < --door-period - 1.2 (doors are up to 1.2 m wide)")
         write_world(args)
-    else:
+    elif args.command == "drift":
         drift(args)
+    else:
+        near_start(args)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ slam2d_add_tests(slam2d_pipeline_tests
   test_pipeline_sim.cpp
   test_pipeline_degraded.cpp
   test_tracker.cpp
+  test_large_world.cpp
 )
 target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src
                                                          ${PROJECT_SOURCE_DIR}/tests/frontend)
