@@ -7,9 +7,9 @@ and how far a trajectory has drifted when the robot first comes back to where it
 across the middle from the ring's west side to its east side, PARALLEL corridors on each side
 of it (the blocks of rooms between them BLOCK_MIN-BLOCK_MAX m deep), and CROSS corridors from
 the ring's south side to its north side. Every block of rooms has doors (recesses 0.9-1.2 m
-wide, 0.25 m deep) every DOOR_PERIOD +- DOOR_JITTER m (0.5) along each side it turns to a corridor; a few
-doors stand open (1-3 m deep); the outer walls have pilasters every 4-9 m. The tour: the
-whole ring (the first revisit comes after about 2 (WIDTH + HEIGHT) m), then back through the
+wide, 0.25 m deep) every DOOR_PERIOD +- DOOR_JITTER m (0.5) along each side it turns to a
+corridor; a few doors stand open (1-3 m deep); the outer walls have pilasters every 4-9 m.
+The tour: the whole ring (the first revisit comes after about 2 (WIDTH + HEIGHT) m), then back through the
 main corridor, then out through the first northern parallel corridor and back along the main
 corridor the other way. Seeded: the same arguments give the same world.
 
@@ -23,7 +23,8 @@ start, for a map of the corridor there from every pass (a pass not closed to the
 maps it a second time beside it).
 
 Usage: bench/pipeline/make_large_world.py world SEED [--width 320 --height 210 --corridor 2.5
-           --door-period 3.5 --door-jitter 0.5 --parallel 1 --block-min 5 --block-max 10 --cross 2 --loops 3]
+           --door-period 3.5 --door-jitter 0.5 --parallel 1 --block-min 5 --block-max 10
+           --cross 2 --loops 3 --start-at-junction]
            > world.txt
        bench/pipeline/make_large_world.py drift SIM_DIR [TRAJECTORY.tum] [--radius 2]
            [--min-travel 100]
@@ -214,8 +215,8 @@ def drift(args):
     t, e = between(gt[i], gt[k]), between(est[i], est[k])
     err = between(t, e)
     print("first revisit: scan %d (%.0f m driven) comes back to scan %d (%.0f m); %s is off "
-          "by %.2f m and %.1f deg there" % (k, path[k], i, path[i], what, math.hypot(err[0], err[1]),
-                                            abs(math.degrees(err[2]))))
+          "by %.2f m and %.1f deg there" % (k, path[k], i, path[i], what,
+                                            math.hypot(err[0], err[1]), abs(math.degrees(err[2]))))
 
 
 def near_start(args):
@@ -265,7 +266,8 @@ def main():
         if args.corridor < 1.5 or args.block_min < 3 or args.block_max < args.block_min:
             parser.error("need --corridor >= 1.5, --block-min >= 3, --block-max >= --block-min")
         if not 0 <= args.door_jitter < args.door_period - 1.2:
-            parser.error("need 0 <= --door-jitter < --door-period - 1.2 (doors are up to 1.2 m wide)")
+            parser.error("need 0 <= --door-jitter < --door-period - 1.2 (doors are 1.2 m wide "
+                         "at most)")
         write_world(args)
     elif args.command == "drift":
         drift(args)
