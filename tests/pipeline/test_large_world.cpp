@@ -12,13 +12,13 @@
 
 #include "pipeline_test_util.h"
 #include "shared_data.h"
-#include "slam2d/core/alignment.h"
+#include "slam2d/eval/alignment.h"
 #include "slam2d/core/atomic_file.h"
 #include "slam2d/core/carmen.h"
-#include "slam2d/core/loop_closure_quality.h"
-#include "slam2d/core/map_quality.h"
+#include "slam2d/eval/loop_closure_quality.h"
+#include "slam2d/eval/map_quality.h"
 #include "slam2d/core/occupancy_grid.h"
-#include "slam2d/core/trajectory_errors.h"
+#include "slam2d/eval/trajectory_errors.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #include "slam2d/sim/lidar.h"
 #include "slam2d/sim/simulator.h"
@@ -95,16 +95,15 @@ MapQuality MapAtTheStart(const ReducedLargeWorld& sim, const Trajectory& estimat
   return CompareMaps(map, sim::RasterizeWorld(sim.world), options);
 }
 
-/// Loop closure must reach as far as the drift: with the fixed 8 m radius and 3 m window the
+/// Loop closure must reach as far as the drift: with a fixed 8 m radius and 3 m window the
 /// first revisit is not closed (or is closed to a look-alike door), and the corridor at the
 /// start is mapped twice, metres apart. Judged by the occupied-cell precision of the map near
-/// the start at a 0.10 m (2-cell) tolerance. Measured 2026-12-20 (at 0.10 m; at eval's 0.05 m
-/// in brackets): the defaults 0.069 (0.041), 583 closures of which 16 incorrect, ATE 4.12 m;
-/// `loop_closure: {max_radius: 25, max_linear_window: 8, sigma_scale: 4}` 0.9998 (0.945),
-/// 1,071 closures all correct, ATE 0.27 m. The 0.05 m tolerance would fail the right map too,
-/// by its few centimetres of residual error; the whole map is not the judge either: with every
-/// closure right, an 800 m loop closed in few places keeps decimetres of bend far from the
-/// closures (whole-map precision 0.29 at 0.05 m with the wider limits).
+/// the start at a 0.10 m (2-cell) tolerance. Measured 2026-12-20 at 0.10 m: the defaults
+/// (the calibrated search region with its context check) 0.9926, 929 closures all correct, ATE
+/// 0.28 m; a fixed 8 m radius and 3 m window 0.069, 583 closures of which 16 incorrect, ATE
+/// 4.12 m. The 0.05 m tolerance would fail the right map too, by its few centimetres of
+/// residual error; the whole map is not the judge either: with every closure right, an 800 m
+/// loop closed in few places keeps decimetres of bend far from the closures.
 TEST(PipelineLargeWorld, CorridorAtTheFirstRevisitIsMappedOnce) {
   const ReducedLargeWorld sim = SimulateReducedLargeWorld();
   ASSERT_EQ(sim.scans.size(), 7455u);
