@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <optional>
 #include <ostream>
@@ -53,29 +54,32 @@ struct Keyframe {
 
 }  // namespace
 
-LoopClosureQuality EvaluateLoopClosures(const PoseGraph& graph, const Trajectory& ground_truth,
-                                        const LoopClosureQualityOptions& options) {
-  const PoseLookup truth(ground_truth);
-  auto truth_at = [&](NodeId id) { return truth.At(graph.node(id).timestamp, options.max_gap_s); };
+namespace {
 
-  // Keyframes with a true pose, in stamp order, and their position in that order.
+/// The keyframes with a true pose, in stamp order, each with the true path up to it.
+std::vector<Keyframe> TrueKeyframes(const PoseGraph& graph,
+                                    const std::function<std::optional<Pose2>(NodeId)>& truth_at) {
   std::vector<Keyframe> keyframes;
   for (const Node& n : graph.nodes()) {
     if (const auto p = truth_at(n.id)) keyframes.push_back({n.id, *p, n.timestamp});
   }
   std::stable_sort(keyframes.begin(), keyframes.end(),
                    [](const Keyframe& a, const Keyframe& b) { return a.timestamp < b.timestamp; });
-  std::unordered_map<NodeId, std::size_t> position;
-  for (std::size_t k = 0; k < keyframes.size(); ++k) {
-    if (k > 0) {
-      const Pose2 step = keyframes[k - 1].truth.between(keyframes[k].truth);
-      keyframes[k].path = keyframes[k - 1].path + step.translation().norm();
-    }
-    position[keyframes[k].id] = k;
+  for (std::size_t k = 1; k < keyframes.size(); ++k) {
+    const Pose2 step = keyframes[k - 1].truth.between(keyframes[k].truth);
+    keyframes[k].path = keyframes[k - 1].path + step.translation().norm();
   }
+  return keyframes;
+}
 
-  // Precision; correct closures mark their later keyframe for recall.
-  LoopClosureQuality q;
+/// Precision: each loop closure against the true relative pose in the directions it
+/// constrains. Returns, per keyframe (in `keyframes`' order), whether a correct closure ends
+/// there (its later keyframe), for recall.
+std::vector<bool> ScoreClosures(const PoseGraph& graph, const std::vector<Keyframe>& keyframes,
+                                const std::function<std::optional<Pose2>(NodeId)>& truth_at,
+                                const LoopClosureQualityOptions& options, LoopClosureQuality& q) {
+  std::unordered_map<NodeId, std::size_t> position;
+  for (std::size_t k = 0; k < keyframes.size(); ++k) position[keyframes[k].id] = k;
   std::vector<bool> closed(keyframes.size(), false);
   for (const Edge& e : graph.edges()) {
     if (e.kind != EdgeKind::kLoopClosure) continue;
@@ -98,8 +102,12 @@ LoopClosureQuality EvaluateLoopClosures(const PoseGraph& graph, const Trajectory
   }
   q.unscored = q.closures - q.scored;
   q.precision = Ratio(q.correct, q.scored);
+  return closed;
+}
 
-  // Recall: R(j) for every keyframe, then runs of revisiting keyframes sharing an earlier one.
+/// Recall: R(j) for every keyframe, then runs of revisiting keyframes sharing an earlier one.
+void ScoreRecall(const std::vector<Keyframe>& keyframes, const std::vector<bool>& closed,
+                 const LoopClosureQualityOptions& options, LoopClosureQuality& q) {
   const auto window = static_cast<std::size_t>(std::max(0, options.recall_window));
   std::vector<std::size_t> previous;  // R(j - 1), ascending
   bool revisit_recalled = false;      // the current revisit has a recalled keyframe
@@ -136,6 +144,20 @@ LoopClosureQuality EvaluateLoopClosures(const PoseGraph& graph, const Trajectory
   }
   q.keyframe_recall = Ratio(q.recalled_keyframes, q.revisit_keyframes);
   q.revisit_recall = Ratio(q.recalled_revisits, q.revisits);
+}
+
+}  // namespace
+
+LoopClosureQuality EvaluateLoopClosures(const PoseGraph& graph, const Trajectory& ground_truth,
+                                        const LoopClosureQualityOptions& options) {
+  const PoseLookup truth(ground_truth);
+  const std::function<std::optional<Pose2>(NodeId)> truth_at = [&](NodeId id) {
+    return truth.At(graph.node(id).timestamp, options.max_gap_s);
+  };
+  const std::vector<Keyframe> keyframes = TrueKeyframes(graph, truth_at);
+  LoopClosureQuality q;
+  const std::vector<bool> closed = ScoreClosures(graph, keyframes, truth_at, options, q);
+  ScoreRecall(keyframes, closed, options, q);
   return q;
 }
 
