@@ -29,6 +29,13 @@ bool IsKeyframe(const Pose2& since_keyframe, const KeyframeOptions& options) {
          std::abs(since_keyframe.theta()) >= options.min_rotation;
 }
 
+/// `to` = `from` for a list that only ever grows: copied only when it has grown, so that
+/// asking for the stats after every scan costs nothing per scan.
+template <typename T>
+void CopyGrown(const std::vector<T>& from, std::vector<T>& to) {
+  if (to.size() != from.size()) to.assign(from.begin(), from.end());
+}
+
 /// Where a scan sits: relative to the keyframe it was tracked after.
 struct ScanPlacement {
   double timestamp = 0.0;
@@ -221,12 +228,12 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.loop_rejected_gate = lc.rejected_gate;
   s.loop_chain_gated = lc.chain_gated;
   s.loop_beyond_fixed_caps = lc.beyond_fixed_caps;
-  s.loop_search_radii = lc.radii;
-  s.loop_linear_windows = lc.linear_windows;
+  CopyGrown(lc.radii, s.loop_search_radii);
+  CopyGrown(lc.linear_windows, s.loop_linear_windows);
   s.refined_closures = refined;
   s.refined_degenerate_partial = refined_degenerate;
   s.optimizations = times.optimization_ms.size();
-  s.optimization_ms = times.optimization_ms;
+  CopyGrown(times.optimization_ms, s.optimization_ms);
   s.preprocess_s = times.preprocess;
   s.tracking_s = times.tracking;
   s.loop_search_s = times.loop_search;
@@ -234,7 +241,7 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.final_optimize_s = times.final;
   s.first_timestamp = in.first_timestamp;
   s.last_timestamp = in.last_timestamp;
-  s.warnings = warnings.list();
+  CopyGrown(warnings.list(), s.warnings);
   return s;
 }
 
