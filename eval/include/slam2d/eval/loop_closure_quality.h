@@ -19,7 +19,8 @@ struct LoopClosureQualityOptions {
   double max_rotation_error = 0.05235987755982988;
   /// A translation direction whose standard deviation (from the edge's information) exceeds
   /// this is unconstrained and left out of the error (m). The pipeline's partial corridor
-  /// closures carry 100 m along the corridor (1e4 m^2, pipeline/src/loop_closure.cpp).
+  /// closures carry 100 m along the corridor (1e4 m^2, KeepObserved in
+  /// pipeline/src/motion_model.cpp).
   double unconstrained_std = 1.0;
   /// A node's true pose is interpolated only between ground-truth poses at most this far
   /// apart (s); a node outside the ground truth (or in a wider gap) is not scored.
