@@ -58,19 +58,18 @@ void Describe(const IcpStart& start, std::size_t current, std::size_t candidate,
   event.ambiguity = start.ambiguity.norm();
 }
 
-Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match);
+/// A match's correction of the estimate, guess^-1 * match, heading wrapped.
+Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match) {
+  Eigen::Vector3d r = guess.between(match).vector();
+  r.z() = NormalizeAngle(r.z());
+  return r;
+}
 
 void DescribeMatch(const IcpResult& best, const Pose2& guess, LoopCandidateEvent& event) {
   event.inlier_ratio = best.inlier_ratio;
   event.rmse = best.rmse;
   event.degenerate = best.degeneracy.degenerate;
   event.correction = Correction(guess, best.T_target_source);
-}
-
-Eigen::Vector3d Correction(const Pose2& guess, const Pose2& match) {
-  Eigen::Vector3d r = guess.between(match).vector();
-  r.z() = NormalizeAngle(r.z());
-  return r;
 }
 
 }  // namespace
@@ -223,8 +222,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
     return LoopVerdict::kRejectedGate;
   }
   // Last, as the dearest check: a wide search confirmed by the recent keyframes' context.
-  if (start.searched && lc.context_window > 0.0 &&
-      start.window.linear_window > lc.context_window &&
+  if (start.searched && lc.context_window > 0.0 && start.window.linear_window > lc.context_window &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
     ++counts_.rejected_context;
     return LoopVerdict::kRejectedContext;
@@ -264,7 +262,8 @@ bool LoopCloser::ContextAgrees(const KeyframeGraph& graph, std::size_t c, const 
       graph.Merge(first, cur, graph.pose(cur).inverse(), lc.context_radius, 2.0 * voxel_size_);
   const PointCloud2 target = graph.Merge(lo, hi, graph.pose(c).inverse(),
                                          lc.context_radius + window.linear_window, voxel_size_);
-  const CorrelativeResult cr = MatchCorrelative(query, BuildLikelihoodGrid(target, lc.grid), guess, window);
+  const CorrelativeResult cr =
+      MatchCorrelative(query, BuildLikelihoodGrid(target, lc.grid), guess, window);
   if (!cr.found || cr.ambiguous) return false;
   const Pose2 d = measured.between(cr.T_target_source);  // in the current keyframe's frame
   Eigen::Vector2d t = d.translation();

@@ -26,8 +26,8 @@ Eigen::Matrix3d SafeInverse(const Eigen::Matrix3d& m) {
 Eigen::Matrix3d MatchCovariance(const Eigen::Matrix3d& info, const MatchNoiseFloor& floor) {
   // Regularise: a direction with (almost) no information gets a variance of 1e4 (100 m, rad).
   Eigen::Matrix3d cov = SafeInverse(info + Eigen::Matrix3d::Identity() * 1e-4);
-  cov += Eigen::Vector3d(floor.translation * floor.translation, floor.translation * floor.translation,
-                         floor.rotation * floor.rotation)
+  cov += Eigen::Vector3d(floor.translation * floor.translation,
+                         floor.translation * floor.translation, floor.rotation * floor.rotation)
              .asDiagonal();
   return cov;
 }
@@ -41,7 +41,8 @@ Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_informa
   return guess * Pose2::FromVector(fused);
 }
 
-Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Eigen::Vector2d& weak_axis) {
+Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose,
+                             const Eigen::Vector2d& weak_axis) {
   const double n = weak_axis.norm();
   if (!(n > 0.0)) return icp_pose;
   const Eigen::Vector2d w = weak_axis / n;
@@ -67,7 +68,8 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
 }
 
 Eigen::Matrix3d DriftCovariance(const Pose2& delta, const LoopClosureOptions& o) {
-  const double sxy = o.drift_translation_floor + o.drift_translation_rate * delta.translation().norm();
+  const double sxy =
+      o.drift_translation_floor + o.drift_translation_rate * delta.translation().norm();
   const double sth = o.drift_rotation_floor + o.drift_rotation_rate * std::abs(delta.theta());
   return Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
 }
@@ -122,7 +124,8 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
   return r.dot(SafeInverse(cov) * r);
 }
 
-double OdometryChi2(const Pose2& guess, const Pose2& match, const Eigen::Matrix3d& odometry_information) {
+double OdometryChi2(const Pose2& guess, const Pose2& match,
+                    const Eigen::Matrix3d& odometry_information) {
   Eigen::Vector3d d = guess.between(match).vector();
   d.z() = NormalizeAngle(d.z());
   return d.dot(odometry_information * d);
@@ -135,7 +138,8 @@ bool InsideSearchWindow(const Pose2& guess, const Pose2& measured, double linear
          std::abs(NormalizeAngle(measured.theta() - guess.theta())) <= angular_window;
 }
 
-bool BeyondHalfAliasPeriod(const Pose2& guess, const Pose2& measured, const Eigen::Vector2d& alias) {
+bool BeyondHalfAliasPeriod(const Pose2& guess, const Pose2& measured,
+                           const Eigen::Vector2d& alias) {
   const double period = alias.norm();
   return period > 0.0 && (measured.translation() - guess.translation()).norm() >= 0.5 * period;
 }

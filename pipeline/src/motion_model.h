@@ -17,7 +17,8 @@ Eigen::Matrix3d OdometryCovariance(const Pose2& delta, const OdometryNoise& nois
 
 /// Covariance of a scan match from its ICP information plus the model-error floor; a
 /// singular information (degenerate direction) gives a very large variance there.
-Eigen::Matrix3d MatchCovariance(const Eigen::Matrix3d& icp_information, const MatchNoiseFloor& floor);
+Eigen::Matrix3d MatchCovariance(const Eigen::Matrix3d& icp_information,
+                                const MatchNoiseFloor& floor);
 
 /// Inverse of a symmetric positive semi-definite 3x3 matrix, regularised so it is definite.
 Eigen::Matrix3d SafeInverse(const Eigen::Matrix3d& m);
@@ -30,7 +31,8 @@ Pose2 FuseWithOdometry(const Pose2& icp_pose, const Eigen::Matrix3d& icp_informa
 
 /// Removes from the ICP correction guess^-1 * icp the translation along `weak_axis` (a unit
 /// vector in the robot frame), the direction a degenerate match does not observe.
-Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose, const Eigen::Vector2d& weak_axis);
+Pose2 RemoveDegenerateMotion(const Pose2& guess, const Pose2& icp_pose,
+                             const Eigen::Vector2d& weak_axis);
 
 /// Keeps of a loop-closure match only what it observes: `measured` (T_candidate_current) takes
 /// the estimate `guess`'s value along `unobserved` (a unit vector in the current keyframe's
@@ -84,7 +86,8 @@ double LoopClosureChi2(const Pose2& guess, const Pose2& measured, const Pose2& T
 /// Chi-square of a tracking match's correction of odometry's guess (both T_world_robot) in
 /// the guess's frame, against the odometry increment's information (OdometryCovariance
 /// inverted): how far odometry's own noise falls short of explaining the match.
-double OdometryChi2(const Pose2& guess, const Pose2& match, const Eigen::Matrix3d& odometry_information);
+double OdometryChi2(const Pose2& guess, const Pose2& match,
+                    const Eigen::Matrix3d& odometry_information);
 
 /// Whether `measured` lies inside the correlative search's window around `guess` (both
 /// T_candidate_current): translation within +-linear_window on each axis of the candidate's
