@@ -4,8 +4,8 @@
 #
 #   tools/sanitize.sh [build-dir]          (default: build-sanitize next to the sources)
 #
-# Environment: SANITIZE_MODULES (default: every module, "core;frontend;backend;sim;pipeline;
-# tools"; the tools' CLI tests then run the sanitized slam2d binary), SANITIZE_OPT_FLAGS
+# Environment: SANITIZE_MODULES (default: every module, as the root CMakeLists.txt lists them;
+# the tools' CLI tests then run the sanitized slam2d binary), SANITIZE_OPT_FLAGS
 # (default "-O1 -g1": what AddressSanitizer recommends, line tables for the stack traces,
 # assertions on; it compiles in less than half the time of -O2 -g), JOBS (default nproc),
 # CTEST_ARGS (extra ctest arguments, e.g. "-R Limits"), SANITIZE_CMAKE_ARGS (extra configure
@@ -14,14 +14,15 @@
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-${src}/build-sanitize}"
-modules="${SANITIZE_MODULES:-core;frontend;backend;sim;pipeline;tools}"
+modules=()
+[ -n "${SANITIZE_MODULES:-}" ] && modules=(-DSLAM2D_MODULES="${SANITIZE_MODULES}")
 opt_flags="${SANITIZE_OPT_FLAGS:--O1 -g1}"
 jobs="${JOBS:-$(nproc)}"
 start=$(date +%s)
 # shellcheck disable=SC2086
 cmake -S "${src}" -B "${build}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="${opt_flags}" -DCMAKE_C_FLAGS_RELWITHDEBINFO="${opt_flags}" \
-  -DSLAM2D_SANITIZE=ON -DSLAM2D_BUILD_BENCH=OFF -DSLAM2D_MODULES="${modules}" ${SANITIZE_CMAKE_ARGS:-} >/dev/null
+  -DSLAM2D_SANITIZE=ON -DSLAM2D_BUILD_BENCH=OFF "${modules[@]}" ${SANITIZE_CMAKE_ARGS:-} >/dev/null
 cmake --build "${build}" -j"${jobs}"
 built=$(date +%s)
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0}"
@@ -29,4 +30,4 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # shellcheck disable=SC2086
 ctest --test-dir "${build}" --output-on-failure -j"${jobs}" ${CTEST_ARGS:-}
 end=$(date +%s)
-echo "sanitize: modules=${modules} build $((built - start)) s, tests $((end - built)) s"
+echo "sanitize: modules=${SANITIZE_MODULES:-all} build $((built - start)) s, tests $((end - built)) s"
