@@ -168,13 +168,178 @@ void Print(const char* set, const Method& m, bool simulated) {
   }
 }
 
+/// The 2-D voxel filter against PCL's VoxelGrid behind the same interface, on `count` scans.
+void BenchPreprocess(const std::string& path, std::size_t count, const PreprocessOptions& pre) {
+  if (!std::filesystem::exists(path)) return;
+  CarmenReader reader(path);
+  Stats grid2d, pcl_grid;
+  PreprocessOptions pcl_pre = pre;
+  pcl_pre.voxel_filter = VoxelFilter::kPclVoxelGrid;
+  for (std::size_t n = 0; n < count;) {
+    auto record = reader.Next();
+    if (!record) break;
+    if (auto* scan = std::get_if<LaserScan>(&*record)) {
+      Timed(grid2d, [&] { return Preprocess(*scan, pre); });
+      Timed(pcl_grid, [&] { return Preprocess(*scan, pcl_pre); });
+      ++n;
+    }
+  }
+  std::printf(
+      "preprocess grid2d_median_us=%.2f (cpu %.2f) pcl_voxelgrid_median_us=%.2f (cpu %.2f)\n",
+      grid2d.Quantile(0.5), grid2d.CpuQuantile(0.5), pcl_grid.Quantile(0.5),
+      pcl_grid.CpuQuantile(0.5));
+}
+
+/// The four methods compared: slam2d's ICP, with the point-to-line polish, PCL's stock and PCL's
+/// on a nanoflann search.
+struct Methods {
+  Method ours{"slam2d_icp", {}, 0, 0, 0, 0, {}, {}};
+  Method p2l{"slam2d_icp+p2l", {}, 0, 0, 0, 0, {}, {}};
+  Method pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}, {}};
+  Method pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}, {}};
+};
+
+/// The ICP settings and matchers compared.
+struct Matchers {
+  IcpOptions ours;      // defaults: gate 0.5 m shrinking to 0.1 m, 30 iterations
+  IcpOptions ours_p2l;  // the pipeline's tracking setting: then the point-to-line polish
+  PclIcp& pcl_stock;
+  PclIcp& pcl_no_omp;
+};
+
+/// Consecutive Intel scan pairs, forward and backward from odometry: their consistency.
+Methods BenchIntel(const std::string& path, std::size_t count, const PreprocessOptions& pre,
+                   Matchers& m) {
+  Methods r;
+  if (!std::filesystem::exists(path)) {
+    std::printf("intel: %s not found, skipped\n", path.c_str());
+    return r;
+  }
+  std::size_t points = 0;
+  const auto pairs = IntelPairs(path, count, pre);
+  for (const Pair& p : pairs) {
+    points += p.source.size();
+    double err = 0.0;
+    for (auto [method, o] : {std::pair{&r.ours, &m.ours}, std::pair{&r.p2l, &m.ours_p2l}}) {
+      const IcpResult f =
+          Timed(method->time, [&] { return Align(p.source, KdTree2(p.target), p.guess, *o); });
+      const IcpResult b = Timed(method->time, [&] {
+        return Align(p.target, KdTree2(p.source), p.guess.inverse(), *o);
+      });
+      method->converged += f.converged + b.converged;
+      method->runs += 2;
+      method->consistent += Consistent(f.T_target_source, b.T_target_source, &err);
+      method->consistency_cm.push_back(err);
+    }
+    for (auto* method : {&r.pcl, &r.pcl_nano}) {
+      PclIcp& icp = method == &r.pcl ? m.pcl_stock : m.pcl_no_omp;
+      const auto pf = Timed(method->time, [&] { return icp.Align(p.source, p.target, p.guess); });
+      const auto pb =
+          Timed(method->time, [&] { return icp.Align(p.target, p.source, p.guess.inverse()); });
+      method->converged += pf.converged + pb.converged;
+      method->runs += 2;
+      method->consistent += Consistent(pf.T_target_source, pb.T_target_source, &err);
+      method->consistency_cm.push_back(err);
+    }
+  }
+  std::printf(
+      "intel: %zu consecutive pairs, %.1f points per scan after preprocessing\n", pairs.size(),
+      pairs.empty() ? 0.0 : static_cast<double>(points) / static_cast<double>(pairs.size()));
+  for (const Method* method : {&r.ours, &r.p2l, &r.pcl, &r.pcl_nano}) Print("intel", *method, false);
+  return r;
+}
+
+/// Simulated room pairs with known truth: success and error.
+Methods BenchSimulated(const std::vector<Pair>& sim, Matchers& m) {
+  Methods r;
+  const auto error_mm = [](const Pose2& estimate, const Pose2& truth) {
+    return 1e3 * (estimate.translation() - truth.translation()).norm();
+  };
+  std::map<std::string, int> sim_status;
+  int accurate_not_converged = 0;
+  for (const Pair& p : sim) {
+    const IcpResult o =
+        Timed(r.ours.time, [&] { return Align(p.source, KdTree2(p.target), p.guess, m.ours); });
+    sim_status[ToString(o.status)]++;
+    accurate_not_converged += !o.converged && Success(o.T_target_source, p.truth);
+    const IcpResult q = Timed(
+        r.p2l.time, [&] { return Align(p.source, KdTree2(p.target), p.guess, m.ours_p2l); });
+    for (auto [method, res] : {std::pair{&r.ours, &o}, std::pair{&r.p2l, &q}}) {
+      method->runs++;
+      method->converged += res->converged;
+      method->success += res->converged && Success(res->T_target_source, p.truth);
+      if (res->converged) method->error_mm.push_back(error_mm(res->T_target_source, p.truth));
+    }
+    for (auto* method : {&r.pcl, &r.pcl_nano}) {
+      PclIcp& icp = method == &r.pcl ? m.pcl_stock : m.pcl_no_omp;
+      const auto c = Timed(method->time, [&] { return icp.Align(p.source, p.target, p.guess); });
+      method->runs++;
+      method->converged += c.converged;
+      method->success += c.converged && Success(c.T_target_source, p.truth);
+      if (c.converged) method->error_mm.push_back(error_mm(c.T_target_source, p.truth));
+    }
+  }
+  std::printf(
+      "sim: %zu room pairs, 180 beams, noise 1 cm, 2%% outliers, guess error U(+-0.3 m, +-10 deg); "
+      "success = converged and within 5 cm, 1 deg\n",
+      sim.size());
+  for (const Method* method : {&r.ours, &r.p2l, &r.pcl, &r.pcl_nano}) Print("sim", *method, true);
+  std::printf("sim slam2d_icp status:");
+  for (const auto& [name, n] : sim_status) std::printf(" %s=%d", name.c_str(), n);
+  std::printf(" (accurate but not converged: %d)\n", accurate_not_converged);
+  return r;
+}
+
+/// The correlative matcher on loop-closure-sized initial errors (up to 1.5 m, 25 deg), window
+/// +-2 m, +-30 deg.
+void BenchCorrelative(const std::vector<Pair>& sim) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> dt(-1.5, 1.5), dth(-25 * kDeg, 25 * kDeg);
+  Stats build, match;
+  int ok = 0, runs = 0;
+  for (std::size_t i = 0; i < std::min<std::size_t>(sim.size(), 200); ++i) {
+    const Pair& p = sim[i];
+    const LikelihoodGrid grid = Timed(build, [&] { return BuildLikelihoodGrid(p.target); });
+    const Pose2 guess = p.truth * Pose2(dt(rng), dt(rng), dth(rng));
+    const CorrelativeResult r = Timed(match, [&] { return MatchCorrelative(p.source, grid, guess); });
+    ++runs;
+    const Pose2 e = p.truth.between(r.T_target_source);
+    ok += r.found && e.translation().norm() < 0.1 && std::abs(e.theta()) < 2.0 * kDeg;
+  }
+  std::printf(
+      "correlative grid_build_median_us=%.1f (cpu %.1f) match_median_us=%.1f (cpu %.1f) "
+      "match_p99_us=%.1f "
+      "success(10cm,2deg)=%.3f runs=%d\n",
+      build.Quantile(0.5), build.CpuQuantile(0.5), match.Quantile(0.5), match.CpuQuantile(0.5),
+      match.Quantile(0.99), static_cast<double>(ok) / runs, runs);
+}
+
+/// The summary lines: the speed-up against PCL (Intel pairs, or the simulated ones without Intel).
+void PrintSpeedup(const Methods& intel, const Methods& sim) {
+  const bool have_intel = !intel.ours.time.us.empty();
+  const Stats& ours_t = have_intel ? intel.ours.time : sim.ours.time;
+  const Stats& pcl_t = have_intel ? intel.pcl.time : sim.pcl.time;
+  const Stats& pcl_nano_t = have_intel ? intel.pcl_nano.time : sim.pcl_nano.time;
+  const double ours_median = ours_t.Quantile(0.5), pcl_median = pcl_t.Quantile(0.5);
+  const double pcl_nano_median = pcl_nano_t.Quantile(0.5);
+  std::printf(
+      "pcl_threading_share=%.3f of the gap (stock %.1f us vs nanoflann-search %.1f us per match, "
+      "wall); "
+      "cpu-time speedup=%.1f\n",
+      (pcl_median - pcl_nano_median) / (pcl_median - ours_median), pcl_median, pcl_nano_median,
+      pcl_t.CpuQuantile(0.5) / ours_t.CpuQuantile(0.5));
+  std::printf("icp_vs_pcl speedup=%.1f ours_success=%.3f pcl_success=%.3f\n",
+              pcl_median / ours_median, static_cast<double>(sim.ours.success) / sim.ours.runs,
+              static_cast<double>(sim.pcl.success) / sim.pcl.runs);
+}
+
 int Main(int argc, char** argv) {
   const std::string path = argc > 1 && *argv[1] != '\0'
                                ? argv[1]
                                : std::string(SLAM2D_DEFAULT_SHARED_DATA) + "/carmen/intel.clf.gz";
   const std::size_t count = argc > 2 ? static_cast<std::size_t>(std::atol(argv[2])) : 1000;
   const PreprocessOptions pre;  // 0.1-30 m, 5 cm hand-written voxel filter
-  IcpOptions ours;              // defaults: gate 0.5 m shrinking to 0.1 m, 30 iterations
+  const IcpOptions ours;
   PclIcpSettings pcl_settings;  // same gate (fixed), cap and epsilons
   pcl_settings.max_correspondence_distance = ours.max_correspondence_distance;
   pcl_settings.max_iterations = ours.max_iterations;
@@ -184,162 +349,19 @@ int Main(int argc, char** argv) {
   PclIcpSettings pcl_nano = pcl_settings;
   pcl_nano.nanoflann_search = true;
   PclIcp pcl_stock(pcl_settings), pcl_no_omp(pcl_nano);
+  IcpOptions ours_p2l = ours;
+  ours_p2l.point_to_line_iterations = 10;
+  Matchers matchers{ours, ours_p2l, pcl_stock, pcl_no_omp};
 
   std::printf(
       "# slam2d_bench_icp: %zu pairs per set, single thread, times per match incl. target tree\n",
       count);
-  // Preprocessing cost: our 2-D voxel filter vs PCL's VoxelGrid behind the same interface.
-  if (std::filesystem::exists(path)) {
-    CarmenReader reader(path);
-    Stats grid2d, pcl_grid;
-    PreprocessOptions pcl_pre = pre;
-    pcl_pre.voxel_filter = VoxelFilter::kPclVoxelGrid;
-    for (std::size_t n = 0; n < count;) {
-      auto record = reader.Next();
-      if (!record) break;
-      if (auto* scan = std::get_if<LaserScan>(&*record)) {
-        Timed(grid2d, [&] { return Preprocess(*scan, pre); });
-        Timed(pcl_grid, [&] { return Preprocess(*scan, pcl_pre); });
-        ++n;
-      }
-    }
-    std::printf(
-        "preprocess grid2d_median_us=%.2f (cpu %.2f) pcl_voxelgrid_median_us=%.2f (cpu %.2f)\n",
-        grid2d.Quantile(0.5), grid2d.CpuQuantile(0.5), pcl_grid.Quantile(0.5),
-        pcl_grid.CpuQuantile(0.5));
-  }
-
-  // The pipeline's tracking setting: the same ICP, then the point-to-line polish.
-  IcpOptions ours_p2l = ours;
-  ours_p2l.point_to_line_iterations = 10;
-  Method intel_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}, {}},
-      intel_p2l{"slam2d_icp+p2l", {}, 0, 0, 0, 0, {}, {}},
-      intel_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}, {}},
-      intel_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}, {}};
-  std::size_t points = 0;
-  if (!std::filesystem::exists(path)) {
-    std::printf("intel: %s not found, skipped\n", path.c_str());
-  } else {
-    const auto pairs = IntelPairs(path, count, pre);
-    for (const Pair& p : pairs) {
-      points += p.source.size();
-      double err = 0.0;
-      // Forward (source -> target) and backward, both from odometry.
-      for (auto [m, o] : {std::pair{&intel_ours, &ours}, std::pair{&intel_p2l, &ours_p2l}}) {
-        const IcpResult f =
-            Timed(m->time, [&] { return Align(p.source, KdTree2(p.target), p.guess, *o); });
-        const IcpResult b = Timed(m->time, [&] {
-          return Align(p.target, KdTree2(p.source), p.guess.inverse(), *o);
-        });
-        m->converged += f.converged + b.converged;
-        m->runs += 2;
-        m->consistent += Consistent(f.T_target_source, b.T_target_source, &err);
-        m->consistency_cm.push_back(err);
-      }
-      for (auto* m : {&intel_pcl, &intel_pcl_nano}) {
-        PclIcp& icp = m == &intel_pcl ? pcl_stock : pcl_no_omp;
-        const auto pf = Timed(m->time, [&] { return icp.Align(p.source, p.target, p.guess); });
-        const auto pb =
-            Timed(m->time, [&] { return icp.Align(p.target, p.source, p.guess.inverse()); });
-        m->converged += pf.converged + pb.converged;
-        m->runs += 2;
-        m->consistent += Consistent(pf.T_target_source, pb.T_target_source, &err);
-        m->consistency_cm.push_back(err);
-      }
-    }
-    std::printf(
-        "intel: %zu consecutive pairs, %.1f points per scan after preprocessing\n", pairs.size(),
-        pairs.empty() ? 0.0 : static_cast<double>(points) / static_cast<double>(pairs.size()));
-    for (const Method* m : {&intel_ours, &intel_p2l, &intel_pcl, &intel_pcl_nano}) {
-      Print("intel", *m, false);
-    }
-  }
-
-  Method sim_ours{"slam2d_icp", {}, 0, 0, 0, 0, {}, {}},
-      sim_p2l{"slam2d_icp+p2l", {}, 0, 0, 0, 0, {}, {}},
-      sim_pcl{"pcl_icp_stock", {}, 0, 0, 0, 0, {}, {}},
-      sim_pcl_nano{"pcl_icp_nanoflann", {}, 0, 0, 0, 0, {}, {}};
-  const auto error_mm = [](const Pose2& estimate, const Pose2& truth) {
-    return 1e3 * (estimate.translation() - truth.translation()).norm();
-  };
-  const auto sim = SimulatedPairs(count, pre);
-  std::map<std::string, int> sim_status;
-  int accurate_not_converged = 0;
-  for (const Pair& p : sim) {
-    const IcpResult r =
-        Timed(sim_ours.time, [&] { return Align(p.source, KdTree2(p.target), p.guess, ours); });
-    sim_status[ToString(r.status)]++;
-    accurate_not_converged += !r.converged && Success(r.T_target_source, p.truth);
-    sim_ours.runs++;
-    sim_ours.converged += r.converged;
-    sim_ours.success += r.converged && Success(r.T_target_source, p.truth);
-    if (r.converged) sim_ours.error_mm.push_back(error_mm(r.T_target_source, p.truth));
-    const IcpResult q = Timed(sim_p2l.time,
-                              [&] { return Align(p.source, KdTree2(p.target), p.guess, ours_p2l); });
-    sim_p2l.runs++;
-    sim_p2l.converged += q.converged;
-    sim_p2l.success += q.converged && Success(q.T_target_source, p.truth);
-    if (q.converged) sim_p2l.error_mm.push_back(error_mm(q.T_target_source, p.truth));
-    for (auto* m : {&sim_pcl, &sim_pcl_nano}) {
-      PclIcp& icp = m == &sim_pcl ? pcl_stock : pcl_no_omp;
-      const auto o = Timed(m->time, [&] { return icp.Align(p.source, p.target, p.guess); });
-      m->runs++;
-      m->converged += o.converged;
-      m->success += o.converged && Success(o.T_target_source, p.truth);
-      if (o.converged) m->error_mm.push_back(error_mm(o.T_target_source, p.truth));
-    }
-  }
-  std::printf(
-      "sim: %zu room pairs, 180 beams, noise 1 cm, 2%% outliers, guess error U(+-0.3 m, +-10 deg); "
-      "success = converged and within 5 cm, 1 deg\n",
-      sim.size());
-  for (const Method* m : {&sim_ours, &sim_p2l, &sim_pcl, &sim_pcl_nano}) Print("sim", *m, true);
-  std::printf("sim slam2d_icp status:");
-  for (const auto& [name, n] : sim_status) std::printf(" %s=%d", name.c_str(), n);
-  std::printf(" (accurate but not converged: %d)\n", accurate_not_converged);
-
-  // Correlative matcher: loop-closure-sized initial errors (up to 1.5 m, 25 deg), window +-2 m,
-  // +-30 deg.
-  {
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> dt(-1.5, 1.5), dth(-25 * kDeg, 25 * kDeg);
-    Stats build, match;
-    int ok = 0, runs = 0;
-    for (std::size_t i = 0; i < std::min<std::size_t>(sim.size(), 200); ++i) {
-      const Pair& p = sim[i];
-      const LikelihoodGrid grid = Timed(build, [&] { return BuildLikelihoodGrid(p.target); });
-      const Pose2 guess = p.truth * Pose2(dt(rng), dt(rng), dth(rng));
-      const CorrelativeResult r =
-          Timed(match, [&] { return MatchCorrelative(p.source, grid, guess); });
-      ++runs;
-      const Pose2 e = p.truth.between(r.T_target_source);
-      ok += r.found && e.translation().norm() < 0.1 && std::abs(e.theta()) < 2.0 * kDeg;
-    }
-    std::printf(
-        "correlative grid_build_median_us=%.1f (cpu %.1f) match_median_us=%.1f (cpu %.1f) "
-        "match_p99_us=%.1f "
-        "success(10cm,2deg)=%.3f runs=%d\n",
-        build.Quantile(0.5), build.CpuQuantile(0.5), match.Quantile(0.5), match.CpuQuantile(0.5),
-        match.Quantile(0.99), static_cast<double>(ok) / runs, runs);
-  }
-
-  const double ours_median =
-      intel_ours.time.us.empty() ? sim_ours.time.Quantile(0.5) : intel_ours.time.Quantile(0.5);
-  const double pcl_median =
-      intel_pcl.time.us.empty() ? sim_pcl.time.Quantile(0.5) : intel_pcl.time.Quantile(0.5);
-  const double pcl_nano_median = intel_pcl_nano.time.us.empty() ? sim_pcl_nano.time.Quantile(0.5)
-                                                                : intel_pcl_nano.time.Quantile(0.5);
-  const Stats& ours_t = intel_ours.time.us.empty() ? sim_ours.time : intel_ours.time;
-  const Stats& pcl_t = intel_pcl.time.us.empty() ? sim_pcl.time : intel_pcl.time;
-  std::printf(
-      "pcl_threading_share=%.3f of the gap (stock %.1f us vs nanoflann-search %.1f us per match, "
-      "wall); "
-      "cpu-time speedup=%.1f\n",
-      (pcl_median - pcl_nano_median) / (pcl_median - ours_median), pcl_median, pcl_nano_median,
-      pcl_t.CpuQuantile(0.5) / ours_t.CpuQuantile(0.5));
-  std::printf("icp_vs_pcl speedup=%.1f ours_success=%.3f pcl_success=%.3f\n",
-              pcl_median / ours_median, static_cast<double>(sim_ours.success) / sim_ours.runs,
-              static_cast<double>(sim_pcl.success) / sim_pcl.runs);
+  BenchPreprocess(path, count, pre);
+  const Methods intel = BenchIntel(path, count, pre, matchers);
+  const auto sim_pairs = SimulatedPairs(count, pre);
+  const Methods sim = BenchSimulated(sim_pairs, matchers);
+  BenchCorrelative(sim_pairs);
+  PrintSpeedup(intel, sim);
   return 0;
 }
 

@@ -115,27 +115,12 @@ std::vector<std::size_t> ParseCounts(const std::string& text) {
   return counts;
 }
 
-int Main(int argc, char** argv) {
-  const std::filesystem::path root = argc > 1 && *argv[1] ? argv[1] : SLAM2D_DEFAULT_SHARED_DATA;
-  const std::vector<std::size_t> counts = ParseCounts(argc > 2 && *argv[2] ? argv[2] : "10,100");
-  FalseClosureOptions fc;
-  fc.seed = argc > 3 ? std::stoull(argv[3]) : 42;
-  const std::string solver = argc > 4 ? argv[4] : "gn";
-  if (solver != "gn" && solver != "lm") throw Error("solver must be gn or lm, got '" + solver + "'");
-  g_solver = solver == "gn" ? Solver::kGaussNewton : Solver::kLevenbergMarquardt;
-  std::vector<std::string> kernels = {"none", "huber", "cauchy", "dcs:1", "dcs:10"};
-  if (argc > 5 && *argv[5]) {
-    kernels.clear();
-    std::stringstream ss(argv[5]);
-    for (std::string k; std::getline(ss, k, ',');) kernels.push_back(k);
-  }
-
-  std::string wanted = ",";
-  wanted.append(argc > 6 ? argv[6] : "M3500,intel,ring,office").append(",");
+/// The datasets named in the comma-separated `names` (M3500, intel, ring and, with the pipeline,
+/// the shipped simulated runs), with their references.
+std::vector<Dataset> LoadDatasets(const std::filesystem::path& root, const std::string& names) {
+  const std::string wanted = "," + names + ",";
   const auto want = [&](const std::string& name) {
-    std::string key = ",";
-    key.append(name).append(",");
-    return wanted.find(key) != std::string::npos;
+    return wanted.find("," + name + ",") != std::string::npos;
   };
   std::vector<Dataset> datasets;
   if (want("M3500")) {
@@ -157,13 +142,68 @@ int Main(int argc, char** argv) {
               "ground truth"};
     datasets.push_back(std::move(d));
   }
-
 #ifdef SLAM2D_HAVE_PIPELINE
   for (const char* name : {"office", "corridor", "building"}) {
     if (want(name)) datasets.push_back(SimulatedRun(name));
   }
 #endif
+  return datasets;
+}
 
+/// One table row per count of false closures (0 and `counts`) of dataset `d`, each kernel's ATE
+/// against the clean graph's; the worst ratio at 100 closures goes into `worst_ratio_100`.
+void PrintDatasetRows(const Dataset& d, const std::vector<std::size_t>& counts,
+                      const std::vector<std::string>& kernels, const FalseClosureOptions& fc,
+                      std::map<std::string, double>& worst_ratio_100) {
+  if (d.reference.size() != d.graph.numNodes()) {
+    throw Error(d.name + ": reference has " + std::to_string(d.reference.size()) + " poses, graph " +
+                std::to_string(d.graph.numNodes()));
+  }
+  const Outcome clean = Solve(d.graph, "none", d.reference);
+  std::vector<std::size_t> all = {0};
+  all.insert(all.end(), counts.begin(), counts.end());
+  for (std::size_t count : all) {
+    PoseGraph g = d.graph;
+    AddFalseClosures(g, count, fc);
+    std::printf("| %s (%s) | %zu |", d.name.c_str(), d.reference_kind.c_str(), count);
+    std::string times;
+    for (const auto& k : kernels) {
+      const Outcome o = Solve(g, k, d.reference);
+      // A zero clean error (intel against its own optimum) has no ratio: report absolute.
+      if (clean.ate > 1e-9) {
+        std::printf(" %.4f (%.2fx) |", o.ate, o.ate / clean.ate);
+      } else {
+        std::printf(" %.4f |", o.ate);
+      }
+      if (count == 100 && clean.ate > 1e-9) {
+        worst_ratio_100[k] = std::max(worst_ratio_100[k], o.ate / clean.ate);
+      }
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%s%ld (%d%s)", times.empty() ? "" : "/", static_cast<long>(o.ms),
+                    o.iterations, o.stop == StopReason::kMaxIterations ? "!" : "");
+      times += cell;
+    }
+    std::printf(" %s |\n", times.c_str());
+    std::fflush(stdout);
+  }
+}
+
+int Main(int argc, char** argv) {
+  const std::filesystem::path root = argc > 1 && *argv[1] ? argv[1] : SLAM2D_DEFAULT_SHARED_DATA;
+  const std::vector<std::size_t> counts = ParseCounts(argc > 2 && *argv[2] ? argv[2] : "10,100");
+  FalseClosureOptions fc;
+  fc.seed = argc > 3 ? std::stoull(argv[3]) : 42;
+  const std::string solver = argc > 4 ? argv[4] : "gn";
+  if (solver != "gn" && solver != "lm") throw Error("solver must be gn or lm, got '" + solver + "'");
+  g_solver = solver == "gn" ? Solver::kGaussNewton : Solver::kLevenbergMarquardt;
+  std::vector<std::string> kernels = {"none", "huber", "cauchy", "dcs:1", "dcs:10"};
+  if (argc > 5 && *argv[5]) {
+    kernels.clear();
+    std::stringstream ss(argv[5]);
+    for (std::string k; std::getline(ss, k, ',');) kernels.push_back(k);
+  }
+
+  const std::vector<Dataset> datasets = LoadDatasets(root, argc > 6 ? argv[6] : "M3500,intel,ring,office");
   std::printf("false loop closures: x, y ~ U(+-%.0f m), theta ~ U(+-pi), information of a random true "
               "closure, seed %llu; %s <= 100 iterations; kernels on kLoopClosure edges only\n",
               fc.max_translation, static_cast<unsigned long long>(fc.seed), solver == "gn" ? "Gauss-Newton" : "LM");
@@ -177,39 +217,7 @@ int Main(int argc, char** argv) {
   const auto t_start = std::chrono::steady_clock::now();
   // Per kernel: the largest ATE / clean ATE over the graphs with a ground truth, at 100 closures.
   std::map<std::string, double> worst_ratio_100;
-  for (Dataset& d : datasets) {
-    if (d.reference.size() != d.graph.numNodes()) {
-      throw Error(d.name + ": reference has " + std::to_string(d.reference.size()) + " poses, graph " +
-                  std::to_string(d.graph.numNodes()));
-    }
-    const Outcome clean = Solve(d.graph, "none", d.reference);
-    std::vector<std::size_t> all = {0};
-    all.insert(all.end(), counts.begin(), counts.end());
-    for (std::size_t count : all) {
-      PoseGraph g = d.graph;
-      AddFalseClosures(g, count, fc);
-      std::printf("| %s (%s) | %zu |", d.name.c_str(), d.reference_kind.c_str(), count);
-      std::string times;
-      for (const auto& k : kernels) {
-        const Outcome o = Solve(g, k, d.reference);
-        // A zero clean error (intel against its own optimum) has no ratio: report absolute.
-        if (clean.ate > 1e-9) {
-          std::printf(" %.4f (%.2fx) |", o.ate, o.ate / clean.ate);
-        } else {
-          std::printf(" %.4f |", o.ate);
-        }
-        if (count == 100 && clean.ate > 1e-9) {
-          worst_ratio_100[k] = std::max(worst_ratio_100[k], o.ate / clean.ate);
-        }
-        char cell[64];
-        std::snprintf(cell, sizeof cell, "%s%ld (%d%s)", times.empty() ? "" : "/", static_cast<long>(o.ms),
-                      o.iterations, o.stop == StopReason::kMaxIterations ? "!" : "");
-        times += cell;
-      }
-      std::printf(" %s |\n", times.c_str());
-      std::fflush(stdout);
-    }
-  }
+  for (const Dataset& d : datasets) PrintDatasetRows(d, counts, kernels, fc, worst_ratio_100);
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::printf("\nrobustness total_s=%.1f", total_s);
