@@ -106,27 +106,10 @@ bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver
 std::vector<std::size_t> LoopCloser::Candidates(const KeyframeGraph& graph, double radius) const {
   const LoopClosureOptions& lc = options_;
   const std::size_t cur = graph.newest();
-  const Pose2 T_cur = graph.pose(cur);
-  std::vector<std::pair<double, std::size_t>> candidates;
-  for (std::size_t k = 0; k < cur; ++k) {
-    if (graph[cur].path_distance - graph[k].path_distance < lc.min_path_distance) break;
-    const double d = (graph.pose(k).translation() - T_cur.translation()).norm();
-    if (d <= radius) candidates.emplace_back(d, k);
-  }
-  // One candidate per earlier traversal of this place: split the candidates (in keyframe
-  // order) where the keyframe sequence breaks, keep the nearest of each run, and skip runs
-  // a closure tied to the graph within the last few keyframes.
-  const std::size_t gap = 2 * static_cast<std::size_t>(lc.submap_half_width) + 1;
-  std::vector<std::pair<double, std::size_t>> runs;  // (distance, keyframe) nearest per run
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const bool new_run = i == 0 || candidates[i].second - candidates[i - 1].second > gap;
-    if (new_run) {
-      runs.push_back(candidates[i]);
-    } else if (candidates[i].first < runs.back().first) {
-      runs.back() = candidates[i];
-    }
-  }
-  std::sort(runs.begin(), runs.end());
+  // One candidate per earlier traversal of this place, nearest first, skipping traversals a
+  // closure tied to the graph within the last few keyframes.
+  const std::size_t gap = TraversalGap(lc);
+  const auto runs = NearestPerTraversal(graph, cur, radius, lc);
   const std::vector<LoopClosure>& closures = graph.closures();
   std::vector<std::size_t> chosen;
   for (const auto& [d, k] : runs) {

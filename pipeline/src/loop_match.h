@@ -3,6 +3,9 @@
 // the edge an accepted match becomes.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include "keyframe_graph.h"
 
 namespace slam2d::pipeline {
@@ -15,6 +18,19 @@ inline bool UsableMatch(const IcpResult& r) {
 /// submap_half_width neighbours on each side, points within submap_radius, voxel-filtered.
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
                             const LoopClosureOptions& options, double voxel_size);
+
+/// Keyframes more than this many indices apart belong to different traversals of a place
+/// (2 * submap_half_width + 1: their submaps do not overlap).
+inline std::size_t TraversalGap(const LoopClosureOptions& options) {
+  return 2 * static_cast<std::size_t>(options.submap_half_width) + 1;
+}
+
+/// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur` and at least
+/// min_path_distance back along the path, as (distance, keyframe), nearest first (a traversal:
+/// a run of such keyframes no more than TraversalGap apart).
+std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
+                                                                std::size_t cur, double radius,
+                                                                const LoopClosureOptions& options);
 
 /// The loop-closure edge from keyframe `from` to `to` measuring `measured` (T_from_to) with
 /// covariance `cov` (in `to`'s frame).

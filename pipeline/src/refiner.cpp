@@ -17,30 +17,6 @@ std::uint64_t PairKey(std::size_t a, std::size_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-/// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur`, nearest
-/// first (a traversal: a run of keyframes no more than `gap` apart).
-std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
-                                                                std::size_t cur, double radius,
-                                                                double min_path_distance,
-                                                                std::size_t gap) {
-  const Pose2 T_cur = graph.pose(cur);
-  std::vector<std::pair<double, std::size_t>> runs;
-  std::size_t last = SIZE_MAX;
-  for (std::size_t k = 0; k < cur; ++k) {
-    if (graph[cur].path_distance - graph[k].path_distance < min_path_distance) break;
-    const double d = (graph.pose(k).translation() - T_cur.translation()).norm();
-    if (d > radius) continue;
-    if (last == SIZE_MAX || k - last > gap) {
-      runs.emplace_back(d, k);
-    } else if (d < runs.back().first) {
-      runs.back() = {d, k};
-    }
-    last = k;
-  }
-  std::sort(runs.begin(), runs.end());
-  return runs;
-}
-
 }  // namespace
 
 std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& lc,
@@ -51,13 +27,12 @@ std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph, const Loo
     linked.insert(
         PairKey(static_cast<std::size_t>(e.from.value), static_cast<std::size_t>(e.to.value)));
   }
-  const std::size_t gap = 2 * static_cast<std::size_t>(lc.submap_half_width) + 1;
+  const std::size_t gap = TraversalGap(lc);
   std::vector<RefinedClosure> found;
   for (std::size_t cur = 1; cur < graph.size(); cur += static_cast<std::size_t>(lc.refine_stride)) {
     const Pose2 T_cur = graph.pose(cur);
     int tried = 0;
-    for (const auto& [d, c] :
-         NearestPerTraversal(graph, cur, lc.refine_radius, lc.min_path_distance, gap)) {
+    for (const auto& [d, c] : NearestPerTraversal(graph, cur, lc.refine_radius, lc)) {
       if (tried++ >= lc.max_candidates) break;
       bool near_linked = false;
       for (std::size_t o = (c >= gap ? c - gap : 0); o <= c + gap && !near_linked; ++o) {
