@@ -43,6 +43,9 @@ void VerboseObserver::OnLoopCandidate(const LoopCandidateEvent& e) {
     case LoopVerdict::kRejectedContext:
       why = "context";
       break;
+    case LoopVerdict::kRejectedFreeSpace:
+      why = "free space";
+      break;
     case LoopVerdict::kRejectedDegenerate:
       why = "degenerate";
       break;
@@ -58,10 +61,11 @@ void VerboseObserver::OnLoopCandidate(const LoopCandidateEvent& e) {
   }
   std::fprintf(out_,
                "loop t=%.1f/%.1f cur=%zu cand=%zu sxy=%.3f sth=%.3f search=%d score=%.2f "
-               "r=[%.3f %.3f %.3f] inl=%.2f rmse=%.3f chi2=%.1f win=%.2f amb=%.2f deg=%d%s\n",
+               "r=[%.3f %.3f %.3f] inl=%.2f rmse=%.3f chi2=%.1f win=%.2f amb=%.2f fsc=%.3f deg=%d%s\n",
                e.time, e.candidate_time, e.current, e.candidate, e.sigma_xy, e.sigma_theta,
                static_cast<int>(e.searched), e.score, r.x(), r.y(), r.z(), e.inlier_ratio, e.rmse,
-               e.chi2, e.linear_window, e.ambiguity, static_cast<int>(e.degenerate),
+               e.chi2, e.linear_window, e.ambiguity, e.free_space_conflict,
+               static_cast<int>(e.degenerate),
                e.verdict == LoopVerdict::kAccepted ? " accepted" : " gated");
 }
 

@@ -110,6 +110,16 @@ void AddVerificationRows(ParameterRows& rows) {
      "observes...", 0, 100},
     {"loop_closure", "context_agreement_theta", At<kLc, &Lc::context_agreement_theta>, "rad",
      "...and this in heading", 0, 3.2},
+    {"loop_closure", "max_free_space_conflict", At<kLc, &Lc::max_free_space_conflict>, "",
+     "a closure is rejected when more than this fraction of one keyframe's points, placed by the "
+     "match, lie where the other keyframe and its submap neighbours saw through (free_space_*): "
+     "a right closure has few such points (a person, a door that moved), a scan placed a door "
+     "period along a corridor many (1 = no check)", 0, 1},
+    {"loop_closure", "free_space_margin", At<kLc, &Lc::free_space, &DynamicPointOptions::margin>,
+     "m", "both beams beside a point must end this much beyond it to see through it", 0, 100},
+    {"loop_closure", "free_space_min_through",
+     At<kLc, &Lc::free_space, &DynamicPointOptions::min_through>, "",
+     "views that must see through a point (and more than hit it) for it to count", 1, 1000},
     {"loop_closure", "ambiguity_distance", At<kLc, &Lc::ambiguity_distance>, "m",
      "when the correlative search also finds a placement farther than this from its best one, "
      "scoring at least ambiguity_ratio of it (a corridor with a row of identical doors), the "

@@ -33,6 +33,11 @@ constexpr StatsField kFields[] = {
      "rejected: ICP carried the match out of the correlative search's window"},
     {"loop_closures", "rejected_by_chi2_gate", &S::loop_rejected_gate, "",
      "rejected: inconsistent with the graph (loop_closure.chi2_gate)"},
+    {"loop_closures", "rejected_by_free_space", &S::loop_rejected_free_space, "",
+     "rejected: one keyframe's neighbours saw through the other's points "
+     "(loop_closure.max_free_space_conflict)"},
+    {"loop_closures", "refinement_rejected_by_free_space", &S::refined_rejected_free_space, "",
+     "closures the refinement found and left out for the same reason"},
     {"loop_closures", "rejected_by_context_check", &S::loop_rejected_context, "",
      "rejected: a wide search the recent keyframes' context did not confirm "
      "(loop_closure.context_window)"},

@@ -204,6 +204,16 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
     ++counts_.rejected_gate;
     return LoopVerdict::kRejectedGate;
   }
+  // A full closure that free space contradicts. A partial one is not checked: along the
+  // direction it does not observe it keeps the estimate, and with it the estimate's drift,
+  // whose contradictions say nothing of the match (an ambiguous one checked where its match
+  // placed the scan loses closures that hold the graph together: 11 incorrect closures on
+  // bench/pipeline/worlds.sh's 20 worlds instead of 1).
+  event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc);
+  if (unobserved.squaredNorm() == 0.0 && event.free_space_conflict > lc.max_free_space_conflict) {
+    ++counts_.rejected_free_space;
+    return LoopVerdict::kRejectedFreeSpace;
+  }
   // Last, as the dearest check: a wide search confirmed by the recent keyframes' context.
   if (start.searched && lc.context_window > 0.0 && start.window.linear_window > lc.context_window &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {

@@ -16,6 +16,7 @@ struct LoopClosureCounts {
   std::size_t candidates = 0, accepted = 0, rejected_icp = 0, rejected_degenerate = 0;
   std::size_t degenerate_partial = 0, ambiguous_partial = 0, rejected_alias = 0;
   std::size_t rejected_outside_window = 0, rejected_context = 0, rejected_gate = 0;
+  std::size_t rejected_free_space = 0;
   std::size_t chain_gated = 0;
   /// Accepted closures whose candidate lay farther than 8 m from the estimate or whose
   /// correction exceeded 3 m: out of reach of a fixed 8 m radius and 3 m window.

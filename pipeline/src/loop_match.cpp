@@ -38,6 +38,35 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGr
   return runs;
 }
 
+namespace {
+
+/// The fraction of keyframe `k`'s points, placed at `T_frame_k` in keyframe `center`'s frame,
+/// that `center` and its submap neighbours saw through.
+double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose2& T_frame_k,
+                           std::size_t center, const LoopClosureOptions& options) {
+  const PointCloud2& points = graph[k].points;
+  if (points.empty()) return 0.0;
+  const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
+  const std::size_t lo = center > w ? center - w : 0;
+  const std::size_t hi = std::min(graph.size() - 1, center + w);
+  const Pose2 T_frame_world = graph.pose(center).inverse();
+  std::vector<PlacedView> views;
+  for (std::size_t v = lo; v <= hi; ++v) {
+    views.push_back({T_frame_world * graph.pose(v), &graph[v].view});
+  }
+  const std::vector<std::uint8_t> moved = MovedPoints(points, T_frame_k, views, options.free_space);
+  return static_cast<double>(std::count(moved.begin(), moved.end(), 1)) /
+         static_cast<double>(points.size());
+}
+
+}  // namespace
+
+double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
+                         const Pose2& T_from_to, const LoopClosureOptions& options) {
+  return std::max(SeenThroughFraction(graph, to, T_from_to, from, options),
+                  SeenThroughFraction(graph, from, T_from_to.inverse(), to, options));
+}
+
 Edge LoopEdge(const KeyframeGraph& graph, std::size_t from, std::size_t to, const Pose2& measured,
               const Eigen::Matrix3d& cov) {
   Edge e;

@@ -32,6 +32,14 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGr
                                                                 std::size_t cur, double radius,
                                                                 const LoopClosureOptions& options);
 
+/// What free space says of a closure: the larger of the fractions of keyframe `to`'s points,
+/// placed by `T_from_to` in `from`'s frame, that `from` and its submap neighbours saw through
+/// (MovedPoints with options.free_space), and of `from`'s points against `to`'s neighbours. A
+/// right closure has few (a person, a door that moved); a scan placed a door period along a
+/// corridor ends where the other traversal looked through a doorway, and sees through walls.
+double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
+                         const Pose2& T_from_to, const LoopClosureOptions& options);
+
 /// The loop-closure edge from keyframe `from` to `to` measuring `measured` (T_from_to) with
 /// covariance `cov` (in `to`'s frame).
 Edge LoopEdge(const KeyframeGraph& graph, std::size_t from, std::size_t to, const Pose2& measured,

@@ -19,16 +19,15 @@ std::uint64_t PairKey(std::size_t a, std::size_t b) {
 
 }  // namespace
 
-std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& lc,
-                                           const IcpOptions& icp, const MatchNoiseFloor& noise,
-                                           double voxel_size) {
+Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& lc,
+                          const IcpOptions& icp, const MatchNoiseFloor& noise, double voxel_size) {
   std::unordered_set<std::uint64_t> linked;
   for (const Edge& e : graph.graph().edges()) {
     linked.insert(
         PairKey(static_cast<std::size_t>(e.from.value), static_cast<std::size_t>(e.to.value)));
   }
   const std::size_t gap = TraversalGap(lc);
-  std::vector<RefinedClosure> found;
+  Refinement found;
   for (std::size_t cur = 1; cur < graph.size(); cur += static_cast<std::size_t>(lc.refine_stride)) {
     const Pose2 T_cur = graph.pose(cur);
     int tried = 0;
@@ -54,8 +53,13 @@ std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph, const Loo
       if (r.degeneracy.degenerate) {
         KeepObserved(guess, r.degeneracy.weakest_translation.normalized(), measured, cov);
       }
+      if (!r.degeneracy.degenerate &&
+          FreeSpaceConflict(graph, c, cur, measured, lc) > lc.max_free_space_conflict) {
+        ++found.rejected_free_space;
+        continue;
+      }
       const Edge e = LoopEdge(graph, c, cur, measured, cov);
-      found.push_back({e, {e.from, e.to, r.inlier_ratio, r.rmse, 0.0}, r.degeneracy.degenerate});
+      found.closures.push_back({e, {e.from, e.to, r.inlier_ratio, r.rmse, 0.0}, r.degeneracy.degenerate});
       linked.insert(PairKey(c, cur));
     }
   }

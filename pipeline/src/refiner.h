@@ -18,11 +18,18 @@ struct RefinedClosure {
   bool degenerate = false;  ///< kept without its unobserved axis
 };
 
+/// What the refinement found.
+struct Refinement {
+  std::vector<RefinedClosure> closures;
+  std::size_t rejected_free_space = 0;  ///< passed ICP's checks, failed the free-space check
+};
+
 /// ICP-only closures between keyframes within refine_radius of each other in `graph`'s
 /// estimate, every refine_stride-th keyframe, the nearest of each earlier traversal not
-/// already linked, accepted when ICP's checks pass and its correction is below the bounds.
-std::vector<RefinedClosure> RefineClosures(const KeyframeGraph& graph,
-                                           const LoopClosureOptions& options, const IcpOptions& icp,
-                                           const MatchNoiseFloor& noise, double voxel_size);
+/// already linked, accepted when ICP's checks pass, its correction is below the bounds and
+/// free space does not contradict it (FreeSpaceConflict).
+Refinement RefineClosures(const KeyframeGraph& graph,
+                          const LoopClosureOptions& options, const IcpOptions& icp,
+                          const MatchNoiseFloor& noise, double voxel_size);
 
 }  // namespace slam2d::pipeline

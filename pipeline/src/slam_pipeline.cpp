@@ -72,7 +72,7 @@ struct SlamPipeline::Impl {
   std::vector<std::size_t> pending_before_start;  ///< scans before the first usable one
   bool started = false;
   StageTimes times;
-  std::size_t refined = 0, refined_degenerate = 0;
+  std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
   mutable PipelineStats stats;
 
   void AddScan(const LaserScan& scan);
@@ -184,14 +184,15 @@ void SlamPipeline::Impl::Finish() {
   o.step_tolerance = 1e-9;
   graph.Optimize(o);
   if (lc.enabled && lc.refine_radius > 0.0) {
-    const std::vector<pipeline::RefinedClosure> found = pipeline::RefineClosures(
+    const pipeline::Refinement found = pipeline::RefineClosures(
         graph, lc, config.loop_icp, config.match_noise, config.local_map.voxel_size);
-    for (const pipeline::RefinedClosure& r : found) {
+    for (const pipeline::RefinedClosure& r : found.closures) {
       graph.AddLoopClosure(r.edge, r.closure);
       refined_degenerate += r.degenerate;
     }
-    refined = found.size();
-    if (!found.empty()) graph.Optimize(o);
+    refined = found.closures.size();
+    refined_rejected_free_space = found.rejected_free_space;
+    if (!found.closures.empty()) graph.Optimize(o);
   }
   times.final = Seconds(t0);
 }
@@ -226,12 +227,14 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.loop_rejected_outside_window = lc.rejected_outside_window;
   s.loop_rejected_context = lc.rejected_context;
   s.loop_rejected_gate = lc.rejected_gate;
+  s.loop_rejected_free_space = lc.rejected_free_space;
   s.loop_chain_gated = lc.chain_gated;
   s.loop_beyond_fixed_caps = lc.beyond_fixed_caps;
   CopyGrown(lc.radii, s.loop_search_radii);
   CopyGrown(lc.linear_windows, s.loop_linear_windows);
   s.refined_closures = refined;
   s.refined_degenerate_partial = refined_degenerate;
+  s.refined_rejected_free_space = refined_rejected_free_space;
   s.optimizations = times.optimization_ms.size();
   CopyGrown(times.optimization_ms, s.optimization_ms);
   s.preprocess_s = times.preprocess;

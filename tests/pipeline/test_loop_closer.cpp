@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "loop_closer.h"
+#include "loop_match.h"
 #include "refiner.h"
 #include "stage_world.h"
 
@@ -121,6 +122,27 @@ TEST(LoopCloser, RejectsACandidateThatIsNotThePlace) {
   EXPECT_TRUE(graph.closures().empty());
 }
 
+TEST(FreeSpaceConflict, FewPointsAtTheTruePoseManyAtAShiftedOne) {
+  // The loop's keyframes placed at the truth: the last keyframe's points placed by the true
+  // relative pose lie on the walls the first keyframe's neighbours saw; shifted by 0.5 m or
+  // turned by 5 degrees, many lie where those keyframes saw the room through.
+  const PipelineConfig config;
+  const std::vector<Pose2> truth = LoopPath();
+  KeyframeGraph graph(config);
+  const testing::World world = testing::RoomWorld();
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    graph.Add(RoomKeyframe(world, truth[k], truth[k], k, 0.25 * static_cast<double>(k), config));
+  }
+  const LoopClosureOptions& lc = config.loop_closure;
+  const std::size_t last = graph.newest();
+  const Pose2 T_true = truth[0].between(truth[last]);
+  EXPECT_LE(FreeSpaceConflict(graph, 0, last, T_true, lc), 0.01);
+  for (const Pose2& wrong : {Pose2(0.5, 0.0, 0.0), Pose2(0.0, 0.5, 0.0), Pose2(0.0, 0.0, 0.09)}) {
+    const double conflict = FreeSpaceConflict(graph, 0, last, T_true * wrong, lc);
+    EXPECT_GT(conflict, 2.0 * lc.max_free_space_conflict) << wrong.vector().transpose();
+  }
+}
+
 TEST(RefineClosures, LinksTheNearbyTraversalsOnceTheLoopIsClosed) {
   const PipelineConfig config;
   const std::vector<Pose2> truth = LoopPath();
@@ -128,9 +150,11 @@ TEST(RefineClosures, LinksTheNearbyTraversalsOnceTheLoopIsClosed) {
   LoopCloser closer(config);
   ASSERT_TRUE(closer.Search(graph, 0.0, nullptr));
   graph.Reoptimize();
-  const std::vector<RefinedClosure> found = RefineClosures(
+  const Refinement refinement = RefineClosures(
       graph, config.loop_closure, config.loop_icp, config.match_noise, config.local_map.voxel_size);
+  const std::vector<RefinedClosure>& found = refinement.closures;
   ASSERT_GE(found.size(), 2u);
+  EXPECT_EQ(refinement.rejected_free_space, 0u);
   for (const RefinedClosure& r : found) {
     EXPECT_EQ(r.edge.kind, EdgeKind::kLoopClosure);
     ExpectTrueRelativePose(r.edge, truth);

@@ -71,8 +71,10 @@ TEST(ParameterTable, EveryMemberOfEveryOptionsStructHasARow) {
             FieldCount<DynamicFilterOptions>() - 1 + FieldCount<DynamicPointOptions>());
   EXPECT_EQ(Rows("odometry_noise"), FieldCount<OdometryNoise>());
   EXPECT_EQ(Rows("match_noise"), FieldCount<MatchNoiseFloor>());
-  // The robust kernel is one value ("dcs:10"); the grid is expanded.
-  EXPECT_EQ(Rows("loop_closure"), FieldCount<LoopClosureOptions>() - 1 + kGrid);
+  // The robust kernel is one value ("dcs:10"); the grid and the free-space check's options
+  // are expanded.
+  EXPECT_EQ(Rows("loop_closure"),
+            FieldCount<LoopClosureOptions>() - 2 + kGrid + FieldCount<DynamicPointOptions>());
   // The optimiser's kernels (one row per edge kind) and PCG options are expanded; its callback
   // is not a parameter; final_iterations (a PipelineConfig member) is in this section.
   const std::size_t kernels = std::tuple_size_v<KernelSet>;

@@ -105,6 +105,10 @@ struct LoopClosureOptions {
   double context_radius = 15.0;           ///< m
   double context_agreement = 0.3;         ///< m
   double context_agreement_theta = 0.05;  ///< rad
+  /// The free-space check (the table says how it works): the largest fraction of either
+  /// keyframe's points that the other's neighbours saw through.
+  double max_free_space_conflict = 0.05;  ///< fraction; 1 = no check
+  DynamicPointOptions free_space{.margin = 0.3, .min_through = 2};
   double ambiguity_distance = 0.5;     ///< m; 0 = no ambiguity test
   double ambiguity_ratio = 0.9;
   LikelihoodGridOptions grid;

@@ -42,6 +42,7 @@ enum class LoopVerdict {
   kRejectedAlias,          ///< ambiguous, correcting by half its alias period or more
   kRejectedOutsideWindow,  ///< ICP carried the match out of the search window
   kRejectedContext,        ///< a wide search the recent keyframes' context does not confirm
+  kRejectedFreeSpace,      ///< one keyframe's neighbours saw through the other's points
   kRejectedGate,           ///< inconsistent with the graph (chi2 gate)
 };
 
@@ -62,6 +63,9 @@ struct LoopCandidateEvent {
   double chi2 = 0.0;           ///< against the graph (only once the match passed its checks)
   double linear_window = 0.0;  ///< m, half width of the correlative window (0 without a search)
   double ambiguity = 0.0;      ///< m, distance between the best and second placement (0: none)
+  /// FreeSpaceConflict of the match (once it passed ICP's checks): the fraction of points
+  /// that the other keyframe's neighbours saw through.
+  double free_space_conflict = 0.0;
   bool degenerate = false;
 };
 

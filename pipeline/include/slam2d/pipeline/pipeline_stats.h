@@ -36,6 +36,8 @@ struct PipelineStats {
   std::size_t loop_rejected_outside_window = 0;
   std::size_t loop_rejected_context = 0;  ///< LoopClosureOptions::context_window
   std::size_t loop_rejected_gate = 0;
+  std::size_t loop_rejected_free_space = 0;  ///< LoopClosureOptions::max_free_space_conflict
+  std::size_t refined_rejected_free_space = 0;
   std::size_t loop_chain_gated = 0;
   std::size_t loop_beyond_fixed_caps = 0;  ///< out of reach of a fixed 8 m radius, 3 m window
   std::vector<float> loop_search_radii;    ///< m, of each keyframe's search with candidates
