@@ -206,11 +206,14 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   }
   // A full closure that free space contradicts. A partial one is not checked: along the
   // direction it does not observe it keeps the estimate, and with it the estimate's drift,
-  // whose contradictions say nothing of the match (an ambiguous one checked where its match
-  // placed the scan loses closures that hold the graph together: 11 incorrect closures on
-  // bench/pipeline/worlds.sh's 20 worlds instead of 1).
-  event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc);
-  if (unobserved.squaredNorm() == 0.0 && event.free_space_conflict > lc.max_free_space_conflict) {
+  // whose contradictions say nothing of the match (checked where its match placed the scan,
+  // or at its least contradicted placement along that direction, partial closures that hold
+  // the graph together are lost: 11 and 36 incorrect closures on bench/pipeline/worlds.sh's
+  // 20 worlds instead of 1).
+  if (unobserved.squaredNorm() == 0.0) {
+    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc);
+  }
+  if (event.free_space_conflict > lc.max_free_space_conflict) {
     ++counts_.rejected_free_space;
     return LoopVerdict::kRejectedFreeSpace;
   }
