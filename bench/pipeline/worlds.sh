@@ -8,7 +8,9 @@
 # and a summary against the targets: loop-closure precision 1.000 on every world, revisit
 # recall >= 0.95, no world with the map's occupied-cell precision below 0.95 (whole map, and
 # within 30 m of the start, where the first revisit doubles a corridor it does not close).
-# MAP_TOLERANCE=N: occupied cells match the true raster within N cells of 0.05 m (2).
+# MAP_TOLERANCE=N: occupied cells match the true raster within N cells of 0.05 m (2); the
+# whole map is also scored within WALL_TOLERANCE cells (6 = 0.30 m: a map bent by its ATE of
+# about 0.1 m passes, a wall drawn twice a corridor's width apart does not).
 # Usage: bench/pipeline/worlds.sh SLAM2D_BINARY OUTDIR [K=20] [FIRST_SEED=1] [CONFIG_YAML]
 # Writes OUTDIR/SEED/{world.txt,sim/,run/}; a simulation already there is reused.
 set -euo pipefail
@@ -18,6 +20,7 @@ slam2d=$1 out=$2 k=${3:-20} first=${4:-1} config=${5:-}
 # Occupied cells of the map match the true raster within MAP_TOLERANCE cells (0.05 m each;
 # 2 = 0.10 m: the few centimetres a right map is off do not count, a doubled wall does).
 tol=${MAP_TOLERANCE:-2}
+wall_tol=${WALL_TOLERANCE:-6}
 args=()
 [ -n "$config" ] && args+=(--config "$config")
 mkdir -p "$out"
@@ -59,18 +62,21 @@ for seed in $(seq "$first" $((first + k - 1))); do
     --align-to "$dir/sim/groundtruth.tum" -o "$dir/run/map_gt_frame" --no-png > /dev/null
   "$slam2d" eval --map "$dir/run/map_gt_frame.yaml" --map-gt "$dir/sim/groundtruth_map.yaml" \
     --map-tolerance "$tol" --json > "$dir/run/eval_map.json"
+  "$slam2d" eval --map "$dir/run/map_gt_frame.yaml" --map-gt "$dir/sim/groundtruth_map.yaml" \
+    --map-tolerance "$wall_tol" --json > "$dir/run/eval_map_walls.json"
   "$here/make_large_world.py" near "$dir/sim" "$dir/run/trajectory.tum" > "$dir/run/near_start.tum"
   "$slam2d" map "$dir/sim/log.clf.gz" "$dir/run/near_start.tum" --align-to \
     "$dir/sim/groundtruth.tum" --max-gap 0.1 -o "$dir/run/map_near_start" --no-png > /dev/null 2>&1
   "$slam2d" eval --map "$dir/run/map_near_start.yaml" --map-gt "$dir/sim/groundtruth_map.yaml" \
     --map-tolerance "$tol" --json > "$dir/run/eval_map_near_start.json"
 done
-python3 - "$out" "$first" "$k" <<'PY'
+python3 - "$out" "$first" "$k" "$tol" "$wall_tol" <<'PY'
 import json, re, statistics, sys
 out, first, k = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+tol_m, wall_m = 0.05 * int(sys.argv[4]), 0.05 * int(sys.argv[5])
 print("| seed | world m | corridor m | door period m | odometry off at first revisit | "
-      "relations m | ATE m | precision (incorrect) | revisit recall | occupied precision (whole map / "
-      "near the start) | wall s |")
+      "relations m | ATE m | precision (incorrect) | revisit recall | occupied precision (whole map "
+      f"within {tol_m:.2f} m / within {wall_m:.2f} m / near the start) | wall s |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 rows = []
 for seed in range(first, first + k):
@@ -81,20 +87,24 @@ for seed in range(first, first + k):
     e = json.load(open(d + "/run/eval.json")); r = json.load(open(d + "/run/report.json"))
     m = json.load(open(d + "/run/eval_map.json"))["map"]; lq = e["loop_closures"]
     ms = json.load(open(d + "/run/eval_map_near_start.json"))["map"]
+    mw = json.load(open(d + "/run/eval_map_walls.json"))["map"]
     row = dict(rel=e["relations"]["translation_m"]["abs"]["mean"],
                ate=e["ate"]["translation_m"]["rmse"], prec=lq["precision"],
                wrong=lq["scored"] - lq["correct"], recall=lq["revisit_recall"],
                revisits=lq["revisits"], recalled=lq["recalled_revisits"],
-               occ=m["precision"], occ_start=ms["precision"], wall=r["time_s"]["total_wall"])
+               occ=m["precision"], occ_walls=mw["precision"], occ_start=ms["precision"],
+               wall=r["time_s"]["total_wall"])
     rows.append(row)
     print(f"| {seed} | {val('width'):.0f} x {val('height'):.0f} | {val('corridor'):.2f} | "
           f"{val('door-period'):.2f} | "
           f"{drift.group(1) + ' m, ' + drift.group(2) + ' deg' if drift else 'no revisit'} | "
           f"{row['rel']:.4f} | {row['ate']:.3f} | {row['prec']:.4f} ({row['wrong']}) | "
-          f"{row['recall']:.3f} | {row['occ']:.4f} / {row['occ_start']:.4f} | {row['wall']:.1f} |")
+          f"{row['recall']:.3f} | {row['occ']:.4f} / {row['occ_walls']:.4f} / {row['occ_start']:.4f} | "
+          f"{row['wall']:.1f} |")
 med = lambda key: statistics.median(x[key] for x in rows)
 exact = sum(x["prec"] == 1.0 for x in rows)
 low_occ = [first + i for i, x in enumerate(rows) if x["occ"] < 0.95]
+low_walls = [first + i for i, x in enumerate(rows) if x["occ_walls"] < 0.95]
 low_start = [first + i for i, x in enumerate(rows) if x["occ_start"] < 0.95]
 revisits = sum(x["revisits"] for x in rows)
 recall = sum(x["recalled"] for x in rows) / revisits if revisits else 1.0
@@ -106,6 +116,9 @@ print(f"  revisit recall >= 0.95: {'yes' if recall >= 0.95 else 'NO'} ({recall:.
       f"{revisits} revisits in all; the lowest world's {min(x['recall'] for x in rows):.3f})")
 print(f"  occupied precision >= 0.95 on every world: {'yes' if not low_occ else 'NO'} "
       f"(lowest {min(x['occ'] for x in rows):.4f}; below 0.95: {low_occ or 'none'})")
+print(f"  ... within {wall_m:.2f} m, where a doubled wall stays: "
+      f"{'yes' if not low_walls else 'NO'} (lowest {min(x['occ_walls'] for x in rows):.4f}; "
+      f"below 0.95: {low_walls or 'none'})")
 print(f"  near the start (within 30 m, the corridor at the first revisit) >= 0.95 on every world: "
       f"{'yes' if not low_start else 'NO'} (lowest {min(x['occ_start'] for x in rows):.4f}; "
       f"below 0.95: {low_start or 'none'})")
