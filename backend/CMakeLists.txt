@@ -10,6 +10,7 @@ add_library(slam2d_backend STATIC
   src/normal_equations.cpp
   src/optimizer.cpp
   src/optimizer_core.cpp
+  src/optimizer_marginals.cpp
   src/pcg.cpp
   src/permuted_pattern.cpp
   src/robust_kernel.cpp

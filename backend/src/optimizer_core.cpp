@@ -72,6 +72,10 @@ struct RunState {
   bool prefilled = false;  // `fill` already holds H and b at the current poses
   int rejections = 0;
   double last_accepted_step = std::numeric_limits<double>::infinity();
+  bool watchdog = false;        // LM: undamped steps, checked against `best` (see options)
+  int above_best = 0;           // watchdog: steps in a row kept above the best cost
+  Cost best;                    // watchdog: the lowest cost so far (its poses: best_)
+  bool start_damping = false;   // the watchdog gave up: set lambda at the next linearisation
 };
 
 namespace {
@@ -173,7 +177,13 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
 
   s.cost = {s.fill.chi2, s.fill.robust_cost};
   UpdateDamping(s.lm && options.lm_scale_by_diagonal);
-  if (s.lm) s.lambda = InitialLambda(options);
+  if (s.lm) s.lambda = InitialLambda(options, options.lm_tau);
+  s.watchdog = s.lm && options.lm_watchdog_steps > 0;
+  if (s.watchdog) {
+    s.best = s.cost;
+    best_.assign(graph.nodes().size(), Pose2());
+    for (std::size_t i = 0; i < best_.size(); ++i) best_[i] = graph.nodes()[i].pose;
+  }
   factor_valid_ = false;  // the values changed since any earlier factorisation
   sum.stop_reason = StopReason::kMaxIterations;
   IterationStats st;
@@ -183,10 +193,18 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
     const auto t_iter = Clock::now();
     st.iteration = it;
     if (s.need_fill || s.prefilled) Relinearize(graph, options, s, st, sum);
-    st.lambda = s.lm ? s.lambda : 0.0;
+    st.lambda = s.lm && !s.watchdog ? s.lambda : 0.0;
     const bool ok = SolveStep(options, s, st, sum);
-    if (ok) {
+    if (ok && s.watchdog) {
+      TakeWatchdogStep(graph, options, s, st, sum);
+    } else if (ok) {
       TakeStep(graph, options, s, st, sum);
+    } else if (s.watchdog) {
+      LeaveWatchdog(graph, s);
+      st.accepted = false;
+      st.chi2 = s.cost.chi2;
+      st.robust_cost = s.cost.robust;
+      st.step_norm = 0.0;
     } else {
       RejectIndefiniteSystem(s, st);
     }
@@ -204,6 +222,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
     sum.linearize_s += s.fill.linearize_s;
     sum.assemble_s += s.fill.assemble_s;
   }
+  if (s.watchdog && s.above_best > 0) LeaveWatchdog(graph, s);  // never end above the best
   sum.final_chi2 = s.cost.chi2;
   sum.final_cost = s.cost.robust;
   sum.factor_nonzeros = chol_.factor_nonzeros();
@@ -213,10 +232,10 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   return sum;
 }
 
-double OptimizerCore::InitialLambda(const OptimizerOptions& options) const {
+double OptimizerCore::InitialLambda(const OptimizerOptions& options, double tau) const {
   double max_diag = 0.0;
   for (int d : eq_.diagonal()) max_diag = std::max(max_diag, eq_.values()[d]);
-  return options.lm_scale_by_diagonal ? options.lm_tau : options.lm_tau * max_diag;
+  return options.lm_scale_by_diagonal ? tau : tau * max_diag;
 }
 
 void OptimizerCore::Relinearize(const PoseGraph& graph, const OptimizerOptions& options,
@@ -228,11 +247,16 @@ void OptimizerCore::Relinearize(const PoseGraph& graph, const OptimizerOptions& 
   sum.assemble_s += s.fill.assemble_s;
   s.need_fill = s.prefilled = false;
   UpdateDamping(s.lm && options.lm_scale_by_diagonal);
+  if (s.start_damping) {
+    s.lambda = InitialLambda(options, options.lm_watchdog_tau);
+    s.nu = 2.0;
+    s.start_damping = false;
+  }
 }
 
 bool OptimizerCore::SolveStep(const OptimizerOptions& options, RunState& s, IterationStats& st,
                               OptimizationSummary& sum) {
-  const double lambda = s.lm ? s.lambda : 0.0;
+  const double lambda = s.lm && !s.watchdog ? s.lambda : 0.0;
   auto t = Clock::now();
   st.solve_s = st.factor_s = 0.0;
   st.cg_iterations = 0;
@@ -300,6 +324,50 @@ void OptimizerCore::TakeStep(PoseGraph& graph, const OptimizerOptions& options, 
   TestConvergence(options, st, rel, sum);
 }
 
+void OptimizerCore::TakeWatchdogStep(PoseGraph& graph, const OptimizerOptions& options,
+                                     RunState& s, IterationStats& st, OptimizationSummary& sum) {
+  st.step_norm = dx_.cwiseAbs().maxCoeff();
+  if (!std::isfinite(st.step_norm)) throw Error("the linear solve produced a non-finite step");
+  ApplyStep(graph, dx_, 1.0);
+  s.fill = eq_.Fill(graph, options.kernels);  // as GN: the cost and the next system at once
+  s.prefilled = true;
+  const Cost next{s.fill.chi2, s.fill.robust_cost};
+  st.accepted = std::isfinite(next.robust);
+  if (st.accepted && next.robust < s.best.robust) {
+    const double rel = (s.best.robust - next.robust) / std::max(next.robust, 1e-300);
+    s.best = s.cost = next;
+    for (std::size_t i = 0; i < best_.size(); ++i) best_[i] = graph.nodes()[i].pose;
+    s.above_best = 0;
+    s.last_accepted_step = st.step_norm;
+    TestConvergence(options, st, rel, sum);
+  } else if (st.accepted && s.above_best + 1 < options.lm_watchdog_steps) {
+    s.cost = next;  // kept on trial: a later step may still land below the best
+    ++s.above_best;
+    s.last_accepted_step = st.step_norm;
+    // Level with the best within rounding: converged (Run ends at the best point).
+    IterationStats level = st;
+    level.accepted = false;
+    TestConvergence(options, level, (s.best.robust - next.robust) / next.robust, sum);
+  } else {
+    st.accepted = false;
+    sum.linearize_s += s.fill.linearize_s;  // a linearisation no solve will use
+    sum.assemble_s += s.fill.assemble_s;
+    LeaveWatchdog(graph, s);
+  }
+  st.chi2 = s.cost.chi2;
+  st.robust_cost = s.cost.robust;
+}
+
+void OptimizerCore::LeaveWatchdog(PoseGraph& graph, RunState& s) {
+  for (std::size_t i = 0; i < best_.size(); ++i) graph.nodes()[i].pose = best_[i];
+  s.cost = s.best;
+  s.watchdog = false;
+  s.above_best = 0;
+  s.prefilled = false;
+  s.need_fill = s.start_damping = true;
+  s.last_accepted_step = std::numeric_limits<double>::infinity();
+}
+
 bool OptimizerCore::AcceptLmStep(PoseGraph& graph, RunState& s, double next_robust) {
   double predicted = -dx_.dot(eq_.b());
   for (int k = 0; k < dx_.size(); ++k) predicted += s.lambda * damping_[k] * dx_[k] * dx_[k];
@@ -314,51 +382,6 @@ bool OptimizerCore::AcceptLmStep(PoseGraph& graph, RunState& s, double next_robu
     s.nu *= 2.0;
   }
   return accept;
-}
-
-Eigen::MatrixXd OptimizerCore::InverseColumns(int o) {
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(eq_.dimension(), 3);
-  rhs(o, 0) = rhs(o + 1, 1) = rhs(o + 2, 2) = 1.0;
-  return chol_.Solve(rhs);
-}
-
-void OptimizerCore::EnsureExactFactor(const PoseGraph& graph, const KernelSet& kernels) {
-  if (exact_factor_) return;
-  eq_.Fill(graph, kernels);
-  UpdateDamping(false);
-  if (!FactorWithLambda(0.0)) {
-    throw Error("marginal covariance: H is not positive definite at the current estimate");
-  }
-  exact_factor_ = true;
-}
-
-Eigen::Matrix3d OptimizerCore::Marginal(const PoseGraph& graph, const KernelSet& kernels,
-                                        std::size_t i) {
-  const int o = eq_.OffsetOf(i);
-  if (o < 0) return Eigen::Matrix3d::Zero();
-  EnsureExactFactor(graph, kernels);
-  const Eigen::Matrix3d block = InverseColumns(o).block<3, 3>(o, 0);
-  return 0.5 * (block + block.transpose());
-}
-
-MarginalCovariances OptimizerCore::Covariances(const PoseGraph& graph, const KernelSet& kernels,
-                                               std::size_t i) {
-  MarginalCovariances out;
-  out.diagonal.assign(graph.numNodes(), Eigen::Matrix3d::Zero());
-  out.with_node.assign(graph.numNodes(), Eigen::Matrix3d::Zero());
-  if (eq_.dimension() == 0) return out;
-  EnsureExactFactor(graph, kernels);
-  const std::vector<Eigen::Matrix3d> blocks = chol_.InverseDiagonalBlocks();
-  const int o = eq_.OffsetOf(i);
-  const Eigen::MatrixXd cols = o >= 0 ? InverseColumns(o) : Eigen::MatrixXd();
-  for (std::size_t k = 0; k < graph.numNodes(); ++k) {
-    const int ok = eq_.OffsetOf(k);
-    if (ok < 0) continue;
-    out.diagonal[k] = blocks[static_cast<std::size_t>(ok / 3)];
-    if (o >= 0) out.with_node[k] = cols.block<3, 3>(ok, 0);
-  }
-  if (o >= 0) out.with_node[i] = 0.5 * (out.with_node[i] + out.with_node[i].transpose());
-  return out;
 }
 
 }  // namespace slam2d::detail

@@ -39,7 +39,7 @@ class OptimizerCore {
   void UpdateDamping(bool scale_by_diagonal);
   void ApplyStep(PoseGraph& graph, const Eigen::VectorXd& dx, double scale);
   /// LM's first lambda: tau, or tau * max diag(H) without Marquardt's scaling.
-  double InitialLambda(const OptimizerOptions& options) const;
+  double InitialLambda(const OptimizerOptions& options, double tau) const;
   /// Refills H and b at the current poses unless the last step already did (GN), with the
   /// LM damping of the new H.
   void Relinearize(const PoseGraph& graph, const OptimizerOptions& options, RunState& s,
@@ -56,12 +56,19 @@ class OptimizerCore {
   /// LM: Nielsen's gain-ratio test of the step to a point of robust cost `next_robust`;
   /// updates lambda and restores the saved poses when it rejects.
   bool AcceptLmStep(PoseGraph& graph, RunState& s, double next_robust);
+  /// LM's watchdog phase: keeps the undamped step dx_ (linearising at the new poses, as GN)
+  /// while the cost returns below the best point within lm_watchdog_steps, else LeaveWatchdog.
+  void TakeWatchdogStep(PoseGraph& graph, const OptimizerOptions& options, RunState& s,
+                        IterationStats& st, OptimizationSummary& sum);
+  /// Back to the best point of the watchdog phase; LM goes on damped from there.
+  void LeaveWatchdog(PoseGraph& graph, RunState& s);
 
   NormalEquations eq_;
   SparseCholesky chol_;
   FactorMethod method_;
   Eigen::VectorXd dx_, rhs_;
   std::vector<Pose2> saved_;
+  std::vector<Pose2> best_;      // LM watchdog: the poses of the lowest cost so far
   std::vector<double> damping_;  // LM: D in (H + lambda D) dx = -b
   bool factor_valid_ = false;    // chol_ holds a factorisation (maybe of earlier values)
   bool exact_factor_ = false;    // the factor is of the undamped H at the current poses

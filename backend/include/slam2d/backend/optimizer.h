@@ -58,6 +58,22 @@ struct OptimizerOptions {
   double lm_tau = 1e-8;
   /// LM: give up after this many rejected steps in a row.
   int lm_max_rejections = 12;
+  /// LM's watchdog (Chamberlain et al., "The watchdog technique for forcing convergence in
+  /// algorithms for constrained optimization", Math. Prog. Study 16, 1982): LM first takes
+  /// undamped (Gauss-Newton) steps and keeps them even when the cost rises, as long as one
+  /// of `lm_watchdog_steps` steps in a row brings it below the best point so far. Otherwise
+  /// it returns to that best point and goes on damped (Nielsen's rule below, lambda from
+  /// `lm_watchdog_tau`), never returning a point worse than the best it visited. 0: damped
+  /// from the start with lm_tau (plain LM). Why: from an odometry guess the first GN steps
+  /// often raise chi2 on their way to the optimum (Carlone's INTEL: 5.1e6 -> 1.6e8 -> 9.7e6
+  /// -> 3.8e4 -> 215.8 in 8 steps); a monotone LM rejects them and then crawls along the
+  /// valley (593 iterations; Ceres' trust region, 252).
+  int lm_watchdog_steps = 5;
+  /// The damping after the watchdog gave up: lambda = lm_watchdog_tau (Marquardt's scaling)
+  /// or lm_watchdog_tau * max diag(H), as lm_tau; 1e-4 is Ceres' initial trust region
+  /// (radius 1e4). Starting there instead of at lm_tau saves the 5-6 rejected steps that
+  /// would raise lambda from 1e-8 to where a step is accepted.
+  double lm_watchdog_tau = 1e-4;
   /// Robust kernel per EdgeKind (index static_cast<int>(kind)); kNone by default.
   KernelSet kernels{};
   FactorMethod factor_method = FactorMethod::kAuto;
@@ -116,8 +132,9 @@ struct MarginalCovariances {
 /// Minimises F(x) = sum rho(e_ij^T Omega_ij e_ij) over the free nodes of `graph` (Grisetti
 /// et al. 2010), updating the poses in place (x <- x + dx, angles wrapped). Validates the
 /// graph first (ValidateGraph) and fixes the gauge with ChooseFixedNodes; throws
-/// slam2d::Error on bad graphs. GN: x += dx with H dx = -b. LM: (H + lambda I) dx = -b, lambda
-/// adapted on the gain ratio with Nielsen's rule.
+/// slam2d::Error on bad graphs. GN: x += dx with H dx = -b. LM: (H + lambda D) dx = -b, lambda
+/// adapted on the gain ratio with Nielsen's rule, after a watchdog phase of undamped steps
+/// (OptimizerOptions::lm_watchdog_steps).
 OptimizationSummary Optimize(PoseGraph& graph, const OptimizerOptions& options = {});
 
 }  // namespace slam2d
