@@ -7,6 +7,8 @@ add_library(slam2d_backend STATIC
   src/factor_method.cpp
   src/graph_check.cpp
   src/incremental_optimizer.cpp
+  src/initial_guess.cpp
+  src/lago.cpp
   src/normal_equations.cpp
   src/optimizer.cpp
   src/optimizer_core.cpp

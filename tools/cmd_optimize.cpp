@@ -6,7 +6,8 @@
 
 #include "commands.h"
 #include "slam2d/backend/optimizer.h"
-#include "slam2d/backend/spanning_tree.h"
+#include "slam2d/backend/graph_check.h"
+#include "slam2d/backend/initial_guess.h"
 #include "slam2d/config/enum_names.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
@@ -51,20 +52,27 @@ void Run(const OptimizeArgs& a) {
   opt.anchor_components = a.anchor_components;
   if (!(a.reuse_factor_below >= 0.0)) throw Error("--reuse-factor-below must be >= 0");
   opt.reuse_factor_below_step = a.reuse_factor_below;
-  if (a.init != "auto" && a.init != "file" && a.init != "spanning-tree") {
-    throw Error("--init must be file or spanning-tree, not '" + a.init + "'");
+  InitialGuess init = InitialGuess::kAuto;
+  try {
+    init = ParseInitialGuess(a.init);
+  } catch (const Error& e) {
+    throw Error(std::string("--init: ") + e.what());
   }
 
   GraphReadResult read = ReadGraph(a.input);
   PoseGraph& graph = read.graph;
-  const bool tree = a.init == "spanning-tree" || (a.init == "auto" && !read.has_vertices);
-  if (a.init == "file" && !read.has_vertices) {
-    throw Error(a.input + " holds edges only; use --init spanning-tree (the default)");
+  if (init == InitialGuess::kGiven && !read.has_vertices) {
+    throw Error(a.input + " holds edges only; use --init spanning-tree, lago or auto");
   }
-  if (tree) InitializeSpanningTree(graph);
-  std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s\n", a.input.c_str(),
-              ToString(read.format), graph.numNodes(), graph.numEdges(),
-              tree ? "spanning tree" : "file");
+  ValidateGraph(graph);  // before LAGO reads the information matrices
+  const InitialGuessChoice guess = InitializeGuess(graph, init, read.has_vertices);
+  std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s", a.input.c_str(),
+              ToString(read.format), graph.numNodes(), graph.numEdges(), ToString(guess.used));
+  if (init == InitialGuess::kAuto) {
+    std::printf(" (chi2 of LAGO %.6g, of the %s %.6g)", guess.lago_chi2,
+                read.has_vertices ? "file's guess" : "spanning tree", guess.given_chi2);
+  }
+  std::printf("\n");
   if (!a.quiet) {
     std::printf("%4s %16s %12s %6s %11s %8s %9s\n", "iter", "chi2", "lambda", "step", "max|dx|",
                 "solve", "time_ms");
@@ -108,8 +116,10 @@ void RegisterOptimizeCommand(CLI::App& app) {
   cmd->add_option("--robust-loops", args->robust_loops,
                   "robust kernel for loop-closure edges only (overrides --robust for them)");
   cmd->add_option("--init", args->init,
-                  "initial guess: file or spanning-tree (default: file when the file has "
-                  "vertices, else spanning-tree)");
+                  "initial guess: file, spanning-tree, lago (Carlone et al. 2014: headings, "
+                  "then positions, by linear least squares) or auto (LAGO when its chi2 is "
+                  "lower than the file's guess, or the spanning tree's without vertices)")
+      ->capture_default_str();
   cmd->add_option("--factor", args->factor, "factorisation: auto (block for pose graphs), block (slam2d's 3x3-block Cholesky), "
                   "simplicial or supernodal (CHOLMOD's)")
       ->capture_default_str();

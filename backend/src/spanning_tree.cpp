@@ -5,11 +5,17 @@
 #include <deque>
 #include <vector>
 
+#include "spanning_forest.h"
+
 namespace slam2d {
 
-void InitializeSpanningTree(PoseGraph& graph) {
+namespace detail {
+
+SpanningForest BreadthFirstForest(const PoseGraph& graph) {
   const std::size_t n = graph.numNodes();
-  if (n == 0) return;
+  SpanningForest f;
+  f.parent_edge.assign(n, -1);
+  if (n == 0) return f;
   // Incident edges per node, odometry first (stable within each class).
   std::vector<std::vector<std::size_t>> incident(n);
   for (int pass = 0; pass < 2; ++pass) {
@@ -26,15 +32,12 @@ void InitializeSpanningTree(PoseGraph& graph) {
     while (!queue.empty()) {
       const std::size_t i = queue.front();
       queue.pop_front();
-      const Pose2 xi = graph.nodes()[i].pose;
+      f.order.push_back(i);
       for (std::size_t e : incident[i]) {
-        const Edge& edge = graph.edges()[e];
-        const std::size_t a = graph.IndexOf(edge.from), b = graph.IndexOf(edge.to);
-        const std::size_t other = a == i ? b : a;
+        const std::size_t other = OtherEnd(graph, e, i);
         if (seen[other]) continue;
         seen[other] = true;
-        graph.nodes()[other].pose =
-            a == i ? xi * edge.measurement : xi * edge.measurement.inverse();
+        f.parent_edge[other] = static_cast<long>(e);
         queue.push_back(other);
       }
     }
@@ -56,6 +59,22 @@ void InitializeSpanningTree(PoseGraph& graph) {
     seen[i] = true;
     queue.push_back(i);
     bfs();
+  }
+  return f;
+}
+
+}  // namespace detail
+
+void InitializeSpanningTree(PoseGraph& graph) {
+  const detail::SpanningForest f = detail::BreadthFirstForest(graph);
+  for (std::size_t i : f.order) {
+    if (f.parent_edge[i] < 0) continue;
+    const auto e = static_cast<std::size_t>(f.parent_edge[i]);
+    const Edge& edge = graph.edges()[e];
+    const std::size_t parent = detail::OtherEnd(graph, e, i);
+    const Pose2 xp = graph.nodes()[parent].pose;
+    graph.nodes()[i].pose =
+        graph.IndexOf(edge.from) == parent ? xp * edge.measurement : xp * edge.measurement.inverse();
   }
 }
 

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: MIT
+#include "slam2d/backend/lago.h"
+
+#include <Eigen/LU>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "slam2d/backend/sparse_cholesky.h"
+#include "slam2d/core/error.h"
+#include "spanning_forest.h"
+
+namespace slam2d {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925;
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// Solves A x = rhs for the symmetric positive-definite A given by upper-triangle triplets
+/// (duplicates summed), `block` unknowns per node.
+Eigen::VectorXd SolveSpd(int n, int block, const Triplets& upper, const Eigen::VectorXd& rhs,
+                         const char* what) {
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> a(n, n);
+  a.setFromTriplets(upper.begin(), upper.end());
+  a.makeCompressed();
+  const auto nnz = static_cast<std::size_t>(a.nonZeros());
+  SparseCholesky chol(FactorMethod::kSimplicial);
+  chol.SetPattern(n, {a.outerIndexPtr(), static_cast<std::size_t>(n) + 1},
+                  {a.innerIndexPtr(), nnz}, block);
+  std::copy(a.valuePtr(), a.valuePtr() + nnz, chol.values().begin());
+  if (!chol.Factorize()) {
+    throw Error(std::string("LAGO: the ") + what + " system is singular");
+  }
+  Eigen::VectorXd x(n);
+  chol.Solve({rhs.data(), static_cast<std::size_t>(n)}, {x.data(), static_cast<std::size_t>(n)});
+  return x;
+}
+
+/// Adds w (x_j - x_i - c)^T (x_j - x_i - c) terms, B x B weight, to the normal equations over
+/// the free unknowns (index u < 0: the end is held at `held`, which moves into c).
+template <int B>
+void AddDifference(int ui, int uj, const Eigen::Matrix<double, B, B>& w,
+                   Eigen::Matrix<double, B, 1> c, const Eigen::Matrix<double, B, 1>& held_i,
+                   const Eigen::Matrix<double, B, 1>& held_j, Triplets& upper,
+                   Eigen::VectorXd& rhs) {
+  if (ui < 0) c += held_i;
+  if (uj < 0) c -= held_j;
+  const Eigen::Matrix<double, B, 1> wc = w * c;
+  auto diagonal = [&](int u) {
+    for (int r = 0; r < B; ++r)
+      for (int k = r; k < B; ++k) upper.emplace_back(B * u + r, B * u + k, w(r, k));
+  };
+  if (ui >= 0) {
+    diagonal(ui);
+    rhs.segment<B>(B * ui) -= wc;
+  }
+  if (uj >= 0) {
+    diagonal(uj);
+    rhs.segment<B>(B * uj) += wc;
+  }
+  if (ui >= 0 && uj >= 0) {
+    const int p = std::min(ui, uj), q = std::max(ui, uj);
+    for (int r = 0; r < B; ++r)
+      for (int k = 0; k < B; ++k) upper.emplace_back(B * p + r, B * q + k, -w(r, k));
+  }
+}
+
+struct Problem {
+  std::vector<int> unknown;    // per node index: its unknown, or -1 for a root (held)
+  int free_nodes = 0;
+  std::vector<int> from, to;   // per edge: node indices of its ends
+  std::vector<double> theta;   // per node index: heading (unwrapped)
+};
+
+/// The unknowns, the edges' ends and the headings summed along the forest without wrapping.
+Problem ForestProblem(const PoseGraph& graph) {
+  const std::size_t n = graph.numNodes();
+  const detail::SpanningForest forest = detail::BreadthFirstForest(graph);
+  Problem p;
+  p.unknown.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (forest.parent_edge[i] >= 0) p.unknown[i] = p.free_nodes++;
+  }
+  p.theta.assign(n, 0.0);
+  for (std::size_t i : forest.order) {
+    const long e = forest.parent_edge[i];
+    if (e < 0) {
+      p.theta[i] = graph.nodes()[i].pose.theta();
+      continue;
+    }
+    const Edge& edge = graph.edges()[static_cast<std::size_t>(e)];
+    const double dth = edge.measurement.theta();
+    p.theta[i] = graph.IndexOf(edge.to) == i ? p.theta[graph.IndexOf(edge.from)] + dth
+                                             : p.theta[graph.IndexOf(edge.to)] - dth;
+  }
+  p.from.resize(graph.numEdges());
+  p.to.resize(graph.numEdges());
+  for (std::size_t e = 0; e < graph.numEdges(); ++e) {
+    p.from[e] = static_cast<int>(graph.IndexOf(graph.edges()[e].from));
+    p.to[e] = static_cast<int>(graph.IndexOf(graph.edges()[e].to));
+  }
+  return p;
+}
+
+/// Step 1: the wrap-resolved heading least squares; overwrites p.theta of the free nodes.
+int SolveHeadings(const PoseGraph& graph, Problem& p) {
+  using V1 = Eigen::Matrix<double, 1, 1>;
+  Triplets upper;
+  upper.reserve(3 * graph.numEdges());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p.free_nodes);
+  int wrapped = 0;
+  for (std::size_t e = 0; e < graph.numEdges(); ++e) {
+    const Edge& edge = graph.edges()[e];
+    const int i = p.from[e], j = p.to[e];
+    const double dth = edge.measurement.theta();
+    const double k = std::round((p.theta[j] - p.theta[i] - dth) / kTwoPi);
+    if (k != 0.0) ++wrapped;
+    const double variance = edge.information.inverse()(2, 2);
+    AddDifference<1>(p.unknown[i], p.unknown[j], V1(1.0 / variance), V1(dth + kTwoPi * k),
+                     V1(p.theta[i]), V1(p.theta[j]), upper, rhs);
+  }
+  const Eigen::VectorXd th = SolveSpd(p.free_nodes, 1, upper, rhs, "heading");
+  for (std::size_t i = 0; i < p.unknown.size(); ++i) {
+    if (p.unknown[i] >= 0) p.theta[i] = th[p.unknown[i]];
+  }
+  return wrapped;
+}
+
+/// Step 2: the position least squares at the headings p.theta; writes the free poses.
+void SolvePositions(PoseGraph& graph, const Problem& p) {
+  Triplets upper;
+  upper.reserve(7 * graph.numEdges());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * p.free_nodes);
+  for (std::size_t e = 0; e < graph.numEdges(); ++e) {
+    const Edge& edge = graph.edges()[e];
+    const int i = p.from[e], j = p.to[e];
+    const Eigen::Matrix2d r = Pose2(0.0, 0.0, p.theta[i]).rotation();
+    const Eigen::Matrix2d w = r * edge.information.topLeftCorner<2, 2>() * r.transpose();
+    AddDifference<2>(p.unknown[i], p.unknown[j], w, r * edge.measurement.translation(),
+                     graph.nodes()[i].pose.translation(), graph.nodes()[j].pose.translation(),
+                     upper, rhs);
+  }
+  const Eigen::VectorXd xy = SolveSpd(2 * p.free_nodes, 2, upper, rhs, "position");
+  for (std::size_t i = 0; i < p.unknown.size(); ++i) {
+    const int u = p.unknown[i];
+    if (u >= 0) graph.nodes()[i].pose = Pose2(xy[2 * u], xy[2 * u + 1], p.theta[i]);
+  }
+}
+
+}  // namespace
+
+LagoSummary InitializeLago(PoseGraph& graph) {
+  LagoSummary sum;
+  if (graph.numNodes() == 0) return sum;
+  Problem p = ForestProblem(graph);
+  if (p.free_nodes == 0) return sum;
+  auto t = std::chrono::steady_clock::now();
+  sum.wrapped_edges = SolveHeadings(graph, p);
+  sum.heading_s = Since(t);
+  t = std::chrono::steady_clock::now();
+  SolvePositions(graph, p);
+  sum.position_s = Since(t);
+  return sum;
+}
+
+}  // namespace slam2d
