@@ -69,8 +69,15 @@ void Run(const OptimizeArgs& a) {
   std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s", a.input.c_str(),
               ToString(read.format), graph.numNodes(), graph.numEdges(), ToString(guess.used));
   if (init == InitialGuess::kAuto) {
-    std::printf(" (chi2 of LAGO %.6g, of the %s %.6g)", guess.lago_chi2,
-                read.has_vertices ? "file's guess" : "spanning tree", guess.given_chi2);
+    std::printf(" (chi2 of LAGO %.6g; of the %s %.6g, largest heading residual %.3f rad)",
+                guess.lago_chi2, read.has_vertices ? "file's guess" : "spanning tree",
+                guess.given_chi2, guess.given_max_heading_residual);
+  }
+  std::printf(", %.3f ms", guess.seconds * 1e3);
+  if (guess.lago.heading_s > 0.0) {
+    std::printf(" (LAGO: %d wrapped edges, headings %.3f ms, positions %.3f ms)",
+                guess.lago.wrapped_edges, guess.lago.heading_s * 1e3,
+                guess.lago.position_s * 1e3);
   }
   std::printf("\n");
   if (!a.quiet) {
@@ -117,8 +124,9 @@ void RegisterOptimizeCommand(CLI::App& app) {
                   "robust kernel for loop-closure edges only (overrides --robust for them)");
   cmd->add_option("--init", args->init,
                   "initial guess: file, spanning-tree, lago (Carlone et al. 2014: headings, "
-                  "then positions, by linear least squares) or auto (LAGO when its chi2 is "
-                  "lower than the file's guess, or the spanning tree's without vertices)")
+                  "then positions, by linear least squares) or auto (the file's guess, or "
+                  "the spanning tree's without vertices, unless LAGO's has a lower chi2 or "
+                  "an edge's heading residual exceeds pi/2)")
       ->capture_default_str();
   cmd->add_option("--factor", args->factor, "factorisation: auto (block for pose graphs), block (slam2d's 3x3-block Cholesky), "
                   "simplicial or supernodal (CHOLMOD's)")

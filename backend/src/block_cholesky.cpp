@@ -207,4 +207,10 @@ long BlockCholesky3::nonzeros() const {
   return 6L * nb_ + 9L * (static_cast<long>(l_row_.size()) - nb_);
 }
 
+std::vector<int> BlockCholesky3::column_block_counts() const {
+  std::vector<int> counts(static_cast<std::size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) counts[static_cast<std::size_t>(j)] = l_ptr_[j + 1] - l_ptr_[j];
+  return counts;
+}
+
 }  // namespace slam2d::detail

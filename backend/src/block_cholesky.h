@@ -38,6 +38,8 @@ class BlockCholesky3 {
   int block_columns() const { return nb_; }
   /// Scalar nonzeros of L: 6 per diagonal block, 9 per off-diagonal block.
   long nonzeros() const;
+  /// Blocks in each block column of L, the diagonal block included.
+  std::vector<int> column_block_counts() const;
 
  private:
   using Block = Eigen::Matrix3d;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/backend/initial_guess.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <string>
 
 #include "slam2d/backend/lago.h"
@@ -32,7 +35,19 @@ InitialGuess ParseInitialGuess(std::string_view text) {
   throw Error("'" + std::string(text) + "' is not auto, file, spanning-tree or lago");
 }
 
-InitialGuessChoice InitializeGuess(PoseGraph& graph, InitialGuess how, bool has_poses) {
+double MaxHeadingResidual(const PoseGraph& graph) {
+  double worst = 0.0;
+  for (const Edge& e : graph.edges()) {
+    const double r = graph.node(e.to).pose.theta() - graph.node(e.from).pose.theta() -
+                     e.measurement.theta();
+    worst = std::max(worst, std::abs(NormalizeAngle(r)));
+  }
+  return worst;
+}
+
+namespace {
+
+InitialGuessChoice Initialize(PoseGraph& graph, InitialGuess how, bool has_poses) {
   InitialGuessChoice c;
   c.used = how;
   switch (how) {
@@ -45,7 +60,7 @@ InitialGuessChoice InitializeGuess(PoseGraph& graph, InitialGuess how, bool has_
       c.given_chi2 = Chi2(graph);
       return c;
     case InitialGuess::kLago:
-      c.wrapped_edges = InitializeLago(graph).wrapped_edges;
+      c.lago = InitializeLago(graph);
       c.lago_chi2 = Chi2(graph);
       return c;
     case InitialGuess::kAuto:
@@ -54,13 +69,23 @@ InitialGuessChoice InitializeGuess(PoseGraph& graph, InitialGuess how, bool has_
   c.used = has_poses ? InitialGuess::kGiven : InitialGuess::kSpanningTree;
   if (!has_poses) InitializeSpanningTree(graph);
   c.given_chi2 = Chi2(graph);
+  c.given_max_heading_residual = MaxHeadingResidual(graph);
   PoseGraph lago = graph;
-  c.wrapped_edges = InitializeLago(lago).wrapped_edges;
+  c.lago = InitializeLago(lago);
   c.lago_chi2 = Chi2(lago);
-  if (c.lago_chi2 < c.given_chi2) {
+  if (c.lago_chi2 < c.given_chi2 || c.given_max_heading_residual > kPoorHeadingResidual) {
     graph = std::move(lago);
     c.used = InitialGuess::kLago;
   }
+  return c;
+}
+
+}  // namespace
+
+InitialGuessChoice InitializeGuess(PoseGraph& graph, InitialGuess how, bool has_poses) {
+  const auto t0 = std::chrono::steady_clock::now();
+  InitialGuessChoice c = Initialize(graph, how, has_poses);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return c;
 }
 

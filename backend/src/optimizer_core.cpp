@@ -226,6 +226,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   sum.final_chi2 = s.cost.chi2;
   sum.final_cost = s.cost.robust;
   sum.factor_nonzeros = chol_.factor_nonzeros();
+  sum.factor_flops = chol_.factor_flops();
   sum.supernodal = chol_.supernodal();
   sum.factorization = chol_.method_name();
   sum.total_s = Since(t_start);

@@ -254,6 +254,32 @@ long SparseCholesky::factor_nonzeros() const {
   for (std::size_t j = 0; j < impl_->L->n; ++j) total += colcount[j];
   return total;
 }
+double SparseCholesky::factor_flops() const {
+  const auto squares = [](double top, int columns) {  // sum of c^2, c = top, top - 1, ...
+    double f = 0.0;
+    for (int k = 0; k < columns; ++k) f += (top - k) * (top - k);
+    return f;
+  };
+  double flops = 0.0;
+  if (impl_->use_block) {
+    if (!impl_->block_analysed) return 0.0;
+    for (int count : impl_->block.column_block_counts()) flops += squares(3.0 * count, 3);
+    return flops;
+  }
+  const cholmod_factor* L = impl_->L;
+  if (L == nullptr) return 0.0;
+  if (L->is_super) {
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    for (std::size_t s = 0; s < L->nsuper; ++s) {
+      flops += squares(pi[s + 1] - pi[s], super[s + 1] - super[s]);
+    }
+    return flops;
+  }
+  const int* colcount = static_cast<const int*>(L->nz);
+  for (std::size_t j = 0; j < L->n; ++j) flops += static_cast<double>(colcount[j]) * colcount[j];
+  return flops;
+}
 bool SparseCholesky::supernodal() const { return impl_->L != nullptr && impl_->L->is_super; }
 const char* SparseCholesky::method_name() const {
   if (impl_->use_block) return "block 3x3";

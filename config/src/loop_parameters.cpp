@@ -180,6 +180,13 @@ void AddOptimizerRows(ParameterRows& rows) {
      "the initial damping (see lm_scale_by_diagonal)", 1e-20, 1e6},
     {"optimizer", "lm_max_rejections", At<kOpt, &Opt::lm_max_rejections>, "",
      "Levenberg-Marquardt gives up after this many rejected steps in a row", 1, 1000},
+    {"optimizer", "lm_watchdog_steps", At<kOpt, &Opt::lm_watchdog_steps>, "",
+     "Levenberg-Marquardt first takes undamped steps, kept while one of this many in a row "
+     "brings the cost below the best so far, then damps from the best point (0: damped from "
+     "the start, as the pipeline does: its graphs start from the closed-loop estimate)",
+     0, 1000},
+    {"optimizer", "lm_watchdog_tau", At<kOpt, &Opt::lm_watchdog_tau>, "",
+     "the damping after the watchdog gave up (as lm_tau)", 1e-20, 1e6},
     {"optimizer", "odometry_kernel", KernelOf<EdgeKind::kOdometry>, "",
      "robust kernel on odometry edges, in every optimisation"},
     {"optimizer", "scan_match_kernel", KernelOf<EdgeKind::kScanMatch>, "",

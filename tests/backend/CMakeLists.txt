@@ -8,5 +8,8 @@ slam2d_add_tests(slam2d_backend_tests
   test_posegraph_datasets.cpp
   test_pcg.cpp
   test_block_cholesky.cpp
+  test_lago.cpp
+  test_initial_guess.cpp
+  test_solver_comparison.cpp
 )
 target_link_libraries(slam2d_backend_tests PRIVATE slam2d_backend slam2d_core)

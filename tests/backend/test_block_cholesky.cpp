@@ -149,6 +149,30 @@ TEST(BlockCholesky, HasCholmodsFillOnTheSameOrdering) {
   EXPECT_GT(block.factor_nonzeros(), static_cast<long>(m.values.size()));  // there is fill
 }
 
+// A chain of nb blocks has no fill under any ordering that eliminates from an end (AMD's on a
+// path): nb - 1 block columns of L hold two blocks (scalar column counts 6, 5, 4), the last
+// one (3, 2, 1); the flop count sum |L(:, j)|^2 follows. CHOLMOD's simplicial and the block
+// factorisation count exactly that; the supernodal one more, as it amalgamates supernodes
+// and computes their explicit zeros too.
+TEST(BlockCholesky, CountsTheFactorisationsFlops) {
+  const int nb = 50;
+  std::vector<std::pair<int, int>> chain;
+  for (int k = 0; k + 1 < nb; ++k) chain.emplace_back(k, k + 1);
+  const BlockMatrix m = MakeBlockMatrix(nb, chain, 0.5, 4);
+  const double expected = (nb - 1) * (36.0 + 25.0 + 16.0) + (9.0 + 4.0 + 1.0);
+  for (FactorMethod method :
+       {FactorMethod::kBlock, FactorMethod::kSimplicial, FactorMethod::kSupernodal}) {
+    bool ok = false;
+    const SparseCholesky chol = Factor(m, method, &ok);
+    ASSERT_TRUE(ok);
+    if (method == FactorMethod::kSupernodal) {
+      EXPECT_GT(chol.factor_flops(), expected);
+    } else {
+      EXPECT_DOUBLE_EQ(chol.factor_flops(), expected) << ToString(method);
+    }
+  }
+}
+
 TEST(BlockCholesky, ReportsIndefiniteAndNonFiniteMatricesAndRecovers) {
   BlockMatrix m = MakeBlockMatrix(40, RandomPairs(40, 20, 4), 0.5, 4);
   SparseCholesky chol(FactorMethod::kBlock);

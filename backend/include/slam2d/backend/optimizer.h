@@ -111,6 +111,7 @@ struct OptimizationSummary {
   StopReason stop_reason = StopReason::kMaxIterations;
   int dimension = 0;               ///< number of unknowns
   long factor_nonzeros = 0;        ///< nnz(L)
+  double factor_flops = 0.0;       ///< multiply-adds per factorisation (SparseCholesky)
   bool supernodal = false;
   const char* factorization = "";  ///< SparseCholesky::method_name()
   bool reused_analysis = false;    ///< the symbolic factorisation was reused from before

@@ -66,6 +66,9 @@ class SparseCholesky {
   int analyses() const;
   /// Number of nonzeros in the factor L (0 before the first analysis).
   long factor_nonzeros() const;
+  /// Multiply-adds of one numeric factorisation, sum over the columns j of L of |L(:, j)|^2
+  /// (Davis 2006, sec. 4.6), for GFlop/s figures; 0 before the first analysis.
+  double factor_flops() const;
   bool supernodal() const;
   /// "block 3x3", "CHOLMOD simplicial" or "CHOLMOD supernodal".
   const char* method_name() const;

@@ -148,11 +148,13 @@ struct PipelineConfig {
   OdometryNoise odometry_noise;
   MatchNoiseFloor match_noise;
   LoopClosureOptions loop_closure;
-  /// Each re-optimisation on a loop closure.
+  /// Each re-optimisation on a loop closure (GN); the final optimisation's Levenberg-Marquardt
+  /// starts from these too, damped from the start (no watchdog phase, lm_watchdog_steps 0).
   OptimizerOptions optimizer{.solver = Solver::kGaussNewton,
                              .max_iterations = 6,
                              .relative_chi2_tolerance = 1e-5,
-                             .step_tolerance = 1e-5};
+                             .step_tolerance = 1e-5,
+                             .lm_watchdog_steps = 0};
   int final_iterations = 30;  ///< Levenberg-Marquardt iterations of the final optimisation
 };
 
