@@ -75,8 +75,8 @@ void Run(const OptimizeArgs& a) {
   }
   std::printf(", %.3f ms", guess.seconds * 1e3);
   if (guess.lago.heading_s > 0.0) {
-    std::printf(" (LAGO: %d wrapped edges, headings %.3f ms, positions %.3f ms)",
-                guess.lago.wrapped_edges, guess.lago.heading_s * 1e3,
+    std::printf(" (LAGO: %d wrapped edges, %d heading solves %.3f ms, positions %.3f ms)",
+                guess.lago.wrapped_edges, guess.lago.wrap_rounds, guess.lago.heading_s * 1e3,
                 guess.lago.position_s * 1e3);
   }
   std::printf("\n");

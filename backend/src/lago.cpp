@@ -23,10 +23,9 @@ double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-/// Solves A x = rhs for the symmetric positive-definite A given by upper-triangle triplets
-/// (duplicates summed), `block` unknowns per node.
-Eigen::VectorXd SolveSpd(int n, int block, const Triplets& upper, const Eigen::VectorXd& rhs,
-                         const char* what) {
+/// Factorises the symmetric positive-definite A given by upper-triangle triplets (duplicates
+/// summed), `block` unknowns per node.
+SparseCholesky FactorSpd(int n, int block, const Triplets& upper, const char* what) {
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> a(n, n);
   a.setFromTriplets(upper.begin(), upper.end());
   a.makeCompressed();
@@ -38,8 +37,13 @@ Eigen::VectorXd SolveSpd(int n, int block, const Triplets& upper, const Eigen::V
   if (!chol.Factorize()) {
     throw Error(std::string("LAGO: the ") + what + " system is singular");
   }
-  Eigen::VectorXd x(n);
-  chol.Solve({rhs.data(), static_cast<std::size_t>(n)}, {x.data(), static_cast<std::size_t>(n)});
+  return chol;
+}
+
+Eigen::VectorXd Solve(SparseCholesky& chol, const Eigen::VectorXd& rhs) {
+  Eigen::VectorXd x(rhs.size());
+  const auto n = static_cast<std::size_t>(rhs.size());
+  chol.Solve({rhs.data(), n}, {x.data(), n});
   return x;
 }
 
@@ -110,25 +114,47 @@ Problem ForestProblem(const PoseGraph& graph) {
 }
 
 /// Step 1: the wrap-resolved heading least squares; overwrites p.theta of the free nodes.
-int SolveHeadings(const PoseGraph& graph, Problem& p) {
+/// The wraps come from the forest's headings first, then again from each solution's, until
+/// they no longer change (at most kWrapRounds solves): the least-squares headings average
+/// over every loop, the forest's sum the noise of a path. The matrix does not depend on the
+/// wraps: one factorisation, one solve per round.
+int SolveHeadings(const PoseGraph& graph, Problem& p, int& rounds) {
+  constexpr int kWrapRounds = 10;
+  const std::size_t m = graph.numEdges();
   using V1 = Eigen::Matrix<double, 1, 1>;
   Triplets upper;
-  upper.reserve(3 * graph.numEdges());
+  upper.reserve(3 * m);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p.free_nodes);
-  int wrapped = 0;
-  for (std::size_t e = 0; e < graph.numEdges(); ++e) {
-    const Edge& edge = graph.edges()[e];
-    const int i = p.from[e], j = p.to[e];
-    const double dth = edge.measurement.theta();
-    const double k = std::round((p.theta[j] - p.theta[i] - dth) / kTwoPi);
-    if (k != 0.0) ++wrapped;
-    const double variance = edge.information.inverse()(2, 2);
-    AddDifference<1>(p.unknown[i], p.unknown[j], V1(1.0 / variance), V1(dth + kTwoPi * k),
-                     V1(p.theta[i]), V1(p.theta[j]), upper, rhs);
+  std::vector<double> w(m), k(m, std::nan(""));
+  for (std::size_t e = 0; e < m; ++e) {
+    w[e] = 1.0 / graph.edges()[e].information.inverse()(2, 2);
+    AddDifference<1>(p.unknown[p.from[e]], p.unknown[p.to[e]], V1(w[e]), V1(0.0), V1(0.0),
+                     V1(0.0), upper, rhs);
   }
-  const Eigen::VectorXd th = SolveSpd(p.free_nodes, 1, upper, rhs, "heading");
-  for (std::size_t i = 0; i < p.unknown.size(); ++i) {
-    if (p.unknown[i] >= 0) p.theta[i] = th[p.unknown[i]];
+  SparseCholesky chol = FactorSpd(p.free_nodes, 1, upper, "heading");
+  int wrapped = 0;
+  for (rounds = 0; rounds < kWrapRounds; ++rounds) {
+    bool changed = false;
+    wrapped = 0;
+    rhs.setZero();
+    for (std::size_t e = 0; e < m; ++e) {
+      const int i = p.from[e], j = p.to[e], ui = p.unknown[i], uj = p.unknown[j];
+      const double dth = graph.edges()[e].measurement.theta();
+      const double ke = std::round((p.theta[j] - p.theta[i] - dth) / kTwoPi);
+      changed = changed || ke != k[e];
+      k[e] = ke;
+      wrapped += ke != 0.0;
+      double c = dth + kTwoPi * ke;  // th_j - th_i should be c; held ends move into c
+      if (ui < 0) c += p.theta[i];
+      if (uj < 0) c -= p.theta[j];
+      if (ui >= 0) rhs[ui] -= w[e] * c;
+      if (uj >= 0) rhs[uj] += w[e] * c;
+    }
+    if (!changed) break;
+    const Eigen::VectorXd th = Solve(chol, rhs);
+    for (std::size_t i = 0; i < p.unknown.size(); ++i) {
+      if (p.unknown[i] >= 0) p.theta[i] = th[p.unknown[i]];
+    }
   }
   return wrapped;
 }
@@ -147,7 +173,8 @@ void SolvePositions(PoseGraph& graph, const Problem& p) {
                      graph.nodes()[i].pose.translation(), graph.nodes()[j].pose.translation(),
                      upper, rhs);
   }
-  const Eigen::VectorXd xy = SolveSpd(2 * p.free_nodes, 2, upper, rhs, "position");
+  SparseCholesky chol = FactorSpd(2 * p.free_nodes, 2, upper, "position");
+  const Eigen::VectorXd xy = Solve(chol, rhs);
   for (std::size_t i = 0; i < p.unknown.size(); ++i) {
     const int u = p.unknown[i];
     if (u >= 0) graph.nodes()[i].pose = Pose2(xy[2 * u], xy[2 * u + 1], p.theta[i]);
@@ -162,7 +189,7 @@ LagoSummary InitializeLago(PoseGraph& graph) {
   Problem p = ForestProblem(graph);
   if (p.free_nodes == 0) return sum;
   auto t = std::chrono::steady_clock::now();
-  sum.wrapped_edges = SolveHeadings(graph, p);
+  sum.wrapped_edges = SolveHeadings(graph, p, sum.wrap_rounds);
   sum.heading_s = Since(t);
   t = std::chrono::steady_clock::now();
   SolvePositions(graph, p);

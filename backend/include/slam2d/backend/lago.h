@@ -8,6 +8,7 @@ namespace slam2d {
 
 struct LagoSummary {
   int wrapped_edges = 0;  ///< edges whose heading measurement was shifted by 2 pi k, k != 0
+  int wrap_rounds = 0;    ///< heading solves until the wraps settled (step 1)
   double heading_s = 0.0, position_s = 0.0;  ///< time of the two solves (s)
 };
 
@@ -19,6 +20,10 @@ struct LagoSummary {
 ///    forest's heading difference, k_ij = round((th_j - th_i - dtheta_ij) / 2 pi) (0 on the
 ///    forest's own edges), and the headings solve
 ///      min sum_ij w_ij (th_j - th_i - dtheta_ij - 2 pi k_ij)^2,  w_ij = 1 / (Omega_ij^-1)_33.
+///    The k_ij are then taken again from the solution's headings, and the headings solved
+///    again, until the k_ij no longer change (at most 10 solves of one factorisation), a
+///    guard against forest paths long enough for their summed noise to reach pi; on the
+///    shared graphs and the generated ones the first solve's wraps already are a fixed point.
 /// 2. Positions, with the headings held: min sum_ij |R(th_i)^T (t_j - t_i) - dt_ij|^2 weighted
 ///    by the translation block of Omega_ij (the information of dt_ij given the heading).
 /// Both are sparse linear systems (CHOLMOD). The roots of the forest (the fixed nodes, or the
