@@ -159,22 +159,59 @@ int SolveHeadings(const PoseGraph& graph, Problem& p, int& rounds) {
   return wrapped;
 }
 
-/// Step 2: the position least squares at the headings p.theta; writes the free poses.
+/// Every edge's translation information a multiple of the identity (city10000, M3500, the
+/// generated worlds): rotating it changes nothing, so x and y decouple.
+bool IsotropicTranslations(const PoseGraph& graph) {
+  for (const Edge& e : graph.edges()) {
+    const Eigen::Matrix3d& m = e.information;
+    if (m(0, 1) != 0.0 || m(0, 0) != m(1, 1)) return false;
+  }
+  return true;
+}
+
+/// Step 2: the position least squares at the headings p.theta; writes the free poses. With
+/// isotropic translation information, one scalar Laplacian (the heading system's pattern)
+/// serves x and y; otherwise one system of 2x2 blocks R_i Omega_tt R_i^T.
 void SolvePositions(PoseGraph& graph, const Problem& p) {
+  const bool isotropic = IsotropicTranslations(graph);
+  const int b = isotropic ? 1 : 2;
   Triplets upper;
-  upper.reserve(7 * graph.numEdges());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * p.free_nodes);
+  upper.reserve((isotropic ? 3 : 7) * graph.numEdges());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * p.free_nodes);  // isotropic: x, then y
+  Eigen::VectorXd ry = Eigen::VectorXd::Zero(isotropic ? p.free_nodes : 0);
   for (std::size_t e = 0; e < graph.numEdges(); ++e) {
     const Edge& edge = graph.edges()[e];
     const int i = p.from[e], j = p.to[e];
     const Eigen::Matrix2d r = Pose2(0.0, 0.0, p.theta[i]).rotation();
-    const Eigen::Matrix2d w = r * edge.information.topLeftCorner<2, 2>() * r.transpose();
-    AddDifference<2>(p.unknown[i], p.unknown[j], w, r * edge.measurement.translation(),
-                     graph.nodes()[i].pose.translation(), graph.nodes()[j].pose.translation(),
-                     upper, rhs);
+    const Eigen::Vector2d m = r * edge.measurement.translation();
+    const Eigen::Vector2d ti = graph.nodes()[i].pose.translation();
+    const Eigen::Vector2d tj = graph.nodes()[j].pose.translation();
+    if (!isotropic) {
+      const Eigen::Matrix2d w = r * edge.information.topLeftCorner<2, 2>() * r.transpose();
+      AddDifference<2>(p.unknown[i], p.unknown[j], w, m, ti, tj, upper, rhs);
+      continue;
+    }
+    using V1 = Eigen::Matrix<double, 1, 1>;
+    const double w = edge.information(0, 0);
+    AddDifference<1>(p.unknown[i], p.unknown[j], V1(w), V1(m.x()), V1(ti.x()), V1(tj.x()), upper,
+                     rhs);
+    // y has x's matrix: only its right-hand side.
+    const int ui = p.unknown[i], uj = p.unknown[j];
+    double c = m.y();
+    if (ui < 0) c += ti.y();
+    if (uj < 0) c -= tj.y();
+    if (ui >= 0) ry[ui] -= w * c;
+    if (uj >= 0) ry[uj] += w * c;
   }
-  SparseCholesky chol = FactorSpd(2 * p.free_nodes, 2, upper, "position");
-  const Eigen::VectorXd xy = Solve(chol, rhs);
+  const int n = b * p.free_nodes;
+  SparseCholesky chol = FactorSpd(n, b, upper, "position");
+  Eigen::VectorXd xy(2 * p.free_nodes);
+  if (isotropic) {
+    const Eigen::VectorXd x = Solve(chol, rhs.head(n)), y = Solve(chol, ry);
+    for (int u = 0; u < p.free_nodes; ++u) xy[2 * u] = x[u], xy[2 * u + 1] = y[u];
+  } else {
+    xy = Solve(chol, rhs);
+  }
   for (std::size_t i = 0; i < p.unknown.size(); ++i) {
     const int u = p.unknown[i];
     if (u >= 0) graph.nodes()[i].pose = Pose2(xy[2 * u], xy[2 * u + 1], p.theta[i]);

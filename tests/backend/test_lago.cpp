@@ -118,6 +118,23 @@ TEST(Lago, MatchesTheBestOfAllWrapAssignments) {
   }
 }
 
+// Isotropic translation information takes LAGO's scalar path for the positions (x and y
+// decoupled): the same answer as the dense solve at LAGO's headings.
+TEST(Lago, IsotropicPositionsMatchTheDenseSolve) {
+  std::mt19937 rng(12);
+  PoseGraph g = testing::MakeSquareLaps(3, 4, &rng, 0.05);
+  for (Edge& e : g.edges()) e.information = Eigen::Vector3d(80.0, 80.0, 400.0).asDiagonal();
+  PoseGraph lago = g;
+  InitializeLago(lago);
+  std::vector<double> th;
+  for (const Node& n : lago.nodes()) th.push_back(n.pose.theta());
+  const Eigen::MatrixXd t = DensePositions(g, th);
+  for (std::size_t i = 0; i < g.numNodes(); ++i) {
+    const Eigen::Vector2d want = t.row(static_cast<Eigen::Index>(i)).transpose();
+    EXPECT_LT((lago.nodes()[i].pose.translation() - want).norm(), 1e-8) << "node " << i;
+  }
+}
+
 // Exact measurements: LAGO's two linear steps give the ground truth itself (chi2 = 0).
 TEST(Lago, ExactMeasurementsGiveTheTruth) {
   const PoseGraph truth = testing::MakeSquareLaps(2, 5, nullptr, 0.0);
