@@ -38,8 +38,8 @@ InitialGuess ParseInitialGuess(std::string_view text) {
 double MaxHeadingResidual(const PoseGraph& graph) {
   double worst = 0.0;
   for (const Edge& e : graph.edges()) {
-    const double r = graph.node(e.to).pose.theta() - graph.node(e.from).pose.theta() -
-                     e.measurement.theta();
+    const double r =
+        graph.node(e.to).pose.theta() - graph.node(e.from).pose.theta() - e.measurement.theta();
     worst = std::max(worst, std::abs(NormalizeAngle(r)));
   }
   return worst;

@@ -31,8 +31,8 @@ SparseCholesky FactorSpd(int n, int block, const Triplets& upper, const char* wh
   a.makeCompressed();
   const auto nnz = static_cast<std::size_t>(a.nonZeros());
   SparseCholesky chol(FactorMethod::kSimplicial);
-  chol.SetPattern(n, {a.outerIndexPtr(), static_cast<std::size_t>(n) + 1},
-                  {a.innerIndexPtr(), nnz}, block);
+  chol.SetPattern(n, {a.outerIndexPtr(), static_cast<std::size_t>(n) + 1}, {a.innerIndexPtr(), nnz},
+                  block);
   std::copy(a.valuePtr(), a.valuePtr() + nnz, chol.values().begin());
   if (!chol.Factorize()) {
     throw Error(std::string("LAGO: the ") + what + " system is singular");
@@ -77,10 +77,10 @@ void AddDifference(int ui, int uj, const Eigen::Matrix<double, B, B>& w,
 }
 
 struct Problem {
-  std::vector<int> unknown;    // per node index: its unknown, or -1 for a root (held)
+  std::vector<int> unknown;  // per node index: its unknown, or -1 for a root (held)
   int free_nodes = 0;
-  std::vector<int> from, to;   // per edge: node indices of its ends
-  std::vector<double> theta;   // per node index: heading (unwrapped)
+  std::vector<int> from, to;  // per edge: node indices of its ends
+  std::vector<double> theta;  // per node index: heading (unwrapped)
 };
 
 /// The unknowns, the edges' ends and the headings summed along the forest without wrapping.
@@ -128,8 +128,8 @@ int SolveHeadings(const PoseGraph& graph, Problem& p, int& rounds) {
   std::vector<double> w(m), k(m, std::nan(""));
   for (std::size_t e = 0; e < m; ++e) {
     w[e] = 1.0 / graph.edges()[e].information.inverse()(2, 2);
-    AddDifference<1>(p.unknown[p.from[e]], p.unknown[p.to[e]], V1(w[e]), V1(0.0), V1(0.0),
-                     V1(0.0), upper, rhs);
+    AddDifference<1>(p.unknown[p.from[e]], p.unknown[p.to[e]], V1(w[e]), V1(0.0), V1(0.0), V1(0.0),
+                     upper, rhs);
   }
   SparseCholesky chol = FactorSpd(p.free_nodes, 1, upper, "heading");
   int wrapped = 0;

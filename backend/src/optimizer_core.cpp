@@ -72,10 +72,10 @@ struct RunState {
   bool prefilled = false;  // `fill` already holds H and b at the current poses
   int rejections = 0;
   double last_accepted_step = std::numeric_limits<double>::infinity();
-  bool watchdog = false;        // LM: undamped steps, checked against `best` (see options)
-  int above_best = 0;           // watchdog: steps in a row kept above the best cost
-  Cost best;                    // watchdog: the lowest cost so far (its poses: best_)
-  bool start_damping = false;   // the watchdog gave up: set lambda at the next linearisation
+  bool watchdog = false;       // LM: undamped steps, checked against `best` (see options)
+  int above_best = 0;          // watchdog: steps in a row kept above the best cost
+  Cost best;                   // watchdog: the lowest cost so far (its poses: best_)
+  bool start_damping = false;  // the watchdog gave up: set lambda at the next linearisation
 };
 
 namespace {
@@ -325,8 +325,8 @@ void OptimizerCore::TakeStep(PoseGraph& graph, const OptimizerOptions& options, 
   TestConvergence(options, st, rel, sum);
 }
 
-void OptimizerCore::TakeWatchdogStep(PoseGraph& graph, const OptimizerOptions& options,
-                                     RunState& s, IterationStats& st, OptimizationSummary& sum) {
+void OptimizerCore::TakeWatchdogStep(PoseGraph& graph, const OptimizerOptions& options, RunState& s,
+                                     IterationStats& st, OptimizationSummary& sum) {
   st.step_norm = dx_.cwiseAbs().maxCoeff();
   if (!std::isfinite(st.step_norm)) throw Error("the linear solve produced a non-finite step");
   ApplyStep(graph, dx_, 1.0);

@@ -73,8 +73,8 @@ void InitializeSpanningTree(PoseGraph& graph) {
     const Edge& edge = graph.edges()[e];
     const std::size_t parent = detail::OtherEnd(graph, e, i);
     const Pose2 xp = graph.nodes()[parent].pose;
-    graph.nodes()[i].pose =
-        graph.IndexOf(edge.from) == parent ? xp * edge.measurement : xp * edge.measurement.inverse();
+    graph.nodes()[i].pose = graph.IndexOf(edge.from) == parent ? xp * edge.measurement
+                                                               : xp * edge.measurement.inverse();
   }
 }
 

@@ -68,11 +68,12 @@ void PrintRow(const Row& r, double reference_chi2, double peak_mb) {
   const double per_factor = s.factorizations > 0 ? s.factor_s / s.factorizations : 0.0;
   const double gflops = per_factor > 0.0 ? s.factor_flops / per_factor * 1e-9 : 0.0;
   std::printf(
-      "| %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.1f M | %.2f | %.2f | %.6g | %.6g%s | %.0f |\n",
+      "| %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.1f M | %.2f | %.2f | %.6g | %.6g%s | %.0f "
+      "|\n",
       r.poses, r.init.c_str(), s.iterations, r.guess_s + s.total_s, r.guess_s,
-      s.iterations > 0 ? (s.total_s - s.setup_s - s.analysis_s) / s.iterations : 0.0,
-      per_factor, s.factor_nonzeros * 1e-6, s.factor_flops * 1e-9, gflops, s.final_chi2,
-      reference_chi2, s.converged ? "" : " (not conv.)", peak_mb);
+      s.iterations > 0 ? (s.total_s - s.setup_s - s.analysis_s) / s.iterations : 0.0, per_factor,
+      s.factor_nonzeros * 1e-6, s.factor_flops * 1e-9, gflops, s.final_chi2, reference_chi2,
+      s.converged ? "" : " (not conv.)", peak_mb);
   std::fflush(stdout);
 }
 
@@ -94,18 +95,22 @@ int Main(int argc, char** argv) {
   std::uint32_t seed = 1;
   for (int i = 1; i < argc; ++i) {
     const bool more = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--poses") && more) sizes = argv[++i];
-    else if (!std::strcmp(argv[i], "--inits") && more) inits = argv[++i];
-    else if (!std::strcmp(argv[i], "--seed") && more) seed = std::strtoul(argv[++i], nullptr, 10);
+    if (!std::strcmp(argv[i], "--poses") && more)
+      sizes = argv[++i];
+    else if (!std::strcmp(argv[i], "--inits") && more)
+      inits = argv[++i];
+    else if (!std::strcmp(argv[i], "--seed") && more)
+      seed = std::strtoul(argv[++i], nullptr, 10);
     else {
       std::fprintf(stderr, "usage: %s [--poses N,N..] [--inits truth,file,lago] [--seed S]\n",
                    argv[0]);
       return 2;
     }
   }
-  std::printf("| poses | start | GN iterations | total s | guess s | s / iteration | "
-              "s / factorisation | nnz(L) | GFlop per factorisation | GFlop/s | final χ² | "
-              "χ² from the truth | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| poses | start | GN iterations | total s | guess s | s / iteration | "
+      "s / factorisation | nnz(L) | GFlop per factorisation | GFlop/s | final χ² | "
+      "χ² from the truth | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<double> n, factor_time, lago_total;
   for (const std::string& size : Split(sizes)) {
     bench::ManhattanOptions o;
@@ -125,9 +130,10 @@ int Main(int argc, char** argv) {
     }
   }
   if (n.size() >= 2) {
-    std::printf("\ngrowth exponent (time ~ N^k, least squares over the sizes): factorisation "
-                "k = %.2f, LAGO + GN to convergence k = %.2f\n",
-                Exponent(n, factor_time), Exponent(n, lago_total));
+    std::printf(
+        "\ngrowth exponent (time ~ N^k, least squares over the sizes): factorisation "
+        "k = %.2f, LAGO + GN to convergence k = %.2f\n",
+        Exponent(n, factor_time), Exponent(n, lago_total));
   }
   return 0;
 }

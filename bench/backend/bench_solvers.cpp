@@ -86,16 +86,20 @@ int Main(int argc, char** argv) {
   if (const char* env = std::getenv("SLAM2D_SHARED_DATA")) data = env;
   for (int i = 1; i < argc; ++i) {
     const bool more = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--repeats") && more) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--only") && more) only = argv[++i];
-    else if (!std::strcmp(argv[i], "--data") && more) data = argv[++i];
+    if (!std::strcmp(argv[i], "--repeats") && more)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && more)
+      only = argv[++i];
+    else if (!std::strcmp(argv[i], "--data") && more)
+      data = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s [--repeats N] [--only SUBSTRING] [--data DIR]\n", argv[0]);
       return 2;
     }
   }
-  std::printf("| graph | reference χ² | GN, file | LM, file | LM / GN time | GN, LAGO | "
-              "LM, LAGO |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| graph | reference χ² | GN, file | LM, file | LM / GN time | GN, LAGO | "
+      "LM, LAGO |\n|---|---|---|---|---|---|---|\n");
   for (const Dataset& d : kDatasets) {
     if (!only.empty() && std::string(d.file).find(only) == std::string::npos) continue;
     const std::filesystem::path path = data / "posegraphs" / d.file;
@@ -105,7 +109,8 @@ int Main(int argc, char** argv) {
     }
     const GraphReadResult read = ReadGraph(path.string());
     // An edges-only file has no guess of its own: the spanning tree stands for it.
-    const InitialGuess file = read.has_vertices ? InitialGuess::kGiven : InitialGuess::kSpanningTree;
+    const InitialGuess file =
+        read.has_vertices ? InitialGuess::kGiven : InitialGuess::kSpanningTree;
     const Cell gn = Time(read, file, Solver::kGaussNewton, repeats);
     const Cell lm = Time(read, file, Solver::kLevenbergMarquardt, repeats);
     const Cell gn_lago = Time(read, InitialGuess::kLago, Solver::kGaussNewton, repeats);

@@ -20,11 +20,16 @@ int Main(int argc, char** argv) {
   std::string out, truth;
   for (int i = 1; i < argc; ++i) {
     const bool more = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--poses") && more) o.poses = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--seed") && more) o.seed = std::strtoul(argv[++i], nullptr, 10);
-    else if (!std::strcmp(argv[i], "-o") && more) out = argv[++i];
-    else if (!std::strcmp(argv[i], "--truth") && more) truth = argv[++i];
-    else out.clear(), i = argc;
+    if (!std::strcmp(argv[i], "--poses") && more)
+      o.poses = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && more)
+      o.seed = std::strtoul(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "-o") && more)
+      out = argv[++i];
+    else if (!std::strcmp(argv[i], "--truth") && more)
+      truth = argv[++i];
+    else
+      out.clear(), i = argc;
   }
   if (out.empty() || o.poses < 2) {
     std::fprintf(stderr, "usage: %s --poses N (>= 2) [--seed S] -o OUT.g2o [--truth T.g2o]\n",

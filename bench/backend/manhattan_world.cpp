@@ -14,13 +14,14 @@ const int kDy[4] = {0, 1, 0, -1};
 
 /// The next heading (0..3, quarter turns) at place (x, y): a random turn now and then, and
 /// never off the grid.
-int NextHeading(int x, int y, int heading, int side, double turn_probability,
-                std::mt19937& rng) {
+int NextHeading(int x, int y, int heading, int side, double turn_probability, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double r = u(rng);
   int h = heading;
-  if (r < 0.5 * turn_probability) h = (heading + 1) % 4;
-  else if (r < turn_probability) h = (heading + 3) % 4;
+  if (r < 0.5 * turn_probability)
+    h = (heading + 1) % 4;
+  else if (r < turn_probability)
+    h = (heading + 3) % 4;
   auto inside = [&](int d) {
     const int nx = x + kDx[d], ny = y + kDy[d];
     return nx >= 0 && ny >= 0 && nx < side && ny < side;
@@ -76,8 +77,8 @@ ManhattanGraph MakeManhattanWorld(const ManhattanOptions& o) {
     if (!seen.empty() && seen.back() < k - 1 && u(rng) < o.closure_probability) {
       const int recent = std::min<int>(o.max_recent_visits, static_cast<int>(seen.size()));
       const int pick = seen[seen.size() - 1 - static_cast<std::size_t>(rng() % recent)];
-      out.graph.AddEdge(Edge{NodeId(pick), NodeId(k), measure(pick, k), info,
-                             EdgeKind::kLoopClosure});
+      out.graph.AddEdge(
+          Edge{NodeId(pick), NodeId(k), measure(pick, k), info, EdgeKind::kLoopClosure});
     }
     seen.push_back(k);
   }

@@ -29,8 +29,8 @@ struct ManhattanOptions {
 };
 
 struct ManhattanGraph {
-  PoseGraph graph;          ///< poses: the odometry composed from node 0 (the usual guess)
-  std::vector<Pose2> truth; ///< the true poses, by node index
+  PoseGraph graph;           ///< poses: the odometry composed from node 0 (the usual guess)
+  std::vector<Pose2> truth;  ///< the true poses, by node index
 };
 
 /// The grid's robot walk, its odometry and loop-closure edges. Node 0 is at the origin.

@@ -31,8 +31,14 @@ double DenseHeadings(const PoseGraph& g, const std::vector<double>& k, std::vect
     const int i = static_cast<int>(edge.from.value), j = static_cast<int>(edge.to.value);
     const double s = 1.0 / std::sqrt(edge.information.inverse()(2, 2));
     c[e] = s * (edge.measurement.theta() + kTwoPi * k[static_cast<std::size_t>(e)]);
-    if (i > 0) a(e, i - 1) -= s; else c[e] += s * g.nodes()[0].pose.theta();
-    if (j > 0) a(e, j - 1) += s; else c[e] -= s * g.nodes()[0].pose.theta();
+    if (i > 0)
+      a(e, i - 1) -= s;
+    else
+      c[e] += s * g.nodes()[0].pose.theta();
+    if (j > 0)
+      a(e, j - 1) += s;
+    else
+      c[e] -= s * g.nodes()[0].pose.theta();
   }
   const Eigen::VectorXd x = a.householderQr().solve(c);
   th.assign(static_cast<std::size_t>(n), g.nodes()[0].pose.theta());
@@ -55,8 +61,14 @@ Eigen::MatrixXd DensePositions(const PoseGraph& g, const std::vector<double>& th
     const Eigen::Matrix2d rt = Pose2(0, 0, th[static_cast<std::size_t>(i)]).rotation().transpose();
     c.segment<2>(2 * e) = u * edge.measurement.translation();
     const Eigen::Vector2d t0 = g.nodes()[0].pose.translation();
-    if (i > 0) a.block<2, 2>(2 * e, 2 * (i - 1)) -= u * rt; else c.segment<2>(2 * e) += u * rt * t0;
-    if (j > 0) a.block<2, 2>(2 * e, 2 * (j - 1)) += u * rt; else c.segment<2>(2 * e) -= u * rt * t0;
+    if (i > 0)
+      a.block<2, 2>(2 * e, 2 * (i - 1)) -= u * rt;
+    else
+      c.segment<2>(2 * e) += u * rt * t0;
+    if (j > 0)
+      a.block<2, 2>(2 * e, 2 * (j - 1)) += u * rt;
+    else
+      c.segment<2>(2 * e) -= u * rt * t0;
   }
   const Eigen::VectorXd x = a.householderQr().solve(c);
   Eigen::MatrixXd t(n, 2);

@@ -99,8 +99,8 @@ TEST_P(SharedGraph, GaussNewtonFromLagoReachesTheReference) {
   PoseGraph automatic;
   if (Load(InitialGuess::kAuto, automatic) == InitialGuess::kLago) return;
   const OptimizationSummary from_auto = Run(automatic, Solver::kGaussNewton);
-  std::cout << "[ GN auto  ] " << GetParam().file << ": chi2 " << from_auto.initial_chi2
-            << " -> " << from_auto.final_chi2 << " in " << from_auto.iterations << " iterations\n";
+  std::cout << "[ GN auto  ] " << GetParam().file << ": chi2 " << from_auto.initial_chi2 << " -> "
+            << from_auto.final_chi2 << " in " << from_auto.iterations << " iterations\n";
   EXPECT_TRUE(Reaches(from_auto.final_chi2, GetParam().reference_chi2)) << from_auto.final_chi2;
 }
 

@@ -23,9 +23,9 @@ struct InitialGuessChoice {
   double given_chi2 = 0.0;  ///< chi2 of the given poses (kAuto: or of the spanning tree)
   /// max over edges of |wrap(th_j - th_i - dtheta_ij)| at the given poses (rad)
   double given_max_heading_residual = 0.0;
-  double lago_chi2 = 0.0;   ///< chi2 of LAGO's guess (kAuto and kLago only)
-  LagoSummary lago;         ///< kAuto and kLago: wrapped edges, time of the two solves
-  double seconds = 0.0;     ///< time to build and score the guesses
+  double lago_chi2 = 0.0;  ///< chi2 of LAGO's guess (kAuto and kLago only)
+  LagoSummary lago;        ///< kAuto and kLago: wrapped edges, time of the two solves
+  double seconds = 0.0;    ///< time to build and score the guesses
 };
 
 /// Largest heading residual |wrap(th_j - th_i - dtheta_ij)| over the edges at the current
