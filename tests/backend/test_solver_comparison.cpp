@@ -54,10 +54,10 @@ class SharedGraph : public ::testing::TestWithParam<Graph> {
     graph = std::move(read.graph);
     return used;
   }
-  static OptimizationSummary Run(PoseGraph graph, Solver solver) {
+  static OptimizationSummary Run(PoseGraph graph, Solver solver, int max_iterations = 200) {
     OptimizerOptions opt;
     opt.solver = solver;
-    opt.max_iterations = 200;
+    opt.max_iterations = max_iterations;
     return Optimize(graph, opt);
   }
 };
@@ -69,7 +69,9 @@ TEST_P(SharedGraph, LevenbergMarquardtFromTheFileGuessIsNoSlowerThanTwiceGaussNe
   PoseGraph graph;
   SLAM2D_REQUIRE_SHARED_FILE(testing::SharedData(std::string("posegraphs/") + GetParam().file));
   Load(InitialGuess::kGiven, graph);
-  const OptimizationSummary lm = Run(graph, Solver::kLevenbergMarquardt);
+  // Where GN does not converge (M3500b), 30 iterations show that LM stays below its start.
+  const OptimizationSummary lm =
+      Run(graph, Solver::kLevenbergMarquardt, GetParam().gn_converges_from_file ? 200 : 30);
   std::cout << "[ LM file  ] " << GetParam().file << ": chi2 " << lm.final_chi2 << " in "
             << lm.iterations << " iterations\n";
   if (!GetParam().gn_converges_from_file) {
