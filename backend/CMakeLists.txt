@@ -7,9 +7,12 @@ add_library(slam2d_backend STATIC
   src/factor_method.cpp
   src/graph_check.cpp
   src/incremental_optimizer.cpp
+  src/initial_guess.cpp
+  src/lago.cpp
   src/normal_equations.cpp
   src/optimizer.cpp
   src/optimizer_core.cpp
+  src/optimizer_marginals.cpp
   src/pcg.cpp
   src/permuted_pattern.cpp
   src/robust_kernel.cpp
