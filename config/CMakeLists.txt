@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(slam2d_config STATIC
   src/enum_names.cpp
   src/loop_parameters.cpp
+  src/map_consistency_parameters.cpp
   src/parameter_value.cpp
   src/pipeline_config_yaml.cpp
   src/pipeline_parameters.cpp

@@ -6,6 +6,7 @@ add_library(slam2d_pipeline STATIC
   src/local_map.cpp
   src/loop_closer.cpp
   src/loop_match.cpp
+  src/map_consistency.cpp
   src/motion_model.cpp
   src/refiner.cpp
   src/slam_pipeline.cpp

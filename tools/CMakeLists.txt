@@ -21,4 +21,9 @@ foreach(lib slam2d_frontend slam2d_backend slam2d_sim slam2d_pipeline slam2d_con
     target_link_libraries(slam2d PRIVATE ${lib})
   endif()
 endforeach()
+# The map's check of itself (run, eval --map-check) needs the pipeline and its config table.
+if(TARGET slam2d_pipeline AND TARGET slam2d_config)
+  target_sources(slam2d PRIVATE map_check.cpp)
+  target_compile_definitions(slam2d PRIVATE SLAM2D_HAVE_MAP_CHECK=1)
+endif()
 slam2d_warnings(slam2d)

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "map_check.h"
 #include "progress.h"
 #include "run_outputs.h"
 #include "slam2d/config/pipeline_config_yaml.h"
@@ -120,6 +121,7 @@ double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
   mo.resolution = a.resolution;
   mo.keyframes_only = a.map_keyframes_only;
   mo.max_range = config.preprocess.max_range;
+  mo.map_consistency_png = config.map_consistency.enabled;
   WriteRunMaps(out.string(), pipeline, scans, trajectory, mo);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -171,6 +173,13 @@ void Run(const RunArgs& a) {
   report.map_s = WriteEstimates(a, config, pipeline, scans);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.peak_memory_mb = PeakMemoryMb();
+  if (config.map_consistency.enabled) {
+    report.map_consistency = &pipeline.map_consistency();
+    for (const Node& n : pipeline.graph().nodes()) report.keyframe_stamps.push_back(n.timestamp);
+    for (const std::string& w : MapConsistencyWarnings(pipeline.map_consistency())) {
+      std::cerr << "slam2d: warning: " << w << "\n";
+    }
+  }
   WriteRunReport((std::filesystem::path(a.out) / "report.json").string(), pipeline.stats(), report);
   PrintSummary(a, pipeline.stats(), report);
   if (report.partial) throw CLI::RuntimeError(130);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "map_check.h"
 #include "slam2d/config/stats_fields.h"
 #include "slam2d/core/atomic_file.h"
 #include "slam2d/core/map_image.h"
@@ -60,11 +61,20 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
   MapPngOptions png;
   png.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
   WriteMapPng((out / "map.png").string(), map, path, loops, png);
+  if (options.map_consistency_png) {
+    WriteMapConsistencyPng((out / "map_consistency.png").string(), map,
+                           pipeline.map_consistency());
+  }
 }
 
 std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run) {
   std::vector<std::string> warnings = stats.warnings;
   if (run.bad_lines > 0) warnings.push_back(std::to_string(run.bad_lines) + " bad lines skipped");
+  if (run.map_consistency != nullptr) {
+    for (std::string& w : MapConsistencyWarnings(*run.map_consistency)) {
+      warnings.push_back(std::move(w));
+    }
+  }
   return warnings;
 }
 
@@ -100,6 +110,9 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
   j["peak_memory_mb"] = run.peak_memory_mb;
   j["input_issues"]["bad_lines_skipped"] = run.bad_lines;
   j["input_issues"]["examples"] = run.bad_examples;
+  if (run.map_consistency != nullptr) {
+    j["map_consistency"] = MapConsistencyJson(*run.map_consistency, run.keyframe_stamps);
+  }
   j["warnings"] = RunWarnings(s, run);
   WriteFileAtomically(path, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 }

@@ -9,6 +9,7 @@
 
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/trajectory.h"
+#include "slam2d/pipeline/map_consistency.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 
 namespace slam2d::tools {
@@ -17,10 +18,12 @@ struct MapOutputOptions {
   double resolution = 0.05;     ///< m per cell
   bool keyframes_only = false;  ///< map keyframe scans only (default: every scan)
   double max_range = 30.0;      ///< m; longer readings clear free space but mark nothing
+  bool map_consistency_png = false;  ///< also map_consistency.png (the pipeline's map check)
 };
 
 /// Builds the occupancy grid from `scans` at the poses of `trajectory` (same order) and writes
-/// OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red).
+/// OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red), and
+/// map_consistency.png when asked.
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const std::vector<LaserScan>& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options);
@@ -34,14 +37,17 @@ struct RunReport {
   std::vector<std::string> bad_examples;  ///< the first few of them
   double read_s = 0.0, map_s = 0.0, wall_s = 0.0;
   double peak_memory_mb = 0.0;
+  /// The pipeline's check of the map (none when switched off), with its keyframes' stamps.
+  const MapConsistency* map_consistency = nullptr;
+  std::vector<double> keyframe_stamps;
 };
 
-/// The pipeline's warnings and the command's.
+/// The pipeline's warnings, the command's and the map check's.
 std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run);
 
 /// Writes report.json at `path` (atomically): every PipelineStatsFields() entry under its
 /// group and key, the re-optimisation latencies, the log's duration and the real-time factor,
-/// and `run`.
+/// and `run` (with map_consistency when the check ran).
 void WriteRunReport(const std::string& path, const PipelineStats& stats, const RunReport& run);
 
 }  // namespace slam2d::tools

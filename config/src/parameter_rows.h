@@ -102,5 +102,6 @@ void AddIcpRows(ParameterRows& rows, std::string_view section) {
 
 void AddLoopClosureRows(ParameterRows& rows);
 void AddOptimizerRows(ParameterRows& rows);
+void AddMapConsistencyRows(ParameterRows& rows);
 
 }  // namespace slam2d

@@ -47,6 +47,15 @@ constexpr ParameterSection kSections[] = {
      "The back end's least squares. Each re-optimisation on a loop closure uses these; the final "
      "optimisation is Levenberg-Marquardt with final_iterations, tolerances 1e-9 and "
      "loop_closure.kernel on the loop closures."},
+    {"map_consistency",
+     "The check of the map against its own scans after the final optimisation; it only reads, "
+     "and reports (report.json's map_consistency, a warning per region, map_consistency.png). "
+     "Each keyframe's endpoints are tested against the range views of a few other keyframes "
+     "far apart in time and near in space, one per traversal: an endpoint is contradicted when "
+     "more of them see through it than hit it (dynamic_filter's test) while its own traversal "
+     "hits it too. Contradictions are grouped into regions on a coarse grid; a region counts "
+     "when many beams and keyframes on both sides support it and it runs along a structure: a "
+     "wall drawn where another pass saw through, as a missed or wrong loop closure leaves it."},
 };
 
 using In = InputChecks;
@@ -177,6 +186,7 @@ ParameterRows MakeRows() {
   AddNoiseRows(rows);
   AddLoopClosureRows(rows);
   AddOptimizerRows(rows);
+  AddMapConsistencyRows(rows);
   return rows;
 }
 

@@ -70,6 +70,8 @@ constexpr StatsField kFields[] = {
     {"time_s", "reoptimize", &S::optimize_s, "s", "re-optimising on loop closures"},
     {"time_s", "final_optimize", &S::final_optimize_s, "s",
      "the final optimisation and the refinement"},
+    {"time_s", "map_check", &S::map_check_s, "s",
+     "checking the map against its own scans (map_consistency)"},
     {"input_issues", "timestamps_backwards", &S::timestamps_backwards, "",
      "scans stamped earlier than the one before"},
     {"input_issues", "beam_count_changes", &S::beam_count_changes, "",

@@ -12,9 +12,7 @@
 
 namespace slam2d {
 
-void WriteMapPng(const std::string& path, const MapImage& map,
-                 const std::vector<Eigen::Vector2d>& trajectory,
-                 const std::vector<Segment2d>& loop_closures, const MapPngOptions& options) {
+RgbImage DrawMap(const MapImage& map, const MapPngOptions& options) {
   if (map.width <= 0 || map.height <= 0 ||
       map.cells.size() != static_cast<std::size_t>(map.width) * map.height) {
     throw Error("WriteMapPng: map size does not match its cells");
@@ -40,11 +38,20 @@ void WriteMapPng(const std::string& path, const MapImage& map,
       }
     }
   }
-  // World (m) -> pixel coordinates (x right, y down).
-  auto px = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d((p.x() - map.origin.x()) / map.resolution * s,
-                           canvas.height() - (p.y() - map.origin.y()) / map.resolution * s);
-  };
+  return canvas;
+}
+
+Eigen::Vector2d MapPixel(const MapImage& map, int scale, const Eigen::Vector2d& p) {
+  return {(p.x() - map.origin.x()) / map.resolution * scale,
+          map.height * scale - (p.y() - map.origin.y()) / map.resolution * scale};
+}
+
+void WriteMapPng(const std::string& path, const MapImage& map,
+                 const std::vector<Eigen::Vector2d>& trajectory,
+                 const std::vector<Segment2d>& loop_closures, const MapPngOptions& options) {
+  RgbImage canvas = DrawMap(map, options);
+  const int s = options.scale;
+  auto px = [&](const Eigen::Vector2d& p) { return MapPixel(map, s, p); };
   const int thickness = s >= 3 ? 2 : 1;
   for (const auto& [a, b] : loop_closures) {
     const Eigen::Vector2d pa = px(a), pb = px(b);

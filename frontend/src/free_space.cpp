@@ -21,9 +21,6 @@ RangeView MakeRangeView(const LaserScan& scan, double max_range) {
   return v;
 }
 
-namespace {
-
-/// Classify with the point already in the view's sensor frame.
 Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p, double margin) {
   if (view.ranges.size() < 2 || !(view.angle_increment != 0.0)) return Seen::kUnknown;
   const double range = p.norm();
@@ -43,8 +40,6 @@ Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p, doub
   if (std::abs(r0 - range) <= margin || std::abs(r1 - range) <= margin) return Seen::kHit;
   return Seen::kUnknown;
 }
-
-}  // namespace
 
 Seen Classify(const RangeView& view, const Eigen::Vector2d& p_robot, double margin) {
   return ClassifyInSensorFrame(view, view.T_robot_sensor.inverse() * p_robot, margin);

@@ -46,6 +46,7 @@ struct ScanPlacement {
 /// Wall time per stage, s.
 struct StageTimes {
   double preprocess = 0.0, tracking = 0.0, loop_search = 0.0, optimize = 0.0, final = 0.0;
+  double map_check = 0.0;
   std::vector<double> optimization_ms;  ///< each re-optimisation on a loop closure
 };
 
@@ -73,6 +74,7 @@ struct SlamPipeline::Impl {
   bool started = false;
   StageTimes times;
   std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
+  MapConsistency consistency;
   mutable PipelineStats stats;
 
   void AddScan(const LaserScan& scan);
@@ -83,6 +85,8 @@ struct SlamPipeline::Impl {
   void Reoptimize();
   void WarnAbout(pipeline::TrackingOutcome outcome);
   void Finish();
+  /// The check of the final map against its keyframes' scans (MapConsistencyOptions).
+  void CheckMap();
   const PipelineStats& Stats() const;
 };
 
@@ -195,6 +199,19 @@ void SlamPipeline::Impl::Finish() {
     if (!found.closures.empty()) graph.Optimize(o);
   }
   times.final = Seconds(t0);
+  CheckMap();
+}
+
+void SlamPipeline::Impl::CheckMap() {
+  if (!config.map_consistency.enabled) return;
+  const auto t0 = Clock::now();
+  std::vector<ConsistencyKeyframe> keyframes;
+  keyframes.reserve(graph.size());
+  for (std::size_t k = 0; k < graph.size(); ++k) {
+    keyframes.push_back({graph[k].timestamp, graph.pose(k), &graph[k].view});
+  }
+  consistency = CheckMapConsistency(keyframes, config.map_consistency);
+  times.map_check = Seconds(t0);
 }
 
 const PipelineStats& SlamPipeline::Impl::Stats() const {
@@ -242,6 +259,7 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.loop_search_s = times.loop_search;
   s.optimize_s = times.optimize;
   s.final_optimize_s = times.final;
+  s.map_check_s = times.map_check;
   s.first_timestamp = in.first_timestamp;
   s.last_timestamp = in.last_timestamp;
   CopyGrown(warnings.list(), s.warnings);
@@ -269,6 +287,7 @@ const std::vector<LoopClosure>& SlamPipeline::loop_closures() const {
   return impl_->graph.closures();
 }
 const PipelineStats& SlamPipeline::stats() const { return impl_->Stats(); }
+const MapConsistency& SlamPipeline::map_consistency() const { return impl_->consistency; }
 std::size_t SlamPipeline::keyframe_scan_index(std::size_t node_index) const {
   if (node_index >= impl_->graph.size()) throw std::out_of_range("keyframe_scan_index");
   return impl_->graph[node_index].scan_index;

@@ -31,6 +31,12 @@ void WriteMapPng(const std::string& path, const MapImage& map,
                  const std::vector<Segment2d>& loop_closures = {},
                  const MapPngOptions& options = {});
 
+/// The map alone as WriteMapPng draws it, `options.scale` pixels per cell (same checks).
+RgbImage DrawMap(const MapImage& map, const MapPngOptions& options = {});
+/// Where world point `p` (m) falls in DrawMap's image of `map` at `scale` (pixels, x right,
+/// y down, continuous as RgbImage's).
+Eigen::Vector2d MapPixel(const MapImage& map, int scale, const Eigen::Vector2d& p);
+
 /// 8-bit grey image, top row first.
 struct PngGray {
   int width = 0;

@@ -41,6 +41,8 @@ enum class Seen : std::uint8_t {
 /// beams' spacing (a table leg between two beams). So MovedPoints also asks for several views,
 /// and for fewer views that hit the point than see through it.
 Seen Classify(const RangeView& view, const Eigen::Vector2d& p_robot, double margin);
+/// Classify with the point already in the view's sensor frame (no transform per call).
+Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p_sensor, double margin);
 
 struct DynamicPointOptions {
   double margin = 0.3;  ///< m; a beam must go this much beyond a point to see through it

@@ -11,6 +11,7 @@
 #include "slam2d/frontend/free_space.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
+#include "slam2d/pipeline/map_consistency.h"
 
 namespace slam2d {
 
@@ -154,6 +155,8 @@ struct PipelineConfig {
                              .relative_chi2_tolerance = 1e-5,
                              .step_tolerance = 1e-5};
   int final_iterations = 30;  ///< Levenberg-Marquardt iterations of the final optimisation
+  /// The check of the map against its own scans after the final optimisation (only reads).
+  MapConsistencyOptions map_consistency;
 };
 
 /// The default pipeline, tuned on Intel, ACES and the simulated datasets together.

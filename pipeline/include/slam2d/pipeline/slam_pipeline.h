@@ -8,6 +8,7 @@
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/pose_graph.h"
 #include "slam2d/core/trajectory.h"
+#include "slam2d/pipeline/map_consistency.h"
 #include "slam2d/pipeline/pipeline_config.h"
 #include "slam2d/pipeline/pipeline_observer.h"
 #include "slam2d/pipeline/pipeline_stats.h"
@@ -49,6 +50,9 @@ class SlamPipeline {
   const PoseGraph& graph() const;
   const std::vector<LoopClosure>& loop_closures() const;
   const PipelineStats& stats() const;
+  /// The check of the map against its own scans, made by Finish() (empty before, or with
+  /// MapConsistencyOptions::enabled false). Keyframe indices are node indices.
+  const MapConsistency& map_consistency() const;
   /// Keyframe scans' points in their robot frame, by node index (for maps of keyframes only).
   std::size_t keyframe_scan_index(std::size_t node_index) const;
 

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// What `slam2d run` and `slam2d eval --map-check` say of the map's check of itself
+// (slam2d/pipeline/map_consistency.h): report.json's map_consistency, the warnings, and
+// map_consistency.png.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "slam2d/core/map_image.h"
+#include "slam2d/pipeline/map_consistency.h"
+
+namespace slam2d::tools {
+
+/// `map_consistency` of report.json: the score, the counts, and each region with its centre,
+/// bounding box, length, width, beams and the keyframes involved (node index and stamp of
+/// each keyframe hitting it and seeing through it; `stamps` by node index).
+nlohmann::json MapConsistencyJson(const MapConsistency& check, const std::vector<double>& stamps);
+
+/// One warning per region: "the map contradicts itself near (x, y): a loop closure was
+/// probably missed ...".
+std::vector<std::string> MapConsistencyWarnings(const MapConsistency& check);
+
+/// The map with every contradicted endpoint drawn over it (orange; red within a region) and
+/// each region's bounding box (red), written to `path` atomically.
+void WriteMapConsistencyPng(const std::string& path, const MapImage& map,
+                            const MapConsistency& check);
+
+}  // namespace slam2d::tools
