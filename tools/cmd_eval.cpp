@@ -16,6 +16,10 @@
 #include <string>
 
 #include "commands.h"
+#include "map_check_input.h"
+#if SLAM2D_HAVE_MAP_CHECK
+#include "map_check.h"
+#endif
 #include "slam2d/core/error.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/pose_lookup.h"
@@ -62,6 +66,7 @@ struct EvalOptions {
   std::string map;     ///< map_server YAML of the map to score
   std::string map_gt;  ///< map_server YAML of the ground-truth raster
   int map_tolerance_cells = 1;
+  MapCheckInput map_check;  ///< --map-check: a `slam2d run` output directory to check
 };
 
 /// What the modes produce: a JSON object for --json and a text table for people.
@@ -308,9 +313,10 @@ void PlotRelations(const std::string& path, const RelationsMetric& m) {
 }
 
 void Run(const EvalOptions& o) {
-  if (o.relations.empty() && o.gt.empty() && o.map.empty()) {
-    throw CLI::ValidationError(
-        "slam2d eval", "give --relations FILE, --gt GT.tum or --map MAP.yaml --map-gt GT.yaml");
+  if (o.relations.empty() && o.gt.empty() && o.map.empty() && o.map_check.outdir.empty()) {
+    throw CLI::ValidationError("slam2d eval",
+                               "give --relations FILE, --gt GT.tum, --map MAP.yaml --map-gt "
+                               "GT.yaml or --map-check OUTDIR");
   }
   if (!(o.t_max_diff_s >= 0.0)) throw Error("--t-max-diff must be >= 0");
   if (!(o.max_gap_s > 0.0)) throw Error("--max-gap must be > 0");
@@ -334,6 +340,9 @@ void Run(const EvalOptions& o) {
     }
   }
   if (!o.map.empty()) EvalMap(o, report);
+#if SLAM2D_HAVE_MAP_CHECK
+  if (!o.map_check.outdir.empty()) report.doc["map_consistency"] = CheckRunMap(o.map_check, report.table);
+#endif
 
   if (o.json) {
     std::cout << report.doc.dump(2) << "\n";
@@ -382,6 +391,9 @@ void RegisterEvalCommand(CLI::App& app) {
   cmd->add_option("--map-tolerance", options->map_tolerance_cells,
                   "Occupied cells match within this many cells")
       ->capture_default_str();
+#if SLAM2D_HAVE_MAP_CHECK
+  AddMapCheckOptions(*cmd, options->map_check);
+#endif
   cmd->callback([options] { Run(*options); });
 }
 

@@ -4,10 +4,13 @@
 // map_consistency.png.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "map_check_input.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/pipeline/map_consistency.h"
 
@@ -26,5 +29,15 @@ std::vector<std::string> MapConsistencyWarnings(const MapConsistency& check);
 /// each region's bounding box (red), written to `path` atomically.
 void WriteMapConsistencyPng(const std::string& path, const MapImage& map,
                             const MapConsistency& check);
+
+/// Runs the check on an existing run: the keyframes of OUTDIR/keyframes.tum (poses and
+/// stamps), each with the log's scan of the same stamp, under the config's map_consistency
+/// options. Returns map_consistency as report.json has it, plus the files it read; prints a
+/// warning per region on stderr. Throws slam2d::Error naming the file when a keyframe has no
+/// scan in the log, or the log or config cannot be found.
+nlohmann::json CheckRunMap(const MapCheckInput& input, std::ostream& table);
+
+/// `slam2d eval`'s --map-check OUTDIR, --map-check-log, --map-check-config, --map-check-png.
+void AddMapCheckOptions(CLI::App& cmd, MapCheckInput& input);
 
 }  // namespace slam2d::tools

@@ -33,10 +33,16 @@ void AddMapConsistencyRows(ParameterRows& rows) {
      "a contradicted endpoint must also be hit by the keyframe this many indices before or "
      "after its own: a static structure of its traversal, not a person walking by", 1, 1000},
     {"map_consistency", "region_cell", At<kMc, &Mc::region_cell>, "m",
-     "contradicted endpoints are binned in cells this wide; neighbouring cells (8-connected) "
-     "with at least min_cell_beams each form a region", 0.01, 100},
+     "contradicted endpoints are binned in cells this wide; a cell with at least "
+     "min_cell_beams of them, spread min_cell_linearity times more along their main axis than "
+     "across it, joins its 8-neighbours that run the same way (within max_bend): a region is "
+     "one straight stretch of structure", 0.01, 100},
     {"map_consistency", "min_cell_beams", At<kMc, &Mc::min_cell_beams>, "",
-     "see region_cell", 1, 1e6},
+     "see region_cell (at least 3)", 1, 1e6},
+    {"map_consistency", "min_cell_linearity", At<kMc, &Mc::min_cell_linearity>, "",
+     "see region_cell: the ratio of the standard deviations along and across", 1, 1e3},
+    {"map_consistency", "max_bend", At<kMc, &Mc::max_bend>, "rad",
+     "see region_cell", 0, 1.6},
     {"map_consistency", "min_beams", At<kMc, &Mc::min_beams>, "",
      "a region is reported with at least this many contradicted endpoints...", 1, 1e9},
     {"map_consistency", "min_keyframes", At<kMc, &Mc::min_keyframes>, "",

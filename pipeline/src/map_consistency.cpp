@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <unordered_map>
 #include <utility>
@@ -212,43 +213,78 @@ std::optional<InconsistentRegion> MakeRegion(const Found& found,
   return r;
 }
 
-/// Groups: cells of region_cell with min_cell_beams contradictions, 8-connected; returns
-/// each group's contradictions (indices into found.list).
+/// A cell of the region grid: its contradictions and the direction they run in.
+struct RegionCell {
+  std::vector<std::size_t> members;  ///< indices into Found::list
+  std::int64_t cx = 0, cy = 0;
+  bool linear = false;  ///< enough points, spread min_cell_linearity times more along than across
+  double direction = 0.0;  ///< rad in [0, pi): of the main axis
+};
+
+void FitDirection(const Found& found, const MapConsistencyOptions& o, RegionCell& cell) {
+  if (cell.members.size() < static_cast<std::size_t>(std::max(o.min_cell_beams, 3))) return;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t m : cell.members) mean += found.list[m].p;
+  mean /= static_cast<double>(cell.members.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (std::size_t m : cell.members) {
+    const Eigen::Vector2d d = found.list[m].p - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const double across = std::max(eig.eigenvalues()(0), 0.0), along = eig.eigenvalues()(1);
+  cell.linear = along >= o.min_cell_linearity * o.min_cell_linearity * across && along > 0.0;
+  const Eigen::Vector2d axis = eig.eigenvectors().col(1);
+  cell.direction = std::atan2(axis.y(), axis.x());
+  if (cell.direction < 0.0) cell.direction += std::numbers::pi;
+  if (cell.direction >= std::numbers::pi) cell.direction -= std::numbers::pi;
+}
+
+bool SameDirection(const RegionCell& a, const RegionCell& b, double max_bend) {
+  const double d = std::abs(a.direction - b.direction);
+  return std::min(d, std::numbers::pi - d) <= max_bend;
+}
+
+/// Groups: cells of region_cell whose contradictions run along a line (RegionCell::linear)
+/// join their 8-neighbours that run the same way (within max_bend), so that a group is one
+/// straight stretch of structure; returns each group's contradictions (indices into
+/// found.list).
 std::vector<std::vector<std::size_t>> Group(const Found& found, const MapConsistencyOptions& o) {
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+  std::unordered_map<std::int64_t, RegionCell> cells;
   std::vector<std::int64_t> keys;  // in first-seen order: deterministic
   for (std::size_t m = 0; m < found.list.size(); ++m) {
     const Eigen::Vector2d& p = found.list[m].p;
-    const std::int64_t key = CellKey(Floor(p.x(), o.region_cell), Floor(p.y(), o.region_cell));
-    auto& cell = cells[key];
-    if (cell.empty()) keys.push_back(key);
-    cell.push_back(m);
+    const std::int64_t cx = Floor(p.x(), o.region_cell), cy = Floor(p.y(), o.region_cell);
+    RegionCell& cell = cells[CellKey(cx, cy)];
+    if (cell.members.empty()) {
+      keys.push_back(CellKey(cx, cy));
+      cell.cx = cx;
+      cell.cy = cy;
+    }
+    cell.members.push_back(m);
   }
-  const auto active = [&](std::int64_t key) {
-    const auto it = cells.find(key);
-    return it != cells.end() && it->second.size() >= static_cast<std::size_t>(o.min_cell_beams);
-  };
+  for (std::int64_t key : keys) FitDirection(found, o, cells[key]);
   std::unordered_map<std::int64_t, bool> visited;
   std::vector<std::vector<std::size_t>> groups;
   for (std::int64_t start : keys) {
-    if (!active(start) || visited[start]) continue;
+    if (!cells[start].linear || visited[start]) continue;
     std::vector<std::size_t> members;
     std::vector<std::int64_t> stack{start};
     visited[start] = true;
     while (!stack.empty()) {
-      const std::int64_t key = stack.back();
+      const RegionCell& cell = cells[stack.back()];
       stack.pop_back();
-      const std::vector<std::size_t>& cell = cells[key];
-      members.insert(members.end(), cell.begin(), cell.end());
-      const Eigen::Vector2d& p = found.list[cell.front()].p;
-      const std::int64_t cx = Floor(p.x(), o.region_cell), cy = Floor(p.y(), o.region_cell);
+      members.insert(members.end(), cell.members.begin(), cell.members.end());
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t n = CellKey(cx + dx, cy + dy);
-          if (active(n) && !visited[n]) {
-            visited[n] = true;
-            stack.push_back(n);
+          const std::int64_t n = CellKey(cell.cx + dx, cell.cy + dy);
+          const auto it = cells.find(n);
+          if (it == cells.end() || !it->second.linear || visited[n] ||
+              !SameDirection(cell, it->second, o.max_bend)) {
+            continue;
           }
+          visited[n] = true;
+          stack.push_back(n);
         }
       }
     }

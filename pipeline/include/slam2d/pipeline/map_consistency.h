@@ -26,11 +26,13 @@ struct MapConsistencyOptions {
   double margin = 0.3;            ///< m; as DynamicPointOptions::margin
   int own_offset = 2;             ///< keyframes; keyframe i +- this must also hit the point
   double region_cell = 0.5;       ///< m; cells of the grid regions are connected on
-  int min_cell_beams = 2;         ///< contradicted endpoints a cell needs to join a region
-  int min_beams = 40;             ///< contradicted endpoints of a region
-  int min_keyframes = 10;         ///< keyframes that hit it, and keyframes that saw through it
-  double min_length = 3.0;        ///< m, along the region's main axis
-  double min_elongation = 3.0;    ///< length over width (4 standard deviations across)
+  int min_cell_beams = 3;         ///< contradicted endpoints a cell needs to join a region...
+  double min_cell_linearity = 2.5;  ///< ...spread this many times more along than across
+  double max_bend = 0.5;        ///< rad; neighbouring cells join when their directions differ less
+  int min_beams = 40;           ///< contradicted endpoints of a region
+  int min_keyframes = 10;       ///< keyframes that hit it, and keyframes that saw through it
+  double min_length = 3.0;      ///< m, along the region's main axis
+  double min_elongation = 3.0;  ///< length over width (4 standard deviations across)
 };
 
 /// A keyframe as the check sees it: where the graph put it and what its scan saw.
@@ -73,11 +75,12 @@ struct MapConsistency {
 /// traversal_gap indices apart). An endpoint is contradicted when more of its views see
 /// through it (Classify with `margin`) than hit it, and keyframe i - own_offset or
 /// i + own_offset hits it too: a static structure of its own traversal, not a person walking.
-/// Contradicted endpoints are binned in cells of region_cell; cells with min_cell_beams join
-/// their 8-neighbours into regions; a region counts with min_beams endpoints, min_keyframes
-/// keyframes hitting it and min_keyframes seeing through it, and its endpoints spread
-/// min_length along their main axis and min_elongation times more than across: a wall, not a
-/// person, a door or a pane of glass. Only reads; deterministic.
+/// Contradicted endpoints are binned in cells of region_cell; a cell with min_cell_beams that
+/// run along a line (min_cell_linearity) joins its 8-neighbours that run the same way (within
+/// max_bend) into a region, one straight stretch of structure; a region counts with min_beams
+/// endpoints, min_keyframes keyframes hitting it and min_keyframes seeing through it, and its
+/// endpoints spread min_length along their main axis and min_elongation times more than across: a
+/// wall, not a person, a door or a pane of glass. Only reads; deterministic.
 MapConsistency CheckMapConsistency(std::span<const ConsistencyKeyframe> keyframes,
                                    const MapConsistencyOptions& options);
 
