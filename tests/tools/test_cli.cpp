@@ -44,6 +44,10 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
+nlohmann::json ParseJson(const std::string& output) {
+  return nlohmann::json::parse(output.substr(output.find('{')));
+}
+
 TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   const fs::path out = TempDir("run");
   // The first 600 scans of the shipped office log keep the test fast.
@@ -55,7 +59,8 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   }
   const RunResult r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml", "map.png", "report.json"}) {
+  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml", "map.png",
+                        "map_consistency.png", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / "result" / f)) << f;
   }
   std::ifstream in(out / "result" / "report.json");
@@ -81,10 +86,23 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
                         slam2d::testing::SourcePath("data/office/groundtruth.tum").string() + " --json");
   EXPECT_EQ(ev.code, 0) << ev.output;
   EXPECT_NE(ev.output.find("\"ate\""), std::string::npos);
-}
-
-nlohmann::json ParseJson(const std::string& output) {
-  return nlohmann::json::parse(output.substr(output.find('{')));
+  // The map's check of itself, run again from the files the run wrote and its log, finds what
+  // the run found (the poses read back are rounded to 9 digits: the counts may differ by a few).
+  const nlohmann::json& mc = report["map_consistency"];
+  ASSERT_TRUE(mc.is_object());
+  EXPECT_TRUE(mc["regions"].empty());
+  EXPECT_EQ(mc["score"].get<double>(), 1.0);
+  const RunResult check = RunSlam2d("eval --map-check " + (out / "result").string() + " --json");
+  ASSERT_EQ(check.code, 0) << check.output;
+  const nlohmann::json again = ParseJson(check.output)["map_consistency"];
+  EXPECT_EQ(again["log"].get<std::string>(), log.string());
+  EXPECT_EQ(again["regions"].size(), mc["regions"].size());
+  EXPECT_NEAR(again["endpoints_tested"].get<double>(), mc["endpoints_tested"].get<double>(),
+              0.001 * mc["endpoints_tested"].get<double>() + 2);
+  // A directory that is not a run's is named in the error.
+  const RunResult bad = RunSlam2d("eval --map-check " + (out / "nothing").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find((out / "nothing").string()), std::string::npos) << bad.output;
 }
 
 TEST(Cli, EvalScoresARunsLoopClosuresAsTheLibraryDoes) {
