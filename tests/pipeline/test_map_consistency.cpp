@@ -46,9 +46,12 @@ struct Placed {
   std::vector<RangeView> views;
 };
 
-/// Keyframes of the simulated tour: a scan 0.25 m or 0.25 rad from the previous keyframe.
-Placed SimulateRing(const sim::World& world) {
+/// Keyframes of the simulated tour: a scan 0.25 m or 0.25 rad from the previous keyframe;
+/// `follower`: a person walks with the robot, 1.2 m ahead and 0.7 m to its left.
+Placed SimulateRing(const sim::World& world, bool follower = false) {
   sim::SimulationOptions options;
+  options.lidar.follower = follower;
+  options.lidar.follower_offset = {1.2, 0.7};
   options.motion.rate_hz = 5.0;
   options.motion.max_speed = 1.0;
   const sim::SimulationResult sim = sim::Simulate(world, options);
@@ -137,6 +140,15 @@ TEST(MapConsistency, TrueMapIsNotFlagged) {
   EXPECT_GT(check.tested, 10000u);  // the second lap saw the first lap's walls
   EXPECT_EQ(check.score, 1.0);
   EXPECT_TRUE(DoubledWalls(world, p, p.truth, Laps(p)).empty());
+}
+
+/// A person walking with the robot is hit at every keyframe where the other lap saw through,
+/// but never twice in one place by the robot's own traversal: not a structure.
+TEST(MapConsistency, PersonWalkingWithTheRobotIsNotFlagged) {
+  const sim::World world = RingWorld();
+  const Placed p = SimulateRing(world, true);
+  const MapConsistency check = CheckMapConsistency(Keyframes(p, p.truth), {});
+  EXPECT_TRUE(check.regions.empty()) << check.regions.size() << " regions";
 }
 
 /// The second lap placed 0.6 m off in x and y and turned 1 degree, as a missed loop closure

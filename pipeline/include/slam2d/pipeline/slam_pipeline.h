@@ -28,7 +28,8 @@ struct LoopClosure {
 /// keyframe becomes a node with a scan-match edge to the previous one; past keyframes near
 /// the current pose are verified as loop closures and each accepted closure re-optimises the
 /// graph incrementally. Scans are given in log order; every scan gets a pose, placed relative
-/// to its keyframe so it follows the keyframe's optimised pose.
+/// to its keyframe so it follows the keyframe's optimised pose. Finish() then checks the map
+/// against its own scans (CheckMapConsistency; it only reads).
 class SlamPipeline {
  public:
   explicit SlamPipeline(PipelineConfig config = DefaultPipelineConfig());
