@@ -149,6 +149,10 @@ TEST(MapConsistency, PersonWalkingWithTheRobotIsNotFlagged) {
   const Placed p = SimulateRing(world, true);
   const MapConsistency check = CheckMapConsistency(Keyframes(p, p.truth), {});
   EXPECT_TRUE(check.regions.empty()) << check.regions.size() << " regions";
+  // The other lap's views see through the person at nearly every keyframe (34,200 endpoints
+  // tested, against 17,267 without the person); the robot's own keyframes 2 back or on do
+  // not hit the person there, so almost none is contradicted (21 measured 2026-12-20).
+  EXPECT_LT(static_cast<double>(check.contradicted), 0.01 * static_cast<double>(check.tested));
 }
 
 /// The second lap placed 0.6 m off in x and y and turned 1 degree, as a missed loop closure
