@@ -341,7 +341,7 @@ void Run(const EvalOptions& o) {
   }
   if (!o.map.empty()) EvalMap(o, report);
 #if SLAM2D_HAVE_MAP_CHECK
-  if (!o.map_check.outdir.empty()) report.doc["map_consistency"] = CheckRunMap(o.map_check, report.table);
+  if (!o.map_check.outdir.empty()) CheckRunMap(o.map_check, report.doc, report.table);
 #endif
 
   if (o.json) {

@@ -140,7 +140,7 @@ std::vector<RangeView> KeyframeViews(const std::string& log, const std::string& 
 
 }  // namespace
 
-nlohmann::json CheckRunMap(const MapCheckInput& input, std::ostream& table) {
+void CheckRunMap(const MapCheckInput& input, nlohmann::json& out, std::ostream& table) {
   namespace fs = std::filesystem;
   const fs::path dir(input.outdir);
   const std::string keyframes_path = (dir / "keyframes.tum").string();
@@ -170,7 +170,8 @@ nlohmann::json CheckRunMap(const MapCheckInput& input, std::ostream& table) {
   if (!input.png.empty()) {
     WriteMapConsistencyPng(input.png, ReadMapYaml((dir / "map.yaml").string()), check);
   }
-  nlohmann::json doc = MapConsistencyJson(check, stamps);
+  nlohmann::json& doc = out["map_consistency"];
+  doc = MapConsistencyJson(check, stamps);
   doc.update({{"run", input.outdir},
               {"log", log},
               {"config", config_path.empty() ? "defaults" : config_path}});
@@ -187,7 +188,6 @@ nlohmann::json CheckRunMap(const MapCheckInput& input, std::ostream& table) {
                   r.viewers.size());
     table << buf;
   }
-  return doc;
 }
 
 void AddMapCheckOptions(CLI::App& cmd, MapCheckInput& input) {

@@ -32,10 +32,10 @@ void WriteMapConsistencyPng(const std::string& path, const MapImage& map,
 
 /// Runs the check on an existing run: the keyframes of OUTDIR/keyframes.tum (poses and
 /// stamps), each with the log's scan of the same stamp, under the config's map_consistency
-/// options. Returns map_consistency as report.json has it, plus the files it read; prints a
-/// warning per region on stderr. Throws slam2d::Error naming the file when a keyframe has no
-/// scan in the log, or the log or config cannot be found.
-nlohmann::json CheckRunMap(const MapCheckInput& input, std::ostream& table);
+/// options. Sets doc["map_consistency"] as report.json has it, plus the files it read, and adds
+/// a summary to `table`; prints a warning per region on stderr. Throws slam2d::Error naming the
+/// file when a keyframe has no scan in the log, or the log or config cannot be found.
+void CheckRunMap(const MapCheckInput& input, nlohmann::json& doc, std::ostream& table);
 
 /// `slam2d eval`'s --map-check OUTDIR, --map-check-log, --map-check-config, --map-check-png.
 void AddMapCheckOptions(CLI::App& cmd, MapCheckInput& input);

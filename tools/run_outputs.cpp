@@ -62,8 +62,7 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
   png.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
   WriteMapPng((out / "map.png").string(), map, path, loops, png);
   if (options.map_consistency_png) {
-    WriteMapConsistencyPng((out / "map_consistency.png").string(), map,
-                           pipeline.map_consistency());
+    WriteMapConsistencyPng((out / "map_consistency.png").string(), map, pipeline.map_consistency());
   }
 }
 

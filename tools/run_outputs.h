@@ -15,9 +15,9 @@
 namespace slam2d::tools {
 
 struct MapOutputOptions {
-  double resolution = 0.05;     ///< m per cell
-  bool keyframes_only = false;  ///< map keyframe scans only (default: every scan)
-  double max_range = 30.0;      ///< m; longer readings clear free space but mark nothing
+  double resolution = 0.05;          ///< m per cell
+  bool keyframes_only = false;       ///< map keyframe scans only (default: every scan)
+  double max_range = 30.0;           ///< m; longer readings clear free space but mark nothing
   bool map_consistency_png = false;  ///< also map_consistency.png (the pipeline's map check)
 };
 

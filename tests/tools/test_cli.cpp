@@ -59,8 +59,8 @@ TEST(Cli, RunWritesEveryOutputAndTheReportIsComplete) {
   }
   const RunResult r = RunSlam2d("run " + log.string() + " -o " + (out / "result").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml", "map.png",
-                        "map_consistency.png", "report.json"}) {
+  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml",
+                        "map.png", "map_consistency.png", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / "result" / f)) << f;
   }
   std::ifstream in(out / "result" / "report.json");

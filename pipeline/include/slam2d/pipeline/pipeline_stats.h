@@ -48,7 +48,7 @@ struct PipelineStats {
   std::vector<double> optimization_ms;  ///< ms, latency of each re-optimisation
   double preprocess_s = 0.0, tracking_s = 0.0, loop_search_s = 0.0, optimize_s = 0.0;  ///< s
   double final_optimize_s = 0.0;                                                       ///< s
-  double map_check_s = 0.0;  ///< s, MapConsistencyOptions
+  double map_check_s = 0.0;                            ///< s, MapConsistencyOptions
   double first_timestamp = 0.0, last_timestamp = 0.0;  ///< s, of the first and last scan
   std::vector<std::string> warnings;                   ///< degraded conditions, said once each
 };
