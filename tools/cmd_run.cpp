@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "progress.h"
 #include "run_outputs.h"
+#include "slam2d/bag/log_reader.h"
 #include "slam2d/config/pipeline_config_yaml.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
@@ -41,6 +42,7 @@ struct RunArgs {
   double resolution = 0.05;
   double max_range = 0.0;
   double flaser_increment_deg = 0.0;
+  BagReadOptions bag;
 };
 
 std::size_t CountScans(const std::string& path) {
@@ -74,11 +76,18 @@ Trajectory KeyframeTrajectory(const PoseGraph& graph) {
 /// map (unless --no-map); bad lines are skipped (unless --strict) and counted in `report`.
 void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>& scans,
                RunReport& report) {
-  CarmenReadOptions read_options;
-  read_options.flaser_max_range = a.max_range;
-  read_options.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
-  CarmenReader reader(a.log, read_options);
-  ProgressBar bar("slam2d run", ::isatty(STDERR_FILENO) == 1 ? CountScans(a.log) : 0);
+  LogReadOptions read_options;
+  read_options.carmen.flaser_max_range = a.max_range;
+  read_options.carmen.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
+  read_options.bag = a.bag;
+  const auto open_start = std::chrono::steady_clock::now();
+  LogReader reader(a.log, read_options);
+  report.read_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - open_start).count();
+  if (reader.format() != LogFormat::kCarmen) {
+    std::cerr << "slam2d run: " << ToString(reader.format()) << ", " << reader.description() << "\n";
+  }
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  ProgressBar bar("slam2d run", !tty ? 0 : reader.carmen() ? CountScans(a.log) : reader.scanMessages());
   for (;;) {
     if (g_interrupted) break;
     std::optional<CarmenRecord> record;
@@ -103,6 +112,12 @@ void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>&
     bar.Update(pipeline.stats().scans, "loops " + std::to_string(pipeline.stats().loop_closures));
   }
   bar.Finish();
+  // A bag's scans that could not be placed count as the log's bad records.
+  report.bad_lines += reader.skippedScans();
+  for (const std::string& w : reader.warnings()) {
+    if (report.bad_examples.size() < 5) report.bad_examples.push_back(w);
+    std::cerr << "slam2d: warning: skipping " << w << "\n";
+  }
 }
 
 /// trajectory.tum, graph.g2o, keyframes.tum and (unless --no-map) the maps; returns the
@@ -164,7 +179,9 @@ void Run(const RunArgs& a) {
   FeedScans(a, pipeline, scans, report);
   report.partial = g_interrupted.load();
   if (pipeline.stats().scans == 0) {
-    throw Error(a.log + ": no laser records (FLASER, RLASER, ROBOTLASER1, RAWLASER1-4) in the log");
+    throw Error(a.log + (DetectLogFormat(a.log) == LogFormat::kCarmen
+                             ? ": no laser records (FLASER, RLASER, ROBOTLASER1, RAWLASER1-4) in the log"
+                             : ": no scan of the bag could be placed (see the warnings)"));
   }
   pipeline.Finish();
 
@@ -179,9 +196,10 @@ void Run(const RunArgs& a) {
 }  // namespace
 
 void RegisterRunCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "Run SLAM on a CARMEN laser log: trajectory, pose graph, map, report");
+  auto* cmd = app.add_subcommand("run", "Run SLAM on a laser log (CARMEN or ROS bag): trajectory, pose graph, map, report");
   auto a = std::make_shared<RunArgs>();
-  cmd->add_option("LOG", a->log, "CARMEN log (.clf/.log, optionally .gz)")->check(CLI::ExistingFile);
+  cmd->add_option("LOG", a->log, "CARMEN log (.clf/.log, optionally .gz) or ROS 1 bag (.bag)")
+      ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", a->out, "Output directory (created if needed)");
   cmd->add_option("--config", a->config, "YAML config (see --print-config)")->check(CLI::ExistingFile);
   auto* print_config = cmd->add_flag("--print-config", a->print_config,
@@ -200,6 +218,7 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("--flaser-increment-deg", a->flaser_increment_deg,
                   "FLASER/RLASER bearing step, deg (default: 180-degree scanner from -90)")
       ->check(CLI::NonNegativeNumber);
+  AddBagOptions(*cmd, a->bag);
   cmd->callback([a] { Run(*a); });
 }
 
