@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "slam2d/eval/alignment.h"
 #include "slam2d/eval/trajectory_errors.h"
+#include "slam2d/bag/log_reader.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
@@ -43,6 +44,7 @@ struct MapCommandOptions {
   double keyframe_distance = 0.0;
   double keyframe_angle_deg = 0.0;
   OccupancyGridOptions grid;
+  BagReadOptions bag;
 };
 
 struct Matched {
@@ -74,7 +76,7 @@ Matched MatchScans(const MapCommandOptions& o) {
     lookup = std::make_unique<PoseLookup>(trajectory);
   }
   Matched m;
-  CarmenReader reader(o.log);
+  LogReader reader(o.log, {.carmen = {}, .bag = o.bag});
   std::string sensor = o.sensor;
   std::size_t cursor = 0;
   std::optional<Pose2> last_inserted;
@@ -231,7 +233,7 @@ void RegisterMapCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "map", "Build an occupancy grid map (PGM + YAML for ROS map_server/nav2, and a PNG) from a "
              "log and a trajectory");
-  cmd->add_option("LOG", o->log, "CARMEN log (.clf/.log/.gfs.log, optionally .gz)")->required();
+  cmd->add_option("LOG", o->log, "CARMEN log (.clf/.log/.gfs.log, optionally .gz) or ROS 1 bag")->required();
   cmd->add_option("TRAJECTORY", o->trajectory,
                   "TUM trajectory; scans are matched by timestamp (exact, else interpolated)");
   cmd->add_option("-o,--output", o->prefix, "Output prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png")
@@ -265,6 +267,7 @@ void RegisterMapCommand(CLI::App& app) {
   cmd->add_option("--png-scale", o->png_scale, "PNG pixels per cell (1..16)")->capture_default_str();
   cmd->add_flag("--no-png", o->no_png, "Do not write PREFIX.png");
   cmd->add_flag("--json", o->json, "Print the summary as JSON");
+  AddBagOptions(*cmd, o->bag);
   cmd->callback([o] { RunMap(*o); });
 }
 

@@ -77,10 +77,12 @@ BagScanReader::BagScanReader(std::unique_ptr<BagSource> source, const BagReadOpt
     if (selection_.base_frame.empty()) selection_.base_frame = odometry.front().child_frame_id;
   }
   source_->StartScans(selection_.scan_topic);
+  // The first scan names the laser frame, from which the odometry frames are found.
+  pending_ = source_->NextScan(message_);
+  if (pending_) ResolveFrames(message_);
 }
 
 void BagScanReader::ResolveFrames(const ScanMessage& first) {
-  frames_resolved_ = true;
   if (!selection_.odom_frame.empty() && !selection_.base_frame.empty()) return;
   // Without odometry messages: the lowest moving edge above the laser is the odometry.
   const std::vector<std::string> chain = tf_.ChainToRoot(first.frame_id);
@@ -109,9 +111,9 @@ void BagScanReader::Warn(const ScanMessage& scan, const std::string& why) {
 }
 
 std::optional<LaserScan> BagScanReader::Next() {
-  while (source_->NextScan(message_)) {
+  while (pending_ || source_->NextScan(message_)) {
+    pending_ = false;
     ++scan_messages_;
-    if (!frames_resolved_) ResolveFrames(message_);
     const ScanMessage& m = message_;
     const double t = ToSeconds(m.stamp);
     // ROS' angle count: angle_max is the last beam's bearing; one beam either way is common.

@@ -49,7 +49,7 @@ class BagScanReader {
   std::unique_ptr<BagSource> source_;
   BagSelection selection_;
   TfTree tf_;
-  bool frames_resolved_ = false;
+  bool pending_ = false;  // message_ holds a scan read ahead
   std::size_t scan_messages_ = 0, skipped_no_pose_ = 0, skipped_bad_size_ = 0;
   std::vector<std::string> warnings_;
   ScanMessage message_;

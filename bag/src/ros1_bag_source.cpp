@@ -63,18 +63,23 @@ std::optional<std::uint64_t> IndexPosition(const std::string& path) {
 }
 
 std::string DescribeOpenFailure(const std::string& path, const std::string& what) {
-  const std::uint64_t size = FileSize(path);
+  const std::string size = std::to_string(FileSize(path));
   const std::optional<std::uint64_t> index = IndexPosition(path);
-  if (index && *index == 0) {
+  if (!index) {
+    return path + ": byte offset 13: ROS 1 bag header record unreadable (file has " + size +
+           " bytes): " + what;
+  }
+  const std::string at = std::to_string(*index);
+  if (*index == 0) {
     return path + ": byte offset 0: ROS 1 bag has no index (recording did not finish; " +
            "`rosbag reindex` rebuilds it): " + what;
   }
-  if (index && *index >= size) {
-    return path + ": byte offset " + std::to_string(size) + ": ROS 1 bag is truncated: its index " +
-           "should start at byte " + std::to_string(*index) + " but the file has " +
-           std::to_string(size) + " bytes: " + what;
+  if (*index >= FileSize(path)) {
+    return path + ": byte offset " + size + ": ROS 1 bag is truncated: its index should start at byte " +
+           at + " but the file has " + size + " bytes: " + what;
   }
-  return path + ": ROS 1 bag cannot be read: " + what;
+  return path + ": byte offset " + at + ": ROS 1 bag index (from byte " + at + " of " + size +
+         ") unreadable, truncated or corrupt: " + what;
 }
 
 class Ros1BagSource final : public BagSource {
@@ -122,7 +127,8 @@ class Ros1BagSource final : public BagSource {
           return;
         }
         const bool is_static = m.getTopic() == "/tf_static";
-        for (const geometry_msgs::TransformStamped& t : Instantiate<tf2_msgs::TFMessage>(m)->transforms) {
+        const boost::shared_ptr<tf2_msgs::TFMessage> msg = Instantiate<tf2_msgs::TFMessage>(m);
+        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
           tf.push_back({FromRos(t.header.stamp), t.header.frame_id, t.child_frame_id,
                         FromRos(t.transform.translation, t.transform.rotation), is_static});
         }
@@ -151,7 +157,13 @@ class Ros1BagSource final : public BagSource {
       out.range_max = s->range_max;
       out.ranges = std::move(s->ranges);
     });
-    ++scan_it_;
+    const double recorded = RecordSeconds(m.getTime());
+    try {
+      ++scan_it_;  // may read and decompress the next chunk
+    } catch (const std::exception& e) {
+      throw Error(path_ + ": the chunk after the message recorded at " + std::to_string(recorded) +
+                  " s cannot be read: " + e.what());
+    }
     return true;
   }
 

@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: MIT
+# The bag reader against bags written by independent implementations: Debian's python3-rosbag
+# (ROS 1). The fixture scripts run at test time with Debian's python3, where python3-rosbag lives.
+find_program(SLAM2D_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SLAM2D_DEBIAN_PYTHON)
+  set(SLAM2D_DEBIAN_PYTHON /usr/bin/python3)
+endif()
+slam2d_add_tests(slam2d_bag_tests
+  test_float_angle.cpp
+  test_ros1_bag.cpp
+  test_bag_cli.cpp
+)
+target_include_directories(slam2d_bag_tests PRIVATE ${PROJECT_SOURCE_DIR}/bag/src)
+target_link_libraries(slam2d_bag_tests PRIVATE slam2d_bag)
+target_compile_definitions(slam2d_bag_tests PRIVATE
+  SLAM2D_EXE="$<TARGET_FILE:slam2d>"
+  SLAM2D_DEBIAN_PYTHON="${SLAM2D_DEBIAN_PYTHON}"
+  SLAM2D_BAG_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(slam2d_bag_tests slam2d)

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// `slam2d run` and `slam2d map` on a ROS 1 bag written by python3-rosbag from the shipped office
+// log: the same outputs, byte for byte, as on the CARMEN log; a bad bag fails cleanly.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bag_fixtures.h"
+#include "shared_data.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int code = 0;
+  std::string output;
+};
+
+RunResult RunSlam2d(const std::string& args) {
+  const std::string cmd = std::string(SLAM2D_EXE) + " " + args + " 2>&1";
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return {-1, "popen failed"};
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli");
+  // The first 1000 scans of the office world (4 comment lines, then ODOM + FLASER per scan).
+  const fs::path log = dir / "office.clf";
+  const std::string cut = "gzip -dc " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+                          " | head -n 2004 > " + log.string();
+  ASSERT_EQ(std::system(cut.c_str()), 0);
+  const fs::path bag = dir / "office.bag";
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log.string() + " " + bag.string() + " --compression lz4");
+  const RunResult a = RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const RunResult b = RunSlam2d("run " + bag.string() + " -o " + (dir / "bag").string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_NE(b.output.find("ros1_bag, scan topic /scan, odometry /odom (odom -> base_link)"), std::string::npos)
+      << b.output;
+  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml"}) {
+    const std::string want = Slurp(dir / "carmen" / f);
+    ASSERT_FALSE(want.empty()) << f;
+    EXPECT_TRUE(Slurp(dir / "bag" / f) == want) << f << " differs";
+  }
+  // `slam2d map` places the bag's scans by the same trajectory.
+  const std::string traj = (dir / "carmen" / "trajectory.tum").string();
+  ASSERT_EQ(RunSlam2d("map " + log.string() + " " + traj + " -o " + (dir / "m_carmen").string()).code, 0);
+  const RunResult m = RunSlam2d("map " + bag.string() + " " + traj + " -o " + (dir / "m_bag").string());
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_TRUE(Slurp(dir / "m_bag.pgm") == Slurp(dir / "m_carmen.pgm"));
+}
+
+TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli_bad");
+  const fs::path bag = dir / "office.bag";
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+                       " " + bag.string() + " --max-scans 100");
+  const std::string bytes = Slurp(bag);
+  const fs::path cut = dir / "cut.bag";
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  const RunResult r = RunSlam2d("run " + cut.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("slam2d: error: " + cut.string() + ": byte offset "), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "trajectory.tum"));
+}
+
+}  // namespace
