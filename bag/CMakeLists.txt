@@ -11,6 +11,7 @@ slam2d_warnings(slam2d_bag_ros1)
 
 add_library(slam2d_bag STATIC
   src/bag_scan_reader.cpp
+  src/bag_summary.cpp
   src/float_angle.cpp
   src/log_reader.cpp
   src/tf_tree.cpp

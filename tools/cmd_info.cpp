@@ -8,8 +8,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "commands.h"
+#include "slam2d/bag/bag_summary.h"
+#include "slam2d/bag/log_reader.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/graph_io.h"
@@ -120,6 +123,54 @@ nlohmann::json GraphInfo(const std::string& path) {
   return j;
 }
 
+nlohmann::json BagInfo(const std::string& path, const BagSummary& b) {
+  nlohmann::json j;
+  j["file"] = path;
+  j["type"] = ToString(b.format);
+  double first = INFINITY, last = -INFINITY;
+  for (const BagTopicSummary& t : b.topics) {
+    nlohmann::json& topic = j["topics"][t.topic];
+    topic["type"] = t.type;
+    topic["count"] = t.count;
+    topic["rate_hz"] = t.rate_hz;
+    if (!t.frame.empty()) topic["frame"] = t.frame;
+    if (t.count != 0) {
+      first = std::min(first, t.first_s);
+      last = std::max(last, t.last_s);
+    }
+  }
+  if (std::isfinite(first)) {
+    j["first_timestamp"] = first;
+    j["last_timestamp"] = last;
+    j["duration_s"] = last - first;
+  }
+  j["tf_tree"] = nlohmann::json::array();
+  for (const BagTfEdge& e : b.tf_edges) {
+    j["tf_tree"].push_back(e.parent + " -> " + e.child +
+                           (e.moving ? " (moving, " + std::to_string(e.samples) + ")" : " (static)"));
+  }
+  if (b.tf_conflicts != 0) j["tf_conflicting_parents"] = b.tf_conflicts;
+  return j;
+}
+
+void PrintBag(const std::string& path, const nlohmann::json& j, const BagSummary& b) {
+  std::cout << path << "\n  type " << j["type"].get<std::string>();
+  if (j.contains("duration_s")) {
+    std::cout << std::fixed << std::setprecision(3) << ", " << j["duration_s"].get<double>() << " s from "
+              << std::setprecision(6) << j["first_timestamp"].get<double>();
+  }
+  std::cout << "\n  topics:\n";
+  for (const auto& [name, t] : j["topics"].items()) {
+    std::cout << "    " << std::left << std::setw(20) << name << " " << std::setw(24)
+              << t["type"].get<std::string>() << std::right << std::setw(8) << t["count"].get<std::size_t>()
+              << " msgs " << std::setprecision(2) << std::setw(8) << t["rate_hz"].get<double>() << " Hz"
+              << (t.contains("frame") ? "  frame " + t["frame"].get<std::string>() : "") << "\n";
+  }
+  std::cout << "  tf tree:\n";
+  std::istringstream tree(FormatTfTree(b.tf_edges));
+  for (std::string line; std::getline(tree, line);) std::cout << "    " << line << "\n";
+}
+
 void PrintTable(const nlohmann::json& j) {
   std::cout << std::fixed;
   for (const auto& [key, value] : j.items()) {
@@ -142,14 +193,24 @@ void PrintTable(const nlohmann::json& j) {
 }  // namespace
 
 void RegisterInfoCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Print what a CARMEN log or a g2o/TORO pose graph holds");
+  auto* cmd = app.add_subcommand("info", "Print what a CARMEN log, a ROS bag or a g2o/TORO pose graph holds");
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("FILE", *file, "CARMEN log (.clf/.log/.gfs.log, optionally .gz) or pose graph")
+  cmd->add_option("FILE", *file, "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag or pose graph")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_flag("--json", *json, "Machine-readable JSON output");
   cmd->callback([file, json] {
+    if (DetectLogFormat(*file) != LogFormat::kCarmen) {
+      const BagSummary b = SummarizeBag(*file);
+      const nlohmann::json j = BagInfo(*file, b);
+      if (*json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        PrintBag(*file, j, b);
+      }
+      return;
+    }
     const nlohmann::json j = LooksLikeGraph(*file) ? GraphInfo(*file) : LogInfo(*file);
     if (*json) {
       std::cout << j.dump(2) << "\n";

@@ -11,7 +11,8 @@ slam2d_add_tests(slam2d_bag_tests
   test_bag_cli.cpp
 )
 target_include_directories(slam2d_bag_tests PRIVATE ${PROJECT_SOURCE_DIR}/bag/src)
-target_link_libraries(slam2d_bag_tests PRIVATE slam2d_bag)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(slam2d_bag_tests PRIVATE slam2d_bag nlohmann_json::nlohmann_json)
 target_compile_definitions(slam2d_bag_tests PRIVATE
   SLAM2D_EXE="$<TARGET_FILE:slam2d>"
   SLAM2D_DEBIAN_PYTHON="${SLAM2D_DEBIAN_PYTHON}"

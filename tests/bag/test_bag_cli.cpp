@@ -3,9 +3,11 @@
 // log: the same outputs, byte for byte, as on the CARMEN log; a bad bag fails cleanly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "bag_fixtures.h"
@@ -79,6 +81,31 @@ TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("slam2d: error: " + cut.string() + ": byte offset "), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "trajectory.tum"));
+}
+
+TEST(BagCli, InfoListsTopicsRatesFramesAndTheTfTree) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli_info");
+  const fs::path bag = dir / "tf.bag";
+  SLAM2D_WRITE_FIXTURE("ros1_bag_cases.py tf " + bag.string());
+  const RunResult r = RunSlam2d("info --json " + bag.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["type"], "ros1_bag");
+  // The fixture: 20 scans every 0.1 s in frame "laser", 21 /tf messages, one /tf_static.
+  EXPECT_EQ(j["topics"]["/scan"]["type"], "sensor_msgs/LaserScan");
+  EXPECT_EQ(j["topics"]["/scan"]["count"], 20);
+  EXPECT_NEAR(j["topics"]["/scan"]["rate_hz"].get<double>(), 10.0, 1e-6);
+  EXPECT_EQ(j["topics"]["/scan"]["frame"], "laser");
+  EXPECT_EQ(j["topics"]["/tf"]["count"], 21);
+  EXPECT_EQ(j["topics"]["/tf_static"]["count"], 1);
+  const std::vector<std::string> tree = j["tf_tree"].get<std::vector<std::string>>();
+  for (const char* edge : {"map -> odom (moving, 21)", "odom -> base_footprint (moving, 21)",
+                           "base_footprint -> base_link (static)", "base_link -> laser (static)"}) {
+    EXPECT_NE(std::find(tree.begin(), tree.end(), edge), tree.end()) << edge;
+  }
+  const RunResult text = RunSlam2d("info " + bag.string());
+  EXPECT_NE(text.output.find("    map\n      odom (moving, 21 transforms)\n        base_footprint"), std::string::npos)
+      << text.output;
 }
 
 }  // namespace
