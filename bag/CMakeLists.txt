@@ -1,22 +1,44 @@
 # SPDX-License-Identifier: MIT
-# slam2d_bag: one reader for every laser log (CARMEN and ROS bags). rosbag_storage and the ROS 1
-# message headers are private to src/ros1_bag_source.cpp, compiled as C++17 in its own
-# library because ROS 1's generated headers do not compile as C++20.
-find_package(RosbagStorage REQUIRED)
+# slam2d_bag: one reader for every laser log (CARMEN and ROS bags).
+#   slam2d_bag_core  the scan assembler (tf tree, odometry interpolation), the MCAP record reader
+#                    and the CDR decoders (zstd, lz4, zlib, yaml-cpp private); what fuzz/ builds
+#   slam2d_bag_ros1  ROS 1 bags through rosbag_storage, whose headers stay in its one .cpp,
+#                    compiled as C++17 because ROS 1's generated headers do not compile as C++20
+#   slam2d_bag       LogReader and SummarizeBag over all of them
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(yaml-cpp REQUIRED)
 
+add_library(slam2d_bag_core STATIC
+  src/bag_scan_reader.cpp
+  src/cdr.cpp
+  src/float_angle.cpp
+  src/mcap_reader.cpp
+  src/mcap_source.cpp
+  src/rosbag2_folder.cpp
+  src/tf_tree.cpp
+)
+target_include_directories(slam2d_bag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slam2d_bag_core PUBLIC slam2d_core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp)
+slam2d_warnings(slam2d_bag_core)
+
+option(SLAM2D_BAG_WITHOUT_ROS1 "Build only slam2d_bag_core (no rosbag_storage), as fuzz/ does" OFF)
+if(SLAM2D_BAG_WITHOUT_ROS1)
+  return()
+endif()
+
+find_package(RosbagStorage REQUIRED)
 add_library(slam2d_bag_ros1 STATIC src/ros1_bag_source.cpp)
-set_target_properties(slam2d_bag_ros1 PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+set_target_properties(slam2d_bag_ros1 PROPERTIES CXX_STANDARD 17)
 target_link_libraries(slam2d_bag_ros1 PRIVATE Rosbag::storage slam2d_core)
 slam2d_warnings(slam2d_bag_ros1)
 
 add_library(slam2d_bag STATIC
-  src/bag_scan_reader.cpp
   src/bag_summary.cpp
-  src/float_angle.cpp
   src/log_reader.cpp
-  src/tf_tree.cpp
 )
 add_library(slam2d::bag ALIAS slam2d_bag)
 target_include_directories(slam2d_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_bag PUBLIC slam2d_core PRIVATE slam2d_bag_ros1)
+target_link_libraries(slam2d_bag PUBLIC slam2d_core PRIVATE slam2d_bag_core slam2d_bag_ros1)
 slam2d_warnings(slam2d_bag)

@@ -33,4 +33,12 @@ class BagSource {
 /// (and the byte offset, where the bag's header tells one) when it cannot be read.
 std::unique_ptr<BagSource> OpenRos1Bag(const std::string& path);
 
+/// An MCAP file (ROS 2, CDR messages), or a rosbag2 folder whose storage is one MCAP file.
+/// Throws slam2d::Error naming the file and byte offset when it is malformed.
+std::unique_ptr<BagSource> OpenMcapBag(const std::string& path);
+
+/// The storage file a rosbag2 folder's metadata.yaml names (one file; split bags are not
+/// read). Throws Error naming metadata.yaml when it cannot be used.
+std::string Rosbag2StorageFile(const std::string& folder);
+
 }  // namespace slam2d::bag

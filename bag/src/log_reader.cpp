@@ -26,7 +26,11 @@ LogFormat DetectLogFormat(const std::string& path) {
     if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml", ec)) {
       throw Error(path + ": a folder without metadata.yaml is not a rosbag2 bag");
     }
-    throw Error(path + ": rosbag2 folders are not supported yet (only ROS 1 .bag files)");
+    const LogFormat storage = DetectLogFormat(bag::Rosbag2StorageFile(path));
+    if (storage != LogFormat::kMcap && storage != LogFormat::kSqlite) {
+      throw Error(path + ": the storage file metadata.yaml names is neither MCAP nor SQLite");
+    }
+    return storage;
   }
   std::ifstream in(path, std::ios::binary);
   char head[16] = {};
@@ -35,7 +39,7 @@ LogFormat DetectLogFormat(const std::string& path) {
   auto starts = [&](const char* magic, std::size_t n) { return got >= n && std::memcmp(head, magic, n) == 0; };
   if (starts("#ROSBAG V2.0\n", 13)) return LogFormat::kRos1Bag;
   if (starts("#ROSBAG V", 9)) throw Error(path + ": byte offset 9: only ROS 1 bag format 2.0 is supported");
-  if (starts("\x89MCAP0\r\n", 8)) return LogFormat::kMcap;
+  if (starts("\x89MCAP", 5)) return LogFormat::kMcap;  // the reader checks the rest
   if (starts("SQLite format 3", 16)) return LogFormat::kSqlite;
   return LogFormat::kCarmen;
 }
@@ -50,6 +54,8 @@ LogReader::LogReader(const std::string& path, const LogReadOptions& options)
       bag_ = std::make_unique<bag::BagScanReader>(bag::OpenRos1Bag(path), options.bag);
       break;
     case LogFormat::kMcap:
+      bag_ = std::make_unique<bag::BagScanReader>(bag::OpenMcapBag(path), options.bag);
+      break;
     case LogFormat::kSqlite:
       throw Error(path + ": " + std::string(ToString(format_)) + " logs are not supported yet");
   }
