@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # libFuzzer harnesses for every slam2d reader. A separate CMake project (the main build uses
-# GCC; libFuzzer needs clang) that builds only slam2d_core, slam2d_sim and slam2d_config (the
-# YAML config reader), instrumented with -fsanitize=fuzzer-no-link,address,undefined:
+# GCC; libFuzzer needs clang) that builds only slam2d_core, slam2d_sim, slam2d_config (the
+# YAML config reader) and slam2d_bag_core (MCAP, CDR; not the ROS 1 reader), instrumented with -fsanitize=fuzzer-no-link,address,undefined:
 #
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14
 #   cmake --build build-fuzz -j2
@@ -35,6 +35,8 @@ find_package(ZLIB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 add_subdirectory(${SLAM2D_ROOT}/core core)
 add_subdirectory(${SLAM2D_ROOT}/sim sim)
+set(SLAM2D_BAG_WITHOUT_ROS1 ON CACHE BOOL "" FORCE)
+add_subdirectory(${SLAM2D_ROOT}/bag bag)
 
 # The config library (config/) links slam2d_pipeline for the option structs' headers; behind
 # them it calls only the back end's robust-kernel and factorisation names. Here a stand-in for
@@ -49,7 +51,7 @@ target_link_libraries(slam2d_fuzz_pipeline_headers PUBLIC slam2d_core)
 add_library(slam2d_pipeline ALIAS slam2d_fuzz_pipeline_headers)
 add_subdirectory(${SLAM2D_ROOT}/config config)
 
-set(SLAM2D_FUZZERS carmen g2o toro tum relations world config)
+set(SLAM2D_FUZZERS carmen g2o toro tum relations world config mcap)
 foreach(name ${SLAM2D_FUZZERS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -58,3 +60,5 @@ foreach(name ${SLAM2D_FUZZERS})
 endforeach()
 target_link_libraries(fuzz_world PRIVATE slam2d_sim)
 target_link_libraries(fuzz_config PRIVATE slam2d_config)
+target_link_libraries(fuzz_mcap PRIVATE slam2d_bag_core)
+target_include_directories(fuzz_mcap PRIVATE ${SLAM2D_ROOT}/bag/src)

@@ -233,7 +233,7 @@ void RegisterMapCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "map", "Build an occupancy grid map (PGM + YAML for ROS map_server/nav2, and a PNG) from a "
              "log and a trajectory");
-  cmd->add_option("LOG", o->log, "CARMEN log (.clf/.log/.gfs.log, optionally .gz) or ROS 1 bag")->required();
+  cmd->add_option("LOG", o->log, "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag, MCAP file or rosbag2 folder")->required();
   cmd->add_option("TRAJECTORY", o->trajectory,
                   "TUM trajectory; scans are matched by timestamp (exact, else interpolated)");
   cmd->add_option("-o,--output", o->prefix, "Output prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png")

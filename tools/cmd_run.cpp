@@ -198,7 +198,7 @@ void Run(const RunArgs& a) {
 void RegisterRunCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Run SLAM on a laser log (CARMEN or ROS bag): trajectory, pose graph, map, report");
   auto a = std::make_shared<RunArgs>();
-  cmd->add_option("LOG", a->log, "CARMEN log (.clf/.log, optionally .gz) or ROS 1 bag (.bag)")
+  cmd->add_option("LOG", a->log, "CARMEN log (.clf/.log, optionally .gz), ROS 1 bag, MCAP file or rosbag2 folder")
       ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", a->out, "Output directory (created if needed)");
   cmd->add_option("--config", a->config, "YAML config (see --print-config)")->check(CLI::ExistingFile);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "bag_fixtures.h"
 #include "shared_data.h"
+#include "slam2d/core/trajectory.h"
 
 namespace {
 
@@ -67,6 +69,40 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   const RunResult m = RunSlam2d("map " + bag.string() + " " + traj + " -o " + (dir / "m_bag").string());
   ASSERT_EQ(m.code, 0) << m.output;
   EXPECT_TRUE(Slurp(dir / "m_bag.pgm") == Slurp(dir / "m_carmen.pgm"));
+}
+
+TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
+  SLAM2D_REQUIRE_MCAP_FIXTURE();
+  const fs::path dir = slam2d::testing::BagTempDir("cli_mcap");
+  const fs::path log = dir / "office.clf";
+  const std::string cut = "gzip -dc " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+                          " | head -n 2004 > " + log.string();
+  ASSERT_EQ(std::system(cut.c_str()), 0);
+  const fs::path bag = dir / "office_bag";
+  SLAM2D_WRITE_MCAP(log.string() + " " + bag.string() + " --compression zstd --folder");
+  const RunResult a = RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
+  ASSERT_EQ(a.code, 0) << a.output;
+  const RunResult b = RunSlam2d("run " + bag.string() + " -o " + (dir / "mcap").string() + " --no-map");
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_NE(b.output.find("mcap, scan topic /scan, odometry /odom (odom -> base_link)"), std::string::npos) << b.output;
+  // The headings went through quaternions written with JavaScript's atan2, so some differ by an
+  // ulp; the pipeline's discrete choices (voxels, gates) turn that into centimetres, not more.
+  const slam2d::Trajectory ta = slam2d::ReadTum((dir / "carmen" / "trajectory.tum").string());
+  const slam2d::Trajectory tb = slam2d::ReadTum((dir / "mcap" / "trajectory.tum").string());
+  ASSERT_EQ(ta.size(), tb.size());
+  ASSERT_EQ(ta.size(), 1000u);
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    ASSERT_EQ(ta[i].timestamp, tb[i].timestamp) << i;
+    sum2 += (ta[i].pose.translation() - tb[i].pose.translation()).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(ta.size())), 0.05);
+  const RunResult info = RunSlam2d("info --json " + bag.string());
+  ASSERT_EQ(info.code, 0) << info.output;
+  const nlohmann::json j = nlohmann::json::parse(info.output);
+  EXPECT_EQ(j["type"], "mcap");
+  EXPECT_EQ(j["topics"]["/scan"]["count"], 1000);
+  EXPECT_EQ(j["topics"]["/odom"]["frame"], "odom -> base_link");
 }
 
 TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
