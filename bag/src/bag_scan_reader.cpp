@@ -140,7 +140,7 @@ std::optional<LaserScan> BagScanReader::Next() {
     scan.logger_timestamp = t;
     scan.angle_min = RecoverAngle(m.angle_min);
     scan.angle_increment = RecoverAngle(m.angle_increment);
-    scan.max_range = m.range_max > 0.0f ? m.range_max : 0.0;
+    scan.max_range = m.range_max > 0.0f ? RecoverDecimal(m.range_max) : 0.0;
     scan.ranges = std::move(message_.ranges);
     // Below range_min is not a reading (REP 117); NaN and inf already mean "no return".
     for (float& r : scan.ranges) {

@@ -2,6 +2,8 @@
 #include "float_angle.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 namespace slam2d::bag {
@@ -16,6 +18,17 @@ double RecoverAngle(float angle) {
     if (static_cast<float>(candidate) == angle) return candidate;
   }
   return angle;
+}
+
+double RecoverDecimal(float value) {
+  if (!std::isfinite(value)) return value;
+  char buf[32];
+  for (int digits = 1; digits <= 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(value));
+    const double d = std::strtod(buf, nullptr);
+    if (static_cast<float>(d) == value) return d;
+  }
+  return value;
 }
 
 }  // namespace slam2d::bag

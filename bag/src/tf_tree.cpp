@@ -17,7 +17,11 @@ double ToSeconds(RosTime t) {
 }
 
 Pose2 ToPose2(const Transform3& t) {
-  const double yaw = std::atan2(2.0 * (t.qw * t.qz + t.qx * t.qy), 1.0 - 2.0 * (t.qy * t.qy + t.qz * t.qz));
+  // A rotation about z alone (a planar robot's): 2 atan2(z, w), which has no cancellation;
+  // otherwise the yaw of the ZYX Euler angles.
+  const double yaw = t.qx == 0.0 && t.qy == 0.0
+                         ? 2.0 * std::atan2(t.qz, t.qw)
+                         : std::atan2(2.0 * (t.qw * t.qz + t.qx * t.qy), 1.0 - 2.0 * (t.qy * t.qy + t.qz * t.qz));
   return Pose2(t.x, t.y, yaw);
 }
 

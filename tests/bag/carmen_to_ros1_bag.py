@@ -5,7 +5,10 @@ the bag reader's tests compare against. Each FLASER becomes a sensor_msgs/LaserS
 (frame "laser", 180-degree scanner from -90 degrees as CARMEN defines FLASER) and its odometry
 pose a nav_msgs/Odometry on /odom (odom -> base_link) at the same stamp, or, with --odom-in-tf,
 a tf2_msgs/TFMessage on /tf. /tf_static holds base_link -> laser (--laser-offset X,Y,THETA).
-Stamps are taken from the log's text, so they are exact; so are headings (see quaternion).
+Stamps are taken from the log's text, so they are exact; so are headings (see quaternion). The
+bag's record (receive) times never step back, as a recorder's do: a stamp earlier than the one
+before it (Intel has such) is recorded at the latest time so far, so the bag keeps the log's
+order.
 
   carmen_to_ros1_bag.py LOG OUT.bag [--compression none|bz2|lz4] [--max-scans N]
       [--max-range R] [--odom-in-tf] [--laser-offset X,Y,THETA] [--no-return-inf]
@@ -28,12 +31,12 @@ def stamp(text):
 
 
 def yaw(z, w):
-    return math.atan2(2.0 * (w * z), 1.0 - 2.0 * (z * z))
+    return 2.0 * math.atan2(z, w)
 
 
 def quaternion(theta):
     """(0, 0, sin(theta/2), cos(theta/2)), nudged by at most 16 ulps in z and 64 in w to the
-    encoding whose yaw (atan2(2wz, 1 - 2z^2), the usual formula) is theta exactly, so that the
+    encoding whose yaw (2 atan2(z, w), the planar formula) is theta exactly, so that the
     bag holds the log's heading without rounding and runs can be compared byte for byte."""
     z0, w0 = math.sin(theta / 2.0), math.cos(theta / 2.0)
 
@@ -92,6 +95,7 @@ def main():
     ox, oy, oth = (float(v) for v in a.laser_offset.split(","))
     opener = gzip.open if a.log.endswith(".gz") else open
     scans = 0
+    latest = None
     with opener(a.log, "rt") as log, rosbag.Bag(a.out, "w", compression=a.compression) as bag:
         for line in log:
             f = line.split()
@@ -99,11 +103,12 @@ def main():
                 continue
             n = int(f[1])
             t = stamp(f[n + 8])
+            latest = t if latest is None or t > latest else latest
             if scans == 0:
-                bag.write("/tf_static", TFMessage([transform(t, "base_link", "laser", ox, oy, oth)]), t)
+                bag.write("/tf_static", TFMessage([transform(t, "base_link", "laser", ox, oy, oth)]), latest)
             x, y, theta = (float(v) for v in f[n + 5:n + 8])
             if a.odom_in_tf:
-                bag.write("/tf", TFMessage([transform(t, "odom", "base_link", x, y, theta)]), t)
+                bag.write("/tf", TFMessage([transform(t, "odom", "base_link", x, y, theta)]), latest)
             else:
                 o = Odometry()
                 o.header.stamp = t
@@ -112,8 +117,8 @@ def main():
                 o.pose.pose.position.x, o.pose.pose.position.y = x, y
                 q = o.pose.pose.orientation
                 q.x, q.y, q.z, q.w = quaternion(theta)
-                bag.write("/odom", o, t)
-            bag.write("/scan", scan_message(f, t, a.max_range, a.no_return_inf), t)
+                bag.write("/odom", o, latest)
+            bag.write("/scan", scan_message(f, t, a.max_range, a.no_return_inf), latest)
             scans += 1
             if a.max_scans and scans >= a.max_scans:
                 break

@@ -36,4 +36,17 @@ TEST(FloatAngle, OtherAnglesStayAsStored) {
   EXPECT_TRUE(std::isnan(slam2d::bag::RecoverAngle(NAN)));
 }
 
+TEST(FloatAngle, RangeLimitsReadAsTheirShortestDecimal) {
+  for (const double v : {81.83, 30.0, 0.1, 5.6, 25.0, 0.023, 100.0, 3.14159}) {
+    EXPECT_EQ(slam2d::bag::RecoverDecimal(static_cast<float>(v)), v) << v;
+  }
+  // Any float comes back as a double that rounds to it.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 200.0f);
+  for (int i = 0; i < 200; ++i) {
+    const float f = u(rng);
+    EXPECT_EQ(static_cast<float>(slam2d::bag::RecoverDecimal(f)), f);
+  }
+}
+
 }  // namespace

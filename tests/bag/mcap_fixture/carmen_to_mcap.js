@@ -55,7 +55,7 @@ function stamp(text) {
 }
 const nanos = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nanosec);
 
-const yaw = (z, w) => Math.atan2(2.0 * (w * z), 1.0 - 2.0 * (z * z));
+const yaw = (z, w) => 2.0 * Math.atan2(z, w);
 function nextAfter(v, k) {
   const b = new Float64Array([v]);
   const i = new BigInt64Array(b.buffer);
@@ -63,7 +63,7 @@ function nextAfter(v, k) {
   return b[0];
 }
 // (0, 0, sin(theta/2), cos(theta/2)), nudged by a few ulps to the encoding whose yaw
-// (atan2(2wz, 1 - 2z^2)) is theta, as carmen_to_ros1_bag.py does.
+// (2 atan2(z, w)) is theta, as carmen_to_ros1_bag.py does.
 function quaternion(theta) {
   const z0 = Math.sin(theta / 2), w0 = Math.cos(theta / 2);
   const order = (n) => [0, ...Array.from({ length: n }, (_, i) => [i + 1, -(i + 1)]).flat()];
