@@ -146,8 +146,9 @@ nlohmann::json BagInfo(const std::string& path, const BagSummary& b) {
   }
   j["tf_tree"] = nlohmann::json::array();
   for (const BagTfEdge& e : b.tf_edges) {
-    j["tf_tree"].push_back(e.parent + " -> " + e.child +
-                           (e.moving ? " (moving, " + std::to_string(e.samples) + ")" : " (static)"));
+    j["tf_tree"].push_back(
+        e.parent + " -> " + e.child +
+        (e.moving ? " (moving, " + std::to_string(e.samples) + ")" : " (static)"));
   }
   if (b.tf_conflicts != 0) j["tf_conflicting_parents"] = b.tf_conflicts;
   return j;
@@ -156,14 +157,15 @@ nlohmann::json BagInfo(const std::string& path, const BagSummary& b) {
 void PrintBag(const std::string& path, const nlohmann::json& j, const BagSummary& b) {
   std::cout << path << "\n  type " << j["type"].get<std::string>();
   if (j.contains("duration_s")) {
-    std::cout << std::fixed << std::setprecision(3) << ", " << j["duration_s"].get<double>() << " s from "
-              << std::setprecision(6) << j["first_timestamp"].get<double>();
+    std::cout << std::fixed << std::setprecision(3) << ", " << j["duration_s"].get<double>()
+              << " s from " << std::setprecision(6) << j["first_timestamp"].get<double>();
   }
   std::cout << "\n  topics:\n";
   for (const auto& [name, t] : j["topics"].items()) {
     std::cout << "    " << std::left << std::setw(20) << name << " " << std::setw(24)
-              << t["type"].get<std::string>() << std::right << std::setw(8) << t["count"].get<std::size_t>()
-              << " msgs " << std::setprecision(2) << std::setw(8) << t["rate_hz"].get<double>() << " Hz"
+              << t["type"].get<std::string>() << std::right << std::setw(8)
+              << t["count"].get<std::size_t>() << " msgs " << std::setprecision(2) << std::setw(8)
+              << t["rate_hz"].get<double>() << " Hz"
               << (t.contains("frame") ? "  frame " + t["frame"].get<std::string>() : "") << "\n";
   }
   std::cout << "  tf tree:\n";
@@ -193,10 +195,12 @@ void PrintTable(const nlohmann::json& j) {
 }  // namespace
 
 void RegisterInfoCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Print what a CARMEN log, a ROS bag or a g2o/TORO pose graph holds");
+  auto* cmd = app.add_subcommand(
+      "info", "Print what a CARMEN log, a ROS bag or a g2o/TORO pose graph holds");
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("FILE", *file, "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag or pose graph")
+  cmd->add_option("FILE", *file,
+                  "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag or pose graph")
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_flag("--json", *json, "Machine-readable JSON output");

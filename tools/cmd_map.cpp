@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `slam2d map LOG [TRAJECTORY.tum] -o PREFIX`: an occupancy map from any log and trajectory.
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -14,8 +14,6 @@
 #include <vector>
 
 #include "commands.h"
-#include "slam2d/eval/alignment.h"
-#include "slam2d/eval/trajectory_errors.h"
 #include "slam2d/bag/log_reader.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/core/error.h"
@@ -25,6 +23,8 @@
 #include "slam2d/core/occupancy_grid.h"
 #include "slam2d/core/pose_lookup.h"
 #include "slam2d/core/trajectory.h"
+#include "slam2d/eval/alignment.h"
+#include "slam2d/eval/trajectory_errors.h"
 
 namespace slam2d::tools {
 namespace {
@@ -233,7 +233,10 @@ void RegisterMapCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "map", "Build an occupancy grid map (PGM + YAML for ROS map_server/nav2, and a PNG) from a "
              "log and a trajectory");
-  cmd->add_option("LOG", o->log, "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag, MCAP file or rosbag2 folder")->required();
+  cmd->add_option(
+         "LOG", o->log,
+         "CARMEN log (.clf/.log/.gfs.log, optionally .gz), ROS bag, MCAP file or rosbag2 folder")
+      ->required();
   cmd->add_option("TRAJECTORY", o->trajectory,
                   "TUM trajectory; scans are matched by timestamp (exact, else interpolated)");
   cmd->add_option("-o,--output", o->prefix, "Output prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png")

@@ -78,16 +78,21 @@ void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>&
                RunReport& report) {
   LogReadOptions read_options;
   read_options.carmen.flaser_max_range = a.max_range;
-  read_options.carmen.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
+  read_options.carmen.flaser_angle_increment =
+      a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
   read_options.bag = a.bag;
   const auto open_start = std::chrono::steady_clock::now();
   LogReader reader(a.log, read_options);
-  report.read_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - open_start).count();
+  report.read_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - open_start).count();
   if (reader.format() != LogFormat::kCarmen) {
-    std::cerr << "slam2d run: " << ToString(reader.format()) << ", " << reader.description() << "\n";
+    std::cerr << "slam2d run: " << ToString(reader.format()) << ", " << reader.description()
+              << "\n";
   }
   const bool tty = ::isatty(STDERR_FILENO) == 1;
-  ProgressBar bar("slam2d run", !tty ? 0 : reader.carmen() ? CountScans(a.log) : reader.scanMessages());
+  ProgressBar bar("slam2d run", !tty              ? 0
+                                : reader.carmen() ? CountScans(a.log)
+                                                  : reader.scanMessages());
   for (;;) {
     if (g_interrupted) break;
     std::optional<CarmenRecord> record;
@@ -179,9 +184,10 @@ void Run(const RunArgs& a) {
   FeedScans(a, pipeline, scans, report);
   report.partial = g_interrupted.load();
   if (pipeline.stats().scans == 0) {
-    throw Error(a.log + (DetectLogFormat(a.log) == LogFormat::kCarmen
-                             ? ": no laser records (FLASER, RLASER, ROBOTLASER1, RAWLASER1-4) in the log"
-                             : ": no scan of the bag could be placed (see the warnings)"));
+    throw Error(a.log +
+                (DetectLogFormat(a.log) == LogFormat::kCarmen
+                     ? ": no laser records (FLASER, RLASER, ROBOTLASER1, RAWLASER1-4) in the log"
+                     : ": no scan of the bag could be placed (see the warnings)"));
   }
   pipeline.Finish();
 
@@ -196,9 +202,11 @@ void Run(const RunArgs& a) {
 }  // namespace
 
 void RegisterRunCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "Run SLAM on a laser log (CARMEN or ROS bag): trajectory, pose graph, map, report");
+  auto* cmd = app.add_subcommand(
+      "run", "Run SLAM on a laser log (CARMEN or ROS bag): trajectory, pose graph, map, report");
   auto a = std::make_shared<RunArgs>();
-  cmd->add_option("LOG", a->log, "CARMEN log (.clf/.log, optionally .gz), ROS 1 bag, MCAP file or rosbag2 folder")
+  cmd->add_option("LOG", a->log,
+                  "CARMEN log (.clf/.log, optionally .gz), ROS 1 bag, MCAP file or rosbag2 folder")
       ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", a->out, "Output directory (created if needed)");
   cmd->add_option("--config", a->config, "YAML config (see --print-config)")->check(CLI::ExistingFile);

@@ -17,10 +17,12 @@ void RegisterRunCommand(CLI::App& app);
 
 /// The options that pick a ROS bag's topics and frames (each empty = automatic).
 inline void AddBagOptions(CLI::App& cmd, BagReadOptions& o) {
-  cmd.add_option("--scan-topic", o.scan_topic, "Bag: sensor_msgs/LaserScan topic (default: the only one)");
+  cmd.add_option("--scan-topic", o.scan_topic,
+                 "Bag: sensor_msgs/LaserScan topic (default: the only one)");
   cmd.add_option("--odom-topic", o.odom_topic,
                  "Bag: nav_msgs/Odometry topic (default: the only one; none: odometry from tf)");
-  cmd.add_option("--odom-frame", o.odom_frame, "Bag: odometry frame (default: the odometry's frame_id)");
+  cmd.add_option("--odom-frame", o.odom_frame,
+                 "Bag: odometry frame (default: the odometry's frame_id)");
   cmd.add_option("--base-frame", o.base_frame,
                  "Bag: robot frame (default: the odometry's child_frame_id)");
 }

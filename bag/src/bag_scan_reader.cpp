@@ -65,7 +65,9 @@ BagSelection SelectTopics(const BagSource& source, const BagReadOptions& options
 }
 
 BagScanReader::BagScanReader(std::unique_ptr<BagSource> source, const BagReadOptions& options)
-    : source_(std::move(source)), selection_(SelectTopics(*source_, options)), tf_(source_->path()) {
+    : source_(std::move(source)),
+      selection_(SelectTopics(*source_, options)),
+      tf_(source_->path()) {
   std::vector<TransformMessage> transforms;
   std::vector<OdometryMessage> odometry;
   source_->ReadPoses(selection_.odom_topic, transforms, odometry);
@@ -125,14 +127,15 @@ std::optional<LaserScan> BagScanReader::Next() {
                   " angles (angle_min, angle_max, angle_increment); skipped");
       continue;
     }
-    const std::optional<Pose2> T_odom_base = tf_.Lookup(selection_.odom_frame, selection_.base_frame, t);
+    const std::optional<Pose2> T_odom_base =
+        tf_.Lookup(selection_.odom_frame, selection_.base_frame, t);
     const std::optional<Pose2> T_base_laser = tf_.Lookup(selection_.base_frame, m.frame_id, t);
     if (!T_odom_base || !T_base_laser) {
       ++skipped_no_pose_;
-      Warn(m, !T_odom_base ? "no odometry (" + selection_.odom_frame + " -> " + selection_.base_frame +
-                                 ") at its stamp; skipped"
-                           : "no tf from " + selection_.base_frame + " to its frame '" + m.frame_id +
-                                 "'; skipped");
+      Warn(m, !T_odom_base ? "no odometry (" + selection_.odom_frame + " -> " +
+                                 selection_.base_frame + ") at its stamp; skipped"
+                           : "no tf from " + selection_.base_frame + " to its frame '" +
+                                 m.frame_id + "'; skipped");
       continue;
     }
     LaserScan scan;

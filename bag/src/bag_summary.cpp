@@ -29,11 +29,13 @@ BagSummary SummarizeBag(const std::string& path) {
   source->ReadPoses("", tf, odometry);
   bag::TfTree tree(path);
   for (const bag::TransformMessage& m : tf) tree.Add(m);
-  for (const auto& e : tree.Edges()) summary.tf_edges.push_back({e.parent, e.child, e.moving, e.samples});
+  for (const auto& e : tree.Edges())
+    summary.tf_edges.push_back({e.parent, e.child, e.moving, e.samples});
   summary.tf_conflicts = tree.conflicts();
   for (const bag::TopicInfo& t : source->topics()) {
     BagTopicSummary s{t.topic, t.type, t.count, t.first_s, t.last_s, 0.0, ""};
-    if (t.count >= 2 && t.last_s > t.first_s) s.rate_hz = static_cast<double>(t.count - 1) / (t.last_s - t.first_s);
+    if (t.count >= 2 && t.last_s > t.first_s)
+      s.rate_hz = static_cast<double>(t.count - 1) / (t.last_s - t.first_s);
     if (t.type == bag::kLaserScanType && t.count != 0) {
       bag::ScanMessage scan;
       source->StartScans(t.topic);
@@ -62,7 +64,8 @@ std::string FormatTfTree(const std::vector<BagTfEdge>& edges) {
     if (!printed.insert(frame).second) return;  // a loop: each frame once
     for (const BagTfEdge* e : children[frame]) {
       out += std::string(2 * static_cast<std::size_t>(depth + 1), ' ') + e->child + " (" +
-             (e->moving ? "moving, " + std::to_string(e->samples) + " transforms" : "static") + ")\n";
+             (e->moving ? "moving, " + std::to_string(e->samples) + " transforms" : "static") +
+             ")\n";
       print(e->child, depth + 1);
     }
   };

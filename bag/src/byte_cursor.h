@@ -16,8 +16,8 @@ class ByteCursor {
  public:
   /// `base` is the absolute offset of data[0] in the file (for messages); `what` names the
   /// structure being read ("chunk", "Channel record", ...).
-  ByteCursor(const std::uint8_t* data, std::size_t size, const std::string& file, std::uint64_t base,
-             const char* what)
+  ByteCursor(const std::uint8_t* data, std::size_t size, const std::string& file,
+             std::uint64_t base, const char* what)
       : data_(data), size_(size), file_(file), base_(base), what_(what) {}
 
   std::size_t remaining() const { return size_ - pos_; }
@@ -46,7 +46,8 @@ class ByteCursor {
     pos_ += static_cast<std::size_t>(n);
   }
   [[noreturn]] void Fail(const std::string& message) const {
-    throw Error(file_ + ": byte offset " + std::to_string(offset()) + ": " + what_ + ": " + message);
+    throw Error(file_ + ": byte offset " + std::to_string(offset()) + ": " + what_ + ": " +
+                message);
   }
 
  private:

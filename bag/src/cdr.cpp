@@ -12,11 +12,12 @@ namespace {
 class CdrReader {
  public:
   CdrReader(std::string_view data, const CdrSource& source) : data_(data), source_(source) {
-    if (data.size() < 4) Fail("payload of " + std::to_string(data.size()) + " bytes has no encapsulation header");
+    if (data.size() < 4)
+      Fail("payload of " + std::to_string(data.size()) + " bytes has no encapsulation header");
     const auto kind = static_cast<std::uint8_t>(data[1]);
     if (data[0] != 0 || (kind != 0x00 && kind != 0x01 && kind != 0x06 && kind != 0x07)) {
-      Fail("encapsulation " + std::to_string(static_cast<int>(static_cast<std::uint8_t>(data[0]))) + "," +
-           std::to_string(static_cast<int>(kind)) + " is not plain CDR (XCDR1 or XCDR2)");
+      Fail("encapsulation " + std::to_string(static_cast<int>(static_cast<std::uint8_t>(data[0]))) +
+           "," + std::to_string(static_cast<int>(kind)) + " is not plain CDR (XCDR1 or XCDR2)");
     }
     big_endian_ = kind == 0x00 || kind == 0x06;
     max_align_ = kind >= 0x06 ? 4 : 8;
@@ -58,8 +59,8 @@ class CdrReader {
     return v;
   }
   [[noreturn]] void Fail(const std::string& message) const {
-    throw Error(source_.file + ": byte offset " + std::to_string(source_.offset) + ": " + source_.topic +
-                " message: CDR: " + message);
+    throw Error(source_.file + ": byte offset " + std::to_string(source_.offset) + ": " +
+                source_.topic + " message: CDR: " + message);
   }
 
  private:
@@ -80,8 +81,8 @@ class CdrReader {
   }
   void Need(std::size_t n, const char* what) const {
     if (n > data_.size() - pos_) {
-      Fail(std::string(what) + " at byte " + std::to_string(pos_) + " runs past the payload's end (" +
-           std::to_string(data_.size()) + " bytes)");
+      Fail(std::string(what) + " at byte " + std::to_string(pos_) +
+           " runs past the payload's end (" + std::to_string(data_.size()) + " bytes)");
     }
   }
 

@@ -12,10 +12,14 @@ namespace slam2d {
 
 std::string_view ToString(LogFormat format) {
   switch (format) {
-    case LogFormat::kCarmen: return "carmen_log";
-    case LogFormat::kRos1Bag: return "ros1_bag";
-    case LogFormat::kMcap: return "mcap";
-    case LogFormat::kSqlite: return "rosbag2_sqlite";
+    case LogFormat::kCarmen:
+      return "carmen_log";
+    case LogFormat::kRos1Bag:
+      return "ros1_bag";
+    case LogFormat::kMcap:
+      return "mcap";
+    case LogFormat::kSqlite:
+      return "rosbag2_sqlite";
   }
   return "unknown";
 }
@@ -36,9 +40,12 @@ LogFormat DetectLogFormat(const std::string& path) {
   char head[16] = {};
   in.read(head, sizeof head);
   const auto got = static_cast<std::size_t>(in.gcount());
-  auto starts = [&](const char* magic, std::size_t n) { return got >= n && std::memcmp(head, magic, n) == 0; };
+  auto starts = [&](const char* magic, std::size_t n) {
+    return got >= n && std::memcmp(head, magic, n) == 0;
+  };
   if (starts("#ROSBAG V2.0\n", 13)) return LogFormat::kRos1Bag;
-  if (starts("#ROSBAG V", 9)) throw Error(path + ": byte offset 9: only ROS 1 bag format 2.0 is supported");
+  if (starts("#ROSBAG V", 9))
+    throw Error(path + ": byte offset 9: only ROS 1 bag format 2.0 is supported");
   if (starts("\x89MCAP", 5)) return LogFormat::kMcap;  // the reader checks the rest
   if (starts("SQLite format 3", 16)) return LogFormat::kSqlite;
   return LogFormat::kCarmen;
@@ -75,13 +82,16 @@ std::size_t LogReader::skippedScans() const {
   return bag_ ? bag_->skippedNoPose() + bag_->skippedBadSize() : 0;
 }
 
-std::vector<std::string> LogReader::warnings() const { return bag_ ? bag_->warnings() : std::vector<std::string>{}; }
+std::vector<std::string> LogReader::warnings() const {
+  return bag_ ? bag_->warnings() : std::vector<std::string>{};
+}
 
 std::string LogReader::description() const {
   if (!bag_) return {};
   const bag::BagSelection& s = bag_->selection();
-  return "scan topic " + s.scan_topic + ", odometry " + (s.odom_topic.empty() ? "from tf" : s.odom_topic) +
-         " (" + s.odom_frame + " -> " + s.base_frame + ")";
+  return "scan topic " + s.scan_topic + ", odometry " +
+         (s.odom_topic.empty() ? "from tf" : s.odom_topic) + " (" + s.odom_frame + " -> " +
+         s.base_frame + ")";
 }
 
 }  // namespace slam2d

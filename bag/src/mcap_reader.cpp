@@ -16,8 +16,13 @@ namespace {
 
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : std::uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
-  kChunk = 0x06, kDataEnd = 0x0F,
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kDataEnd = 0x0F,
 };
 /// A chunk may claim at most this much decompressed data (bounded memory on bad input).
 constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;
@@ -47,8 +52,9 @@ void DecompressLz4(const std::uint8_t* src, std::size_t n, std::vector<std::uint
   }
   LZ4F_freeDecompressionContext(ctx);
   if (hint != 0 || out_pos != out.size()) {
-    at.Fail("lz4 data gives " + std::to_string(out_pos) + " bytes" + (hint != 0 ? " and is cut short" : "") +
-            ", the chunk says " + std::to_string(out.size()));
+    at.Fail("lz4 data gives " + std::to_string(out_pos) + " bytes" +
+            (hint != 0 ? " and is cut short" : "") + ", the chunk says " +
+            std::to_string(out.size()));
   }
 }
 
@@ -57,7 +63,8 @@ void DecompressZstd(const std::uint8_t* src, std::size_t n, std::vector<std::uin
   const std::size_t got = ZSTD_decompress(out.data(), out.size(), src, n);
   if (ZSTD_isError(got)) at.Fail(std::string("zstd: ") + ZSTD_getErrorName(got));
   if (got != out.size()) {
-    at.Fail("zstd data gives " + std::to_string(got) + " bytes, the chunk says " + std::to_string(out.size()));
+    at.Fail("zstd data gives " + std::to_string(got) + " bytes, the chunk says " +
+            std::to_string(out.size()));
   }
 }
 
@@ -78,7 +85,8 @@ McapReader::McapReader(const std::string& path) : path_(path), in_(path, std::io
   in_.read(reinterpret_cast<char*>(magic), 8);
   if (size_ < 16 || !in_ || std::memcmp(magic, kMagic, 8) != 0) {
     throw Error(path + ": byte offset " + std::to_string(size_ >= 8 ? size_ - 8 : 0) +
-                ": MCAP file does not end with the magic bytes: truncated (" + std::to_string(size_) + " bytes)");
+                ": MCAP file does not end with the magic bytes: truncated (" +
+                std::to_string(size_) + " bytes)");
   }
   pos_ = 8;
   if (!NextTopLevel() || op_ != kHeader) {
@@ -100,8 +108,8 @@ bool McapReader::NextTopLevel() {
     char op[8];
     std::snprintf(op, sizeof op, "0x%02x", head[0]);
     throw Error(path_ + ": byte offset " + std::to_string(pos_) + ": MCAP record " + op + " of " +
-                std::to_string(len) + " bytes runs past the end of the file (" + std::to_string(size_) +
-                " bytes): truncated");
+                std::to_string(len) + " bytes runs past the end of the file (" +
+                std::to_string(size_) + " bytes): truncated");
   }
   op_ = head[0];
   record_offset_ = pos_;
@@ -119,15 +127,18 @@ void McapReader::LoadChunk(std::uint64_t offset) {
   const auto crc = c.Get<std::uint32_t>();
   const std::string compression(c.String());
   const auto n = c.Get<std::uint64_t>();
-  if (n > c.remaining()) c.Fail("records of " + std::to_string(n) + " bytes run past the record's end");
+  if (n > c.remaining())
+    c.Fail("records of " + std::to_string(n) + " bytes run past the record's end");
   if (uncompressed_size > kMaxChunkBytes || uncompressed_size > 1024 * n + 65536) {
     c.Fail("implausible uncompressed size " + std::to_string(uncompressed_size) + " for " +
-           std::to_string(n) + " bytes of " + (compression.empty() ? "uncompressed" : compression) + " data");
+           std::to_string(n) + " bytes of " + (compression.empty() ? "uncompressed" : compression) +
+           " data");
   }
   chunk_.resize(static_cast<std::size_t>(uncompressed_size));
   if (compression.empty()) {
-    if (n != uncompressed_size) c.Fail("uncompressed chunk of " + std::to_string(n) + " bytes says " +
-                                       std::to_string(uncompressed_size));
+    if (n != uncompressed_size)
+      c.Fail("uncompressed chunk of " + std::to_string(n) + " bytes says " +
+             std::to_string(uncompressed_size));
     if (n != 0) std::memcpy(chunk_.data(), c.here(), static_cast<std::size_t>(n));
   } else if (compression == "zstd") {
     DecompressZstd(c.here(), static_cast<std::size_t>(n), chunk_, c);
@@ -137,12 +148,12 @@ void McapReader::LoadChunk(std::uint64_t offset) {
     c.Fail("unknown compression '" + compression + "' (slam2d reads none, lz4 and zstd)");
   }
   if (crc != 0) {
-    const auto computed = static_cast<std::uint32_t>(
-        crc32(0L, chunk_.data(), static_cast<uInt>(chunk_.size())));
+    const auto computed =
+        static_cast<std::uint32_t>(crc32(0L, chunk_.data(), static_cast<uInt>(chunk_.size())));
     if (computed != crc) {
-      throw Error(path_ + ": byte offset " + std::to_string(offset) + ": chunk CRC mismatch: stored " +
-                  Hex(crc) + ", computed " + Hex(computed) + " over its " +
-                  std::to_string(chunk_.size()) + " decompressed bytes");
+      throw Error(path_ + ": byte offset " + std::to_string(offset) +
+                  ": chunk CRC mismatch: stored " + Hex(crc) + ", computed " + Hex(computed) +
+                  " over its " + std::to_string(chunk_.size()) + " decompressed bytes");
     }
   }
   chunk_pos_ = 0;
@@ -152,7 +163,9 @@ void McapReader::LoadChunk(std::uint64_t offset) {
 
 bool McapReader::ParseInner(McapRecord& r, std::uint8_t op, std::string_view body,
                             std::uint64_t offset, bool in_chunk) {
-  const char* what = op == kSchema ? "Schema record" : op == kChannel ? "Channel record" : "Message record";
+  const char* what = op == kSchema    ? "Schema record"
+                     : op == kChannel ? "Channel record"
+                                      : "Message record";
   // In a chunk, offsets name the chunk (the file has no byte of the record itself).
   ByteCursor c(reinterpret_cast<const std::uint8_t*>(body.data()), body.size(), path_,
                in_chunk ? offset : offset + 9, what);
@@ -195,10 +208,11 @@ bool McapReader::Next(McapRecord& r) {
         const auto op = c.Get<std::uint8_t>();
         const auto len = c.Get<std::uint64_t>();
         if (len > c.remaining()) {
-          c.Fail("record of " + std::to_string(len) + " bytes at byte " + std::to_string(chunk_pos_) +
-                 " of the decompressed chunk runs past its end");
+          c.Fail("record of " + std::to_string(len) + " bytes at byte " +
+                 std::to_string(chunk_pos_) + " of the decompressed chunk runs past its end");
         }
-        const std::string_view body(reinterpret_cast<const char*>(c.here()), static_cast<std::size_t>(len));
+        const std::string_view body(reinterpret_cast<const char*>(c.here()),
+                                    static_cast<std::size_t>(len));
         chunk_pos_ += 9 + static_cast<std::size_t>(len);
         if (ParseInner(r, op, body, chunk_offset_, true)) return true;
         continue;
@@ -214,8 +228,10 @@ bool McapReader::Next(McapRecord& r) {
       case kSchema:
       case kChannel:
       case kMessage:
-        if (ParseInner(r, op_, std::string_view(reinterpret_cast<const char*>(record_.data()), record_.size()),
-                       record_offset_, false)) {
+        if (ParseInner(
+                r, op_,
+                std::string_view(reinterpret_cast<const char*>(record_.data()), record_.size()),
+                record_offset_, false)) {
           return true;
         }
         break;

@@ -35,7 +35,8 @@ class McapSource final : public BagSource {
         schemas_[r.id] = ShortType(r.name);
       } else if (r.kind == McapRecord::Kind::kChannel) {
         const auto s = schemas_.find(r.schema_id);
-        channels_[r.id] = {std::string(r.name), s == schemas_.end() ? "" : s->second, std::string(r.encoding)};
+        channels_[r.id] = {std::string(r.name), s == schemas_.end() ? "" : s->second,
+                           std::string(r.encoding)};
       } else {
         const ChannelInfo& c = Channel(r);
         TopicInfo& t = topics[c.topic];
@@ -125,7 +126,8 @@ class McapSource final : public BagSource {
 
 std::unique_ptr<BagSource> OpenMcapBag(const std::string& path) {
   std::error_code ec;
-  const std::string file = std::filesystem::is_directory(path, ec) ? Rosbag2StorageFile(path) : path;
+  const std::string file =
+      std::filesystem::is_directory(path, ec) ? Rosbag2StorageFile(path) : path;
   return std::make_unique<McapSource>(path, file);
 }
 

@@ -75,8 +75,9 @@ std::string DescribeOpenFailure(const std::string& path, const std::string& what
            "`rosbag reindex` rebuilds it): " + what;
   }
   if (*index >= FileSize(path)) {
-    return path + ": byte offset " + size + ": ROS 1 bag is truncated: its index should start at byte " +
-           at + " but the file has " + size + " bytes: " + what;
+    return path + ": byte offset " + size +
+           ": ROS 1 bag is truncated: its index should start at byte " + at + " but the file has " +
+           size + " bytes: " + what;
   }
   return path + ": byte offset " + at + ": ROS 1 bag index (from byte " + at + " of " + size +
          ") unreadable, truncated or corrupt: " + what;
@@ -115,7 +116,8 @@ class Ros1BagSource final : public BagSource {
                  std::vector<OdometryMessage>& odom) override {
     std::vector<std::string> names;
     for (const TopicInfo& t : topics_) {
-      if ((t.topic == "/tf" || t.topic == "/tf_static") && t.type == kTfType) names.push_back(t.topic);
+      if ((t.topic == "/tf" || t.topic == "/tf_static") && t.type == kTfType)
+        names.push_back(t.topic);
     }
     if (!odom_topic.empty()) names.push_back(odom_topic);
     if (names.empty()) return;

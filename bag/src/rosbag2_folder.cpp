@@ -33,7 +33,8 @@ std::string Rosbag2StorageFile(const std::string& folder) {
                 " files; slam2d reads one (merge them with `ros2 bag convert`)");
   }
   std::filesystem::path file = std::filesystem::path(folder) / files.front();
-  if (!std::filesystem::exists(file)) throw Error(m + ": storage file " + file.string() + " does not exist");
+  if (!std::filesystem::exists(file))
+    throw Error(m + ": storage file " + file.string() + " does not exist");
   return file.string();
 }
 

@@ -19,9 +19,10 @@ double ToSeconds(RosTime t) {
 Pose2 ToPose2(const Transform3& t) {
   // A rotation about z alone (a planar robot's): 2 atan2(z, w), which has no cancellation;
   // otherwise the yaw of the ZYX Euler angles.
-  const double yaw = t.qx == 0.0 && t.qy == 0.0
-                         ? 2.0 * std::atan2(t.qz, t.qw)
-                         : std::atan2(2.0 * (t.qw * t.qz + t.qx * t.qy), 1.0 - 2.0 * (t.qy * t.qy + t.qz * t.qz));
+  const double yaw =
+      t.qx == 0.0 && t.qy == 0.0
+          ? 2.0 * std::atan2(t.qz, t.qw)
+          : std::atan2(2.0 * (t.qw * t.qz + t.qx * t.qy), 1.0 - 2.0 * (t.qy * t.qy + t.qz * t.qz));
   return Pose2(t.x, t.y, yaw);
 }
 
@@ -101,7 +102,8 @@ std::optional<Pose2> TfTree::Lookup(const std::string& target, const std::string
   while (common < up_source.size() && target_set.count(up_source[common]) == 0) ++common;
   if (common == up_source.size()) return std::nullopt;
   // T_ancestor_frame along a chain.
-  auto up_to = [&](const std::vector<std::string>& chain, const std::string& ancestor) -> std::optional<Pose2> {
+  auto up_to = [&](const std::vector<std::string>& chain,
+                   const std::string& ancestor) -> std::optional<Pose2> {
     Pose2 T_anc_frame;
     for (std::size_t i = 0; chain[i] != ancestor; ++i) {
       const std::optional<Pose2> T_parent_child = EdgeAt(edges_.at(chain[i]), t);
@@ -118,7 +120,8 @@ std::optional<Pose2> TfTree::Lookup(const std::string& target, const std::string
 
 std::vector<TfTree::EdgeInfo> TfTree::Edges() const {
   std::vector<EdgeInfo> out;
-  for (const auto& [child, e] : edges_) out.push_back({e.parent, child, e.moving, e.samples.size()});
+  for (const auto& [child, e] : edges_)
+    out.push_back({e.parent, child, e.moving, e.samples.size()});
   return out;
 }
 

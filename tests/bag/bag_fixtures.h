@@ -29,7 +29,8 @@ inline bool RunFixture(const std::string& script_and_args) {
 inline bool FixturesRequired() {
   const char* ci = std::getenv("CI");
   const char* req = std::getenv("SLAM2D_REQUIRE_SHARED_DATA");
-  return (ci != nullptr && std::string(ci) == "true") || (req != nullptr && std::string(req) == "1");
+  return (ci != nullptr && std::string(ci) == "true") ||
+         (req != nullptr && std::string(req) == "1");
 }
 
 /// Installs the MCAP fixture's npm packages (tests/bag/mcap_fixture/package.json) into the build
@@ -40,38 +41,42 @@ inline std::string PrepareMcapFixture() {
       std::filesystem::exists(dir + "/node_modules/.slam2d-installed")) {
     return "";
   }
-  if (std::system("command -v node > /dev/null && command -v npm > /dev/null") != 0) return "node and npm not found";
-  const std::string cmd = "cd " + dir + " && flock .lock sh -c 'test -e node_modules/.slam2d-installed || " +
-                          "(npm install --no-audit --no-fund --loglevel=error > npm-install.log 2>&1 && " +
-                          "touch node_modules/.slam2d-installed)'";
+  if (std::system("command -v node > /dev/null && command -v npm > /dev/null") != 0)
+    return "node and npm not found";
+  const std::string cmd =
+      "cd " + dir + " && flock .lock sh -c 'test -e node_modules/.slam2d-installed || " +
+      "(npm install --no-audit --no-fund --loglevel=error > npm-install.log 2>&1 && " +
+      "touch node_modules/.slam2d-installed)'";
   if (std::system(cmd.c_str()) != 0) return "npm install failed (see " + dir + "/npm-install.log)";
   return "";
 }
 
 /// Runs tests/bag/mcap_fixture/carmen_to_mcap.js with node; true on success.
 inline bool RunMcapFixture(const std::string& args) {
-  const std::string cmd = "NODE_PATH=" + std::string(SLAM2D_MCAP_FIXTURE_DIR) + "/node_modules node " +
-                          SLAM2D_BAG_FIXTURES + "/mcap_fixture/carmen_to_mcap.js " + args + " > /dev/null";
+  const std::string cmd = "NODE_PATH=" + std::string(SLAM2D_MCAP_FIXTURE_DIR) +
+                          "/node_modules node " + SLAM2D_BAG_FIXTURES +
+                          "/mcap_fixture/carmen_to_mcap.js " + args + " > /dev/null";
   return std::system(cmd.c_str()) == 0;
 }
 
 }  // namespace slam2d::testing
 
 /// Makes the npm packages of the MCAP fixture ready, or skips the test (fails it in CI).
-#define SLAM2D_REQUIRE_MCAP_FIXTURE()                                                        \
-  do {                                                                                       \
-    const std::string why = ::slam2d::testing::PrepareMcapFixture();                         \
-    if (!why.empty()) {                                                                      \
+#define SLAM2D_REQUIRE_MCAP_FIXTURE()                                                           \
+  do {                                                                                          \
+    const std::string why = ::slam2d::testing::PrepareMcapFixture();                            \
+    if (!why.empty()) {                                                                         \
       if (::slam2d::testing::FixturesRequired()) FAIL() << "MCAP fixture unavailable: " << why; \
-      GTEST_SKIP() << "MCAP fixture unavailable (" << why << "): needs node, npm and the npm registry"; \
-    }                                                                                        \
+      GTEST_SKIP() << "MCAP fixture unavailable (" << why                                       \
+                   << "): needs node, npm and the npm registry";                                \
+    }                                                                                           \
   } while (0)
 
 #define SLAM2D_WRITE_MCAP(args) \
   ASSERT_TRUE(::slam2d::testing::RunMcapFixture(args)) << "MCAP fixture failed: " << (args)
 
 /// Writes a fixture bag or fails the test (python3-rosbag comes with tools/install-deps.sh).
-#define SLAM2D_WRITE_FIXTURE(args)                                                          \
-  ASSERT_TRUE(::slam2d::testing::RunFixture(args))                                          \
+#define SLAM2D_WRITE_FIXTURE(args)                                                               \
+  ASSERT_TRUE(::slam2d::testing::RunFixture(args))                                               \
       << "fixture failed: " << (args) << " (needs Debian's python3-rosbag, python3-sensor-msgs," \
       << " python3-nav-msgs, python3-tf2-msgs: tools/install-deps.sh)"

@@ -47,16 +47,19 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   const fs::path dir = slam2d::testing::BagTempDir("cli");
   // The first 1000 scans of the office world (4 comment lines, then ODOM + FLASER per scan).
   const fs::path log = dir / "office.clf";
-  const std::string cut = "gzip -dc " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+  const std::string cut = "gzip -dc " +
+                          slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
                           " | head -n 2004 > " + log.string();
   ASSERT_EQ(std::system(cut.c_str()), 0);
   const fs::path bag = dir / "office.bag";
-  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log.string() + " " + bag.string() + " --compression lz4");
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log.string() + " " + bag.string() +
+                       " --compression lz4");
   const RunResult a = RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string());
   ASSERT_EQ(a.code, 0) << a.output;
   const RunResult b = RunSlam2d("run " + bag.string() + " -o " + (dir / "bag").string());
   ASSERT_EQ(b.code, 0) << b.output;
-  EXPECT_NE(b.output.find("ros1_bag, scan topic /scan, odometry /odom (odom -> base_link)"), std::string::npos)
+  EXPECT_NE(b.output.find("ros1_bag, scan topic /scan, odometry /odom (odom -> base_link)"),
+            std::string::npos)
       << b.output;
   for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml"}) {
     const std::string want = Slurp(dir / "carmen" / f);
@@ -65,8 +68,10 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   }
   // `slam2d map` places the bag's scans by the same trajectory.
   const std::string traj = (dir / "carmen" / "trajectory.tum").string();
-  ASSERT_EQ(RunSlam2d("map " + log.string() + " " + traj + " -o " + (dir / "m_carmen").string()).code, 0);
-  const RunResult m = RunSlam2d("map " + bag.string() + " " + traj + " -o " + (dir / "m_bag").string());
+  ASSERT_EQ(
+      RunSlam2d("map " + log.string() + " " + traj + " -o " + (dir / "m_carmen").string()).code, 0);
+  const RunResult m =
+      RunSlam2d("map " + bag.string() + " " + traj + " -o " + (dir / "m_bag").string());
   ASSERT_EQ(m.code, 0) << m.output;
   EXPECT_TRUE(Slurp(dir / "m_bag.pgm") == Slurp(dir / "m_carmen.pgm"));
 }
@@ -75,16 +80,21 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
   SLAM2D_REQUIRE_MCAP_FIXTURE();
   const fs::path dir = slam2d::testing::BagTempDir("cli_mcap");
   const fs::path log = dir / "office.clf";
-  const std::string cut = "gzip -dc " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+  const std::string cut = "gzip -dc " +
+                          slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
                           " | head -n 2004 > " + log.string();
   ASSERT_EQ(std::system(cut.c_str()), 0);
   const fs::path bag = dir / "office_bag";
   SLAM2D_WRITE_MCAP(log.string() + " " + bag.string() + " --compression zstd --folder");
-  const RunResult a = RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
+  const RunResult a =
+      RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
   ASSERT_EQ(a.code, 0) << a.output;
-  const RunResult b = RunSlam2d("run " + bag.string() + " -o " + (dir / "mcap").string() + " --no-map");
+  const RunResult b =
+      RunSlam2d("run " + bag.string() + " -o " + (dir / "mcap").string() + " --no-map");
   ASSERT_EQ(b.code, 0) << b.output;
-  EXPECT_NE(b.output.find("mcap, scan topic /scan, odometry /odom (odom -> base_link)"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("mcap, scan topic /scan, odometry /odom (odom -> base_link)"),
+            std::string::npos)
+      << b.output;
   // The headings went through quaternions written with JavaScript's atan2, so some differ by an
   // ulp; the pipeline's discrete choices (voxels, gates) turn that into centimetres, not more.
   const slam2d::Trajectory ta = slam2d::ReadTum((dir / "carmen" / "trajectory.tum").string());
@@ -108,14 +118,17 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
 TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
   const fs::path dir = slam2d::testing::BagTempDir("cli_bad");
   const fs::path bag = dir / "office.bag";
-  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
-                       " " + bag.string() + " --max-scans 100");
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " +
+                       slam2d::testing::SourcePath("data/office/log.clf.gz").string() + " " +
+                       bag.string() + " --max-scans 100");
   const std::string bytes = Slurp(bag);
   const fs::path cut = dir / "cut.bag";
-  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  std::ofstream(cut, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   const RunResult r = RunSlam2d("run " + cut.string() + " -o " + (dir / "out").string());
   EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("slam2d: error: " + cut.string() + ": byte offset "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("slam2d: error: " + cut.string() + ": byte offset "), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "trajectory.tum"));
 }
 
@@ -140,7 +153,8 @@ TEST(BagCli, InfoListsTopicsRatesFramesAndTheTfTree) {
     EXPECT_NE(std::find(tree.begin(), tree.end(), edge), tree.end()) << edge;
   }
   const RunResult text = RunSlam2d("info " + bag.string());
-  EXPECT_NE(text.output.find("    map\n      odom (moving, 21 transforms)\n        base_footprint"), std::string::npos)
+  EXPECT_NE(text.output.find("    map\n      odom (moving, 21 transforms)\n        base_footprint"),
+            std::string::npos)
       << text.output;
 }
 

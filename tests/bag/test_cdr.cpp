@@ -20,7 +20,9 @@ using slam2d::bag::CdrSource;
 /// the byte after the 4-byte encapsulation header), in the chosen byte order.
 class Payload {
  public:
-  explicit Payload(bool big_endian) : big_(big_endian), bytes_(4, '\0') { bytes_[1] = big_endian ? 0 : 1; }
+  explicit Payload(bool big_endian) : big_(big_endian), bytes_(4, '\0') {
+    bytes_[1] = big_endian ? 0 : 1;
+  }
   template <typename T>
   Payload& Put(T v) {
     while ((bytes_.size() - 4) % sizeof(T) != 0) bytes_.push_back('\x55');  // padding, any value
@@ -110,7 +112,9 @@ TEST(Cdr, ShortOrForeignPayloadIsAnErrorNamingTheSource) {
       slam2d::bag::DecodeLaserScan(full.substr(0, n), CdrSource{file, 1234, topic});
       ADD_FAILURE() << n << " bytes decoded";
     } catch (const slam2d::Error& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("bag.mcap: byte offset 1234: /scan message: CDR: ", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("bag.mcap: byte offset 1234: /scan message: CDR: ", 0),
+                0u)
+          << e.what();
     }
   }
   std::string foreign = full;

@@ -12,8 +12,15 @@ namespace {
 
 TEST(FloatAngle, RecoversTheFractionsOfPiLasersUse) {
   // 1 deg, 0.5 deg, 0.25 deg, 360/1024 deg (Hokuyo URG), 0.36 deg, -90 deg, -135 deg, 270 deg.
-  for (const auto& [p, q] : {std::pair{1, 180}, {1, 360}, {1, 720}, {1, 512}, {1, 500}, {-1, 2},
-                             {-3, 4}, {3, 2}, {1, 1440}}) {
+  for (const auto& [p, q] : {std::pair{1, 180},
+                             {1, 360},
+                             {1, 720},
+                             {1, 512},
+                             {1, 500},
+                             {-1, 2},
+                             {-3, 4},
+                             {3, 2},
+                             {1, 1440}}) {
     const double exact = static_cast<double>(p) / q * std::numbers::pi;
     EXPECT_EQ(slam2d::bag::RecoverAngle(static_cast<float>(exact)), exact) << p << "/" << q;
   }

@@ -46,7 +46,8 @@ std::string Slurp(const fs::path& p) {
 }
 
 void Write(const fs::path& p, const std::string& bytes) {
-  std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(p, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 const std::string& OfficeLog() {
@@ -89,16 +90,20 @@ TEST_P(OfficeMcap, GivesTheCarmenReadersScans) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, OfficeMcap, ::testing::Values("none", "lz4", "zstd", "tf", "folder"));
+INSTANTIATE_TEST_SUITE_P(Variants, OfficeMcap,
+                         ::testing::Values("none", "lz4", "zstd", "tf", "folder"));
 
 TEST(Mcap, TruncatedCorruptOrUnknownCompressionIsAnErrorNamingTheFileAndOffset) {
   SLAM2D_REQUIRE_MCAP_FIXTURE();
   const fs::path dir = slam2d::testing::BagTempDir("mcap_bad");
   const fs::path plain = dir / "plain.mcap", zstd = dir / "zstd.mcap";
-  SLAM2D_WRITE_MCAP(OfficeLog() + " " + plain.string() + " --max-scans 100 --compression none --chunk-size 20000");
-  SLAM2D_WRITE_MCAP(OfficeLog() + " " + zstd.string() + " --max-scans 100 --compression zstd --chunk-size 20000");
+  SLAM2D_WRITE_MCAP(OfficeLog() + " " + plain.string() +
+                    " --max-scans 100 --compression none --chunk-size 20000");
+  SLAM2D_WRITE_MCAP(OfficeLog() + " " + zstd.string() +
+                    " --max-scans 100 --compression zstd --chunk-size 20000");
   const std::string bytes = Slurp(plain);
-  for (const std::size_t size : {std::size_t{5}, std::size_t{30}, bytes.size() / 2, bytes.size() - 9}) {
+  for (const std::size_t size :
+       {std::size_t{5}, std::size_t{30}, bytes.size() / 2, bytes.size() - 9}) {
     const fs::path cut = dir / ("cut" + std::to_string(size) + ".mcap");
     Write(cut, bytes.substr(0, size));
     const std::string e = ErrorOf(cut);
@@ -118,15 +123,21 @@ TEST(Mcap, TruncatedCorruptOrUnknownCompressionIsAnErrorNamingTheFileAndOffset) 
   renamed[at + 7] = 'x';
   Write(dir / "renamed.mcap", renamed);
   const std::string unknown = ErrorOf(dir / "renamed.mcap");
-  EXPECT_NE(unknown.find("unknown compression 'zstx' (slam2d reads none, lz4 and zstd)"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown compression 'zstx' (slam2d reads none, lz4 and zstd)"),
+            std::string::npos)
+      << unknown;
 }
 
 TEST(Mcap, FolderWithoutMetadataOrWithSplitFilesIsAnError) {
   const fs::path dir = slam2d::testing::BagTempDir("mcap_folder");
-  EXPECT_NE(ErrorOf(dir).find(dir.string() + ": a folder without metadata.yaml is not a rosbag2 bag"), std::string::npos);
-  std::ofstream(dir / "metadata.yaml") << "rosbag2_bagfile_information:\n  storage_identifier: mcap\n"
-                                          "  relative_file_paths:\n    - a_0.mcap\n    - a_1.mcap\n";
-  EXPECT_NE(ErrorOf(dir).find("metadata.yaml: the bag is split into 2 files"), std::string::npos) << ErrorOf(dir);
+  EXPECT_NE(
+      ErrorOf(dir).find(dir.string() + ": a folder without metadata.yaml is not a rosbag2 bag"),
+      std::string::npos);
+  std::ofstream(dir / "metadata.yaml")
+      << "rosbag2_bagfile_information:\n  storage_identifier: mcap\n"
+         "  relative_file_paths:\n    - a_0.mcap\n    - a_1.mcap\n";
+  EXPECT_NE(ErrorOf(dir).find("metadata.yaml: the bag is split into 2 files"), std::string::npos)
+      << ErrorOf(dir);
 }
 
 }  // namespace

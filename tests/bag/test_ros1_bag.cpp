@@ -139,7 +139,8 @@ TEST(Ros1Bag, OdometryFromTheLowestMovingTfEdgeAboveTheLaser) {
   EXPECT_EQ(reader.description(), "scan topic /scan, odometry from tf (odom -> base_footprint)");
   const std::vector<LaserScan> scans = Scans(reader);
   ASSERT_EQ(scans.size(), 20u);
-  for (std::size_t k = 0; k < scans.size(); ++k) ExpectOnPath(scans[k], 0.05 + 0.1 * static_cast<double>(k));
+  for (std::size_t k = 0; k < scans.size(); ++k)
+    ExpectOnPath(scans[k], 0.05 + 0.1 * static_cast<double>(k));
   // Frames named by hand: the same edge.
   LogReader named(bag.string(), {.carmen = {}, .bag = {"", "", "odom", "base_footprint"}});
   EXPECT_EQ(Scans(named).size(), 20u);
@@ -148,7 +149,9 @@ TEST(Ros1Bag, OdometryFromTheLowestMovingTfEdgeAboveTheLaser) {
 TEST(Ros1Bag, SeveralScanTopicsNeedAChoice) {
   const fs::path bag = CaseBag("two_scans");
   const std::string e = ErrorOf(bag);
-  EXPECT_NE(e.find(bag.string() + ": several sensor_msgs/LaserScan topics (/scan, /scan2)"), std::string::npos) << e;
+  EXPECT_NE(e.find(bag.string() + ": several sensor_msgs/LaserScan topics (/scan, /scan2)"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("--scan-topic"), std::string::npos) << e;
   LogReader reader(bag.string(), {.carmen = {}, .bag = Topics("/scan2")});
   EXPECT_EQ(Scans(reader).size(), 20u);
@@ -157,18 +160,22 @@ TEST(Ros1Bag, SeveralScanTopicsNeedAChoice) {
 
 TEST(Ros1Bag, NamedTopicOfTheWrongTypeOrAbsentIsAnError) {
   const fs::path bag = CaseBag("two_scans");
-  EXPECT_NE(ErrorOf(bag, Topics("/odom")).find("topic /odom holds nav_msgs/Odometry, not sensor_msgs/LaserScan"),
+  EXPECT_NE(ErrorOf(bag, Topics("/odom"))
+                .find("topic /odom holds nav_msgs/Odometry, not sensor_msgs/LaserScan"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(bag, Topics("/laser")).find("no topic /laser (sensor_msgs/LaserScan topics: /scan, /scan2)"),
+  EXPECT_NE(ErrorOf(bag, Topics("/laser"))
+                .find("no topic /laser (sensor_msgs/LaserScan topics: /scan, /scan2)"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(bag, Topics("/scan", "/scan2")).find("holds sensor_msgs/LaserScan, not nav_msgs/Odometry"),
+  EXPECT_NE(ErrorOf(bag, Topics("/scan", "/scan2"))
+                .find("holds sensor_msgs/LaserScan, not nav_msgs/Odometry"),
             std::string::npos);
 }
 
 TEST(Ros1Bag, TfLoopIsAnError) {
   const fs::path bag = CaseBag("tf_loop");
   const std::string e = ErrorOf(bag);
-  EXPECT_NE(e.find(bag.string() + ": tf loop: laser -> base_link -> base_footprint -> odom -> base_footprint"),
+  EXPECT_NE(e.find(bag.string() +
+                   ": tf loop: laser -> base_link -> base_footprint -> odom -> base_footprint"),
             std::string::npos)
       << e;
 }
@@ -179,7 +186,8 @@ TEST(Ros1Bag, ScansWhoseRangesDoNotMatchTheirAnglesAreSkipped) {
   EXPECT_EQ(Scans(reader).size(), 10u);
   EXPECT_EQ(reader.skippedScans(), 10u);
   ASSERT_FALSE(reader.warnings().empty());
-  EXPECT_NE(reader.warnings()[0].find("3 ranges for 5 angles"), std::string::npos) << reader.warnings()[0];
+  EXPECT_NE(reader.warnings()[0].find("3 ranges for 5 angles"), std::string::npos)
+      << reader.warnings()[0];
 }
 
 TEST(Ros1Bag, NoOdometryIsAnError) {
@@ -192,13 +200,15 @@ TEST(Ros1Bag, TruncatedOrCorruptBagIsAnErrorNamingTheFile) {
   const std::string log = slam2d::testing::SourcePath("data/office/log.clf.gz").string();
   const fs::path dir = BagTempDir("truncated");
   const fs::path bag = dir / "office.bag";
-  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log + " " + bag.string() + " --max-scans 200 --compression lz4");
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log + " " + bag.string() +
+                       " --max-scans 200 --compression lz4");
   std::string bytes;
   {
     std::ifstream in(bag, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
-  for (const std::size_t size : {std::size_t{20}, std::size_t{3000}, bytes.size() / 2, bytes.size() - 10}) {
+  for (const std::size_t size :
+       {std::size_t{20}, std::size_t{3000}, bytes.size() / 2, bytes.size() - 10}) {
     const fs::path cut = dir / ("cut" + std::to_string(size) + ".bag");
     std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(size));
     const std::string e = ErrorOf(cut);
@@ -206,9 +216,11 @@ TEST(Ros1Bag, TruncatedOrCorruptBagIsAnErrorNamingTheFile) {
   }
   // Garbage over a chunk's compressed data: an error, not a crash.
   std::string corrupt = bytes;
-  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 2000; ++i) corrupt[i] = static_cast<char>(i * 37);
+  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 2000; ++i)
+    corrupt[i] = static_cast<char>(i * 37);
   const fs::path bad = dir / "corrupt.bag";
-  std::ofstream(bad, std::ios::binary).write(corrupt.data(), static_cast<std::streamsize>(corrupt.size()));
+  std::ofstream(bad, std::ios::binary)
+      .write(corrupt.data(), static_cast<std::streamsize>(corrupt.size()));
   EXPECT_NE(ErrorOf(bad).find(bad.string() + ": "), std::string::npos);
 }
 

@@ -15,7 +15,7 @@ struct BagTopicSummary {
   std::size_t count = 0;
   double first_s = 0.0, last_s = 0.0;  ///< record times
   double rate_hz = 0.0;                ///< (count - 1) / (last - first); 0 below two messages
-  std::string frame;        ///< LaserScan: header.frame_id; Odometry: "frame_id -> child_frame_id"
+  std::string frame;  ///< LaserScan: header.frame_id; Odometry: "frame_id -> child_frame_id"
 };
 
 struct BagTfEdge {
