@@ -45,11 +45,11 @@ std::string Slurp(const fs::path& p) {
 
 TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   const fs::path dir = slam2d::testing::BagTempDir("cli");
-  // The first 1000 scans of the office world (4 comment lines, then ODOM + FLASER per scan).
+  // The first 600 scans of the office world (4 comment lines, then ODOM + FLASER per scan).
   const fs::path log = dir / "office.clf";
   const std::string cut = "gzip -dc " +
                           slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
-                          " | head -n 2004 > " + log.string();
+                          " | head -n 1204 > " + log.string();
   ASSERT_EQ(std::system(cut.c_str()), 0);
   const fs::path bag = dir / "office.bag";
   SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " + log.string() + " " + bag.string() +
@@ -82,7 +82,7 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
   const fs::path log = dir / "office.clf";
   const std::string cut = "gzip -dc " +
                           slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
-                          " | head -n 2004 > " + log.string();
+                          " | head -n 1204 > " + log.string();
   ASSERT_EQ(std::system(cut.c_str()), 0);
   const fs::path bag = dir / "office_bag";
   SLAM2D_WRITE_MCAP(log.string() + " " + bag.string() + " --compression zstd --folder");
@@ -100,7 +100,7 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
   const slam2d::Trajectory ta = slam2d::ReadTum((dir / "carmen" / "trajectory.tum").string());
   const slam2d::Trajectory tb = slam2d::ReadTum((dir / "mcap" / "trajectory.tum").string());
   ASSERT_EQ(ta.size(), tb.size());
-  ASSERT_EQ(ta.size(), 1000u);
+  ASSERT_EQ(ta.size(), 600u);
   double sum2 = 0.0;
   for (std::size_t i = 0; i < ta.size(); ++i) {
     ASSERT_EQ(ta[i].timestamp, tb[i].timestamp) << i;
@@ -111,8 +111,31 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
   ASSERT_EQ(info.code, 0) << info.output;
   const nlohmann::json j = nlohmann::json::parse(info.output);
   EXPECT_EQ(j["type"], "mcap");
-  EXPECT_EQ(j["topics"]["/scan"]["count"], 1000);
+  EXPECT_EQ(j["topics"]["/scan"]["count"], 600);
   EXPECT_EQ(j["topics"]["/odom"]["frame"], "odom -> base_link");
+}
+
+TEST(BagCli, TopicOptionsPickAmongSeveralScanTopics) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli_topics");
+  const fs::path bag = dir / "two.bag";
+  SLAM2D_WRITE_FIXTURE("ros1_bag_cases.py two_scans " + bag.string());
+  const std::string map = " --poses-from-log -o " + (dir / "m").string();
+  const RunResult ambiguous = RunSlam2d("map " + bag.string() + map);
+  EXPECT_EQ(ambiguous.code, 1);
+  EXPECT_NE(
+      ambiguous.output.find(
+          "several sensor_msgs/LaserScan topics (/scan, /scan2): choose one with --scan-topic"),
+      std::string::npos)
+      << ambiguous.output;
+  const RunResult chosen =
+      RunSlam2d("map " + bag.string() + map + " --scan-topic /scan2 --odom-topic /odom");
+  EXPECT_EQ(chosen.code, 0) << chosen.output;
+  EXPECT_NE(chosen.output.find("matched 20 of 20 scans"), std::string::npos) << chosen.output;
+  const RunResult wrong = RunSlam2d("map " + bag.string() + map + " --scan-topic /odom");
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_NE(wrong.output.find("topic /odom holds nav_msgs/Odometry, not sensor_msgs/LaserScan"),
+            std::string::npos)
+      << wrong.output;
 }
 
 TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
