@@ -38,7 +38,9 @@ slam2d::BagReadOptions Topics(std::string scan, std::string odom = "") {
 }
 
 fs::path CaseBag(const std::string& name) {
-  const fs::path bag = BagTempDir("case_" + name) / (name + ".bag");
+  // One folder per test: ctest runs tests in parallel, and two may use the same case.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path bag = BagTempDir("case_" + test) / (name + ".bag");
   EXPECT_TRUE(slam2d::testing::RunFixture("ros1_bag_cases.py " + name + " " + bag.string()));
   return bag;
 }
