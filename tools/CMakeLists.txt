@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: MIT
 find_package(CLI11 REQUIRED)
+if(NOT TARGET slam2d_bag)
+  message(FATAL_ERROR "tools/ needs bag/ in SLAM2D_MODULES (a build folder configured before bag/ "
+                      "existed keeps the old list: re-run cmake with -U SLAM2D_MODULES)")
+endif()
 find_package(nlohmann_json REQUIRED)
 
 # The slam2d command: main.cpp dispatches to one cmd_<name>.cpp per subcommand.
