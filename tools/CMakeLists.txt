@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: MIT
 find_package(CLI11 REQUIRED)
+if(NOT TARGET slam2d_bag)
+  message(FATAL_ERROR "tools/ needs bag/ in SLAM2D_MODULES (a build folder configured before bag/ "
+                      "existed keeps the old list: re-run cmake with -U SLAM2D_MODULES)")
+endif()
 find_package(nlohmann_json REQUIRED)
 
 # The slam2d command: main.cpp dispatches to one cmd_<name>.cpp per subcommand.
@@ -15,7 +19,7 @@ foreach(cmd ${SLAM2D_COMMANDS})
     target_compile_definitions(slam2d PRIVATE SLAM2D_HAVE_CMD_${CMD}=1)
   endif()
 endforeach()
-target_link_libraries(slam2d PRIVATE slam2d_core slam2d_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(slam2d PRIVATE slam2d_core slam2d_bag slam2d_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 foreach(lib slam2d_frontend slam2d_backend slam2d_sim slam2d_pipeline slam2d_config)
   if(TARGET ${lib})
     target_link_libraries(slam2d PRIVATE ${lib})
