@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bag_fixtures.h"
+#include "run_slam2d.h"
 #include "shared_data.h"
 #include "slam2d/core/trajectory.h"
 
@@ -19,22 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = 0;
-  std::string output;
-};
-
-RunResult RunSlam2d(const std::string& args) {
-  const std::string cmd = std::string(SLAM2D_EXE) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return {-1, "popen failed"};
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using slam2d::testing::RunResult;
+using slam2d::testing::RunSlam2d;
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bag_fixtures.h"
+#include "scan_stream.h"
 #include "shared_data.h"
 #include "slam2d/bag/log_reader.h"
 #include "slam2d/core/error.h"
@@ -19,16 +20,8 @@ namespace fs = std::filesystem;
 using slam2d::LaserScan;
 using slam2d::LogFormat;
 using slam2d::LogReader;
-
-std::vector<LaserScan> Scans(LogReader& reader, std::size_t max = 1u << 30) {
-  std::vector<LaserScan> scans;
-  while (scans.size() < max) {
-    auto record = reader.Next();
-    if (!record) break;
-    if (auto* s = std::get_if<LaserScan>(&*record)) scans.push_back(std::move(*s));
-  }
-  return scans;
-}
+using slam2d::testing::ExpectSameScans;
+using slam2d::testing::Scans;
 
 std::string ErrorOf(const fs::path& bag) {
   try {
@@ -73,21 +66,8 @@ TEST_P(OfficeMcap, GivesTheCarmenReadersScans) {
   EXPECT_EQ(ros.scanMessages(), 400u);
   const std::vector<LaserScan> expected = Scans(carmen, 400);
   const std::vector<LaserScan> got = Scans(ros);
-  ASSERT_EQ(got.size(), expected.size());
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    const LaserScan& a = expected[i];
-    const LaserScan& b = got[i];
-    ASSERT_EQ(b.timestamp, a.timestamp) << i;
-    ASSERT_EQ(b.ranges, a.ranges) << i;
-    ASSERT_EQ(b.angle_min, a.angle_min) << i;
-    ASSERT_EQ(b.angle_increment, a.angle_increment) << i;
-    ASSERT_EQ(b.max_range, a.max_range) << i;
-    ASSERT_EQ(b.odometry.x(), a.odometry.x()) << i;
-    ASSERT_EQ(b.odometry.y(), a.odometry.y()) << i;
-    // Through a quaternion written with JavaScript's atan2: within an ulp.
-    ASSERT_NEAR(b.odometry.theta(), a.odometry.theta(), 1e-15) << i;
-    ASSERT_EQ(b.sensor_offset.translation().norm(), 0.0) << i;
-  }
+  ExpectSameScans(expected, got);
+
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, OfficeMcap,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bag_fixtures.h"
+#include "scan_stream.h"
 #include "shared_data.h"
 #include "slam2d/bag/log_reader.h"
 #include "slam2d/core/error.h"
@@ -21,17 +22,9 @@ namespace fs = std::filesystem;
 using slam2d::LaserScan;
 using slam2d::LogFormat;
 using slam2d::LogReader;
+using slam2d::testing::ExpectSameScans;
+using slam2d::testing::Scans;
 using slam2d::testing::BagTempDir;
-
-std::vector<LaserScan> Scans(LogReader& reader, std::size_t max = 1u << 30) {
-  std::vector<LaserScan> scans;
-  while (scans.size() < max) {
-    auto record = reader.Next();
-    if (!record) break;
-    if (auto* s = std::get_if<LaserScan>(&*record)) scans.push_back(std::move(*s));
-  }
-  return scans;
-}
 
 slam2d::BagReadOptions Topics(std::string scan, std::string odom = "") {
   return {std::move(scan), std::move(odom), "", ""};
@@ -71,23 +64,8 @@ TEST_P(OfficeBag, GivesTheCarmenReadersScansExactly) {
   EXPECT_EQ(ros.scanMessages(), 400u);
   const std::vector<LaserScan> expected = Scans(carmen, 400);
   const std::vector<LaserScan> got = Scans(ros);
-  ASSERT_EQ(got.size(), expected.size());
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    const LaserScan& a = expected[i];
-    const LaserScan& b = got[i];
-    ASSERT_EQ(b.timestamp, a.timestamp) << i;
-    ASSERT_EQ(b.ranges, a.ranges) << i;
-    ASSERT_EQ(b.angle_min, a.angle_min) << i;
-    ASSERT_EQ(b.angle_increment, a.angle_increment) << i;
-    ASSERT_EQ(b.max_range, a.max_range) << i;
-    ASSERT_EQ(b.odometry.x(), a.odometry.x()) << i;
-    ASSERT_EQ(b.odometry.y(), a.odometry.y()) << i;
-    // The heading goes through a quaternion: equal but for (rarely) an ulp.
-    ASSERT_NEAR(b.odometry.theta(), a.odometry.theta(), 1e-15) << i;
-    ASSERT_EQ(b.pose.x(), b.odometry.x()) << i;
-    ASSERT_EQ(b.sensor_offset.translation().norm(), 0.0) << i;
-    ASSERT_EQ(b.sensor_offset.theta(), 0.0) << i;
-  }
+  ExpectSameScans(expected, got);
+
   EXPECT_EQ(ros.skippedScans(), 0u);
 }
 
