@@ -14,7 +14,7 @@ struct ManhattanOptions {
   int poses = 10000;
   /// Grid of `side` x `side` places 1 m apart; 0: the side that gives `visits_per_place`.
   int side = 0;
-  double visits_per_place = 7.0;  ///< city10000 / the issue's 100k graph: about 7
+  double visits_per_place = 7.0;  ///< about 7, as in city10000
   double turn_probability = 0.3;  ///< at each step, turn left or right (half each)
   /// On arriving at a place visited before, a loop closure to one earlier visit (chosen
   /// uniformly among at most `max_recent_visits` latest ones) with this probability: bounded
