@@ -3,16 +3,25 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 #include "motion_model.h"
 
 namespace slam2d::pipeline {
+namespace {
+
+/// The keyframes of `center`'s submap: it and submap_half_width neighbours on each side.
+std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
+                                                const LoopClosureOptions& options) {
+  const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
+  return {center > w ? center - w : 0, std::min(graph.size() - 1, center + w)};
+}
+
+}  // namespace
 
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
                             const LoopClosureOptions& options, double voxel_size) {
-  const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
-  const std::size_t lo = center > w ? center - w : 0;
-  const std::size_t hi = std::min(graph.size() - 1, center + w);
+  const auto [lo, hi] = SubmapRange(graph, center, options);
   return graph.Merge(lo, hi, graph.pose(center).inverse(), options.submap_radius, voxel_size);
 }
 
@@ -46,9 +55,7 @@ double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose
                            std::size_t center, const LoopClosureOptions& options) {
   const PointCloud2& points = graph[k].points;
   if (points.empty()) return 0.0;
-  const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
-  const std::size_t lo = center > w ? center - w : 0;
-  const std::size_t hi = std::min(graph.size() - 1, center + w);
+  const auto [lo, hi] = SubmapRange(graph, center, options);
   const Pose2 T_frame_world = graph.pose(center).inverse();
   std::vector<PlacedView> views;
   for (std::size_t v = lo; v <= hi; ++v) {
