@@ -94,9 +94,16 @@ void BagScanReader::ResolveFrames(const ScanMessage& first) {
     if (selection_.odom_frame.empty()) selection_.odom_frame = chain[i + 1];
     return;
   }
-  throw Error(source_->path() + ": no odometry for the scans on " + selection_.scan_topic +
-              ": no nav_msgs/Odometry topic and no moving tf frame above '" + first.frame_id +
-              "' (name them with --odom-topic or --odom-frame and --base-frame)");
+  if (!selection_.odom_frame.empty() || !selection_.base_frame.empty()) {
+    throw Error(source_->path() + ": no odometry for the scans on " + selection_.scan_topic +
+                ": no moving tf frame above '" + first.frame_id +
+                "' (name both --odom-frame and --base-frame, or --odom-topic)");
+  }
+  // No odometry at all (many bags have none): the scans come without it, placed on the root
+  // of their laser's static tf chain (the robot's base), and the pipeline predicts their
+  // motion by constant velocity.
+  selection_.has_odometry = false;
+  selection_.base_frame = chain.back();
 }
 
 std::size_t BagScanReader::topicMessages() const {
@@ -128,7 +135,8 @@ std::optional<LaserScan> BagScanReader::Next() {
       continue;
     }
     const std::optional<Pose2> T_odom_base =
-        tf_.Lookup(selection_.odom_frame, selection_.base_frame, t);
+        selection_.has_odometry ? tf_.Lookup(selection_.odom_frame, selection_.base_frame, t)
+                                : std::optional<Pose2>(Pose2());
     const std::optional<Pose2> T_base_laser = tf_.Lookup(selection_.base_frame, m.frame_id, t);
     if (!T_odom_base || !T_base_laser) {
       ++skipped_no_pose_;
@@ -151,6 +159,7 @@ std::optional<LaserScan> BagScanReader::Next() {
     }
     scan.pose = *T_odom_base;
     scan.odometry = *T_odom_base;
+    scan.has_odometry = selection_.has_odometry;
     scan.sensor_offset = *T_base_laser;
     scan.sensor = selection_.scan_topic;
     return scan;

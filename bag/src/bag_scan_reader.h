@@ -19,6 +19,10 @@ namespace slam2d::bag {
 /// The topics and frames a reader picked.
 struct BagSelection {
   std::string scan_topic, odom_topic, odom_frame, base_frame;
+  /// False when the bag has no odometry topic and no moving tf above the laser: the scans
+  /// come without odometry (LaserScan::has_odometry), placed on base_frame, the root of the
+  /// laser's tf chain.
+  bool has_odometry = true;
 };
 
 /// Picks the scan and odometry topics (see BagReadOptions); throws Error naming the bag when

@@ -89,6 +89,7 @@ std::vector<std::string> LogReader::warnings() const {
 std::string LogReader::description() const {
   if (!bag_) return {};
   const bag::BagSelection& s = bag_->selection();
+  if (!s.has_odometry) return "scan topic " + s.scan_topic + ", no odometry (base " + s.base_frame + ")";
   return "scan topic " + s.scan_topic + ", odometry " +
          (s.odom_topic.empty() ? "from tf" : s.odom_topic) + " (" + s.odom_frame + " -> " +
          s.base_frame + ")";

@@ -22,12 +22,18 @@ constexpr EnumName<VoxelFilter> kVoxelFilters[] = {
     {VoxelFilter::kGrid2d, "grid"},
     {VoxelFilter::kPclVoxelGrid, "pcl"},
 };
+constexpr EnumName<MotionPrior> kMotionPriors[] = {
+    {MotionPrior::kAuto, "auto"},
+    {MotionPrior::kOdometry, "odometry"},
+    {MotionPrior::kConstantVelocity, "constant_velocity"},
+};
 
 }  // namespace
 
 std::span<const EnumName<Solver>> EnumNames(Solver) { return kSolvers; }
 std::span<const EnumName<IcpKernel>> EnumNames(IcpKernel) { return kIcpKernels; }
 std::span<const EnumName<VoxelFilter>> EnumNames(VoxelFilter) { return kVoxelFilters; }
+std::span<const EnumName<MotionPrior>> EnumNames(MotionPrior) { return kMotionPriors; }
 
 std::string JoinChoices(std::span<const std::string_view> names, std::string_view last_sep) {
   std::string out;
@@ -51,5 +57,6 @@ E ParseEnum(std::string_view text) {
 template Solver ParseEnum<Solver>(std::string_view);
 template IcpKernel ParseEnum<IcpKernel>(std::string_view);
 template VoxelFilter ParseEnum<VoxelFilter>(std::string_view);
+template MotionPrior ParseEnum<MotionPrior>(std::string_view);
 
 }  // namespace slam2d

@@ -37,6 +37,12 @@ constexpr ParameterSection kSections[] = {
      "Noise of the wheel odometry between two poses, used where ICP is degenerate or fails: "
      "sigma_xy = translation_noise * distance + translation_floor, sigma_theta = rotation_noise * "
      "|angle| + translation_rotation_noise * distance + rotation_floor."},
+    {"motion_prior",
+     "What predicts each scan's motion before it is matched. Without odometry the prediction "
+     "is the previous tracked motion scaled to the time step (constant velocity); its noise "
+     "follows odometry_noise's model over the predicted increment, and it takes odometry "
+     "noise's place in the match's fusion and in the keyframe chain's edges. report.json "
+     "counts the scans predicted that way (tracking.scans_predicted_by_constant_velocity)."},
     {"match_noise",
      "Model error added to every scan-match covariance: ICP's Hessian covariance ignores "
      "correlated and systematic errors and is far too confident on its own."},
@@ -152,23 +158,40 @@ void AddTrackingRows(ParameterRows& rows) {
   // clang-format on
 }
 
-void AddNoiseRows(ParameterRows& rows) {
+/// The noise model at `Path` (an OdometryNoise), as section `section`.
+template <auto... Path>
+void AddOdometryNoiseRows(ParameterRows& rows, std::string_view section) {
   using On = OdometryNoise;
-  using Mn = MatchNoiseFloor;
-  constexpr auto kOn = &PipelineConfig::odometry_noise;
-  constexpr auto kMn = &PipelineConfig::match_noise;
   // clang-format off
   rows.insert(rows.end(), {
-    {"odometry_noise", "translation_noise", At<kOn, &On::translation_noise>, "m/m",
+    {section, "translation_noise", At<Path..., &On::translation_noise>, "m/m",
      "position std per metre travelled", 0, 10},
-    {"odometry_noise", "rotation_noise", At<kOn, &On::rotation_noise>, "rad/rad",
+    {section, "rotation_noise", At<Path..., &On::rotation_noise>, "rad/rad",
      "heading std per radian turned", 0, 10},
-    {"odometry_noise", "translation_rotation_noise", At<kOn, &On::translation_rotation_noise>,
+    {section, "translation_rotation_noise", At<Path..., &On::translation_rotation_noise>,
      "rad/m", "heading std per metre travelled", 0, 10},
-    {"odometry_noise", "translation_floor", At<kOn, &On::translation_floor>, "m",
+    {section, "translation_floor", At<Path..., &On::translation_floor>, "m",
      "position std added to every increment", 1e-6, 10},
-    {"odometry_noise", "rotation_floor", At<kOn, &On::rotation_floor>, "rad",
+    {section, "rotation_floor", At<Path..., &On::rotation_floor>, "rad",
      "heading std added to every increment", 1e-6, 10},
+  });
+  // clang-format on
+}
+
+void AddNoiseRows(ParameterRows& rows) {
+  using Mp = MotionPriorOptions;
+  using Mn = MatchNoiseFloor;
+  constexpr auto kMp = &PipelineConfig::motion_prior;
+  constexpr auto kMn = &PipelineConfig::match_noise;
+  AddOdometryNoiseRows<&PipelineConfig::odometry_noise>(rows, "odometry_noise");
+  rows.push_back({"motion_prior", "source", At<kMp, &Mp::source>, "",
+                  "auto: each scan's motion predicted by the log's odometry where it has it, "
+                  "else by constant velocity (a log without odometry, as many ROS bags are); "
+                  "odometry: always by the log's odometry; constant_velocity: always by the "
+                  "previous tracked motion (a log whose odometry is missing or wrong)"});
+  AddOdometryNoiseRows<kMp, &Mp::constant_velocity_noise>(rows, "motion_prior");
+  // clang-format off
+  rows.insert(rows.end(), {
     {"match_noise", "translation", At<kMn, &Mn::translation>, "m",
      "position std added to every scan match", 0, 10},
     {"match_noise", "rotation", At<kMn, &Mn::rotation>, "rad",

@@ -59,6 +59,9 @@ constexpr StatsField kFields[] = {
      "scan points left out of tracking and loop closure as seen through before (dynamic_filter)"},
     {"tracking", "degenerate_matches", &S::degenerate_matches, "",
      "scans whose tracking match was degenerate (leaned on odometry along the weak direction)"},
+    {"tracking", "scans_predicted_by_constant_velocity", &S::tracking_constant_velocity, "",
+     "scans whose motion was predicted from the previous matches, not by odometry "
+     "(motion_prior)"},
     {"tracking", "scans_with_too_few_points", &S::empty_scans, "",
      "scans with too few valid points to match"},
     {"tracking", "scans_with_few_returns", &S::sparse_scans, "",

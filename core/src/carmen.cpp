@@ -62,6 +62,7 @@ std::optional<CarmenRecord> CarmenReader::Next() {
       o.timestamp = num(7, "ipc timestamp");
       o.logger_timestamp = num(9, "logger timestamp");
       last_odometry_ = o.pose;
+      seen_odometry_ = true;
       return o;
     } else if (tag == "TRUEPOS") {
       need(10);
@@ -212,6 +213,7 @@ LaserScan CarmenReader::ParseRawLaser(const Fields& f) {
   LaserScan scan = ScanFromHeader(f, h, lines_);
   scan.pose = last_odometry_;
   scan.odometry = last_odometry_;
+  scan.has_odometry = seen_odometry_;
   scan.sensor_offset = front_offset_;
   scan.timestamp = ParseDouble(f[h.after], "ipc timestamp", lines_);
   scan.logger_timestamp = ParseDouble(f[h.after + 2], "logger timestamp", lines_);

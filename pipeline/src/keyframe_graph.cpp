@@ -10,6 +10,7 @@ namespace slam2d::pipeline {
 
 KeyframeGraph::KeyframeGraph(const PipelineConfig& config)
     : odometry_noise_(config.odometry_noise),
+      constant_velocity_noise_(config.motion_prior.constant_velocity_noise),
       match_noise_(config.match_noise),
       loop_(config.loop_closure),
       optimizer_(config.optimizer) {}
@@ -33,8 +34,8 @@ void KeyframeGraph::Add(KeyframeInput input) {
     e.from = prev.id;
     e.to = kf.id;
     e.measurement = T_prev.between(input.T_world);
-    const Eigen::Matrix3d odo_info =
-        SafeInverse(OdometryCovariance(e.measurement, odometry_noise_));
+    const Eigen::Matrix3d odo_info = SafeInverse(OdometryCovariance(
+        e.measurement, input.by_odometry ? odometry_noise_ : constant_velocity_noise_));
     const bool matched = input.match_information.has_value();
     const Eigen::Matrix3d match_cov = matched
                                           ? MatchCovariance(*input.match_information, match_noise_)

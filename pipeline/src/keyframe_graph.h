@@ -42,6 +42,9 @@ struct KeyframeInput {
   /// The information of the scan match that placed it (IcpResult::information); none when
   /// it was placed by odometry alone.
   std::optional<Eigen::Matrix3d> match_information;
+  /// The motion since the previous keyframe was predicted by odometry throughout (else,
+  /// somewhere, by constant velocity: the chain edge takes that prediction's noise).
+  bool by_odometry = true;
 };
 
 /// Keyframes in the order made, each a node of the back end's graph (node id = index).
@@ -87,6 +90,7 @@ class KeyframeGraph {
 
  private:
   OdometryNoise odometry_noise_;
+  OdometryNoise constant_velocity_noise_;
   MatchNoiseFloor match_noise_;
   LoopClosureOptions loop_;
   IncrementalOptimizer optimizer_;

@@ -72,6 +72,7 @@ struct SlamPipeline::Impl {
   std::vector<ScanPlacement> scans;               ///< one per scan given
   std::vector<std::size_t> pending_before_start;  ///< scans before the first usable one
   bool started = false;
+  bool chain_by_odometry = true;  ///< every scan since the newest keyframe predicted by odometry
   StageTimes times;
   std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
   MapConsistency consistency;
@@ -108,6 +109,11 @@ void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
       tracker.Track(scan, std::move(points), enough, local_map, time, observer);
   times.tracking += Seconds(t0);
   WarnAbout(tracked.outcome);
+  chain_by_odometry = chain_by_odometry && tracked.by_odometry;
+  if (!tracked.by_odometry && config.motion_prior.source == MotionPrior::kAuto) {
+    warnings.Add("the log has no odometry: each scan's motion is predicted by constant velocity "
+                 "from the previous matches");
+  }
   if (enough && IsKeyframe(graph.pose(graph.newest()).between(tracked.T_world), config.keyframes)) {
     AddKeyframe(index, scan, std::move(tracked));
     local_map.Rebuild(graph);
@@ -122,11 +128,11 @@ void SlamPipeline::Impl::Start(std::size_t index, const LaserScan& scan, PointCl
   if (!enough) {  // wait for a usable first scan; place this one at its odometry
     scans.push_back({scan.timestamp, 0, Pose2()});
     pending_before_start.push_back(index);
-    tracker.SkipBeforeStart(scan.odometry);
+    tracker.SkipBeforeStart(scan);
     return;
   }
   started = true;
-  tracker.Start(scan.odometry);
+  tracker.Start(scan);
   pipeline::TrackedScan first;
   first.T_world = tracker.pose();
   first.points = std::move(points);
@@ -141,7 +147,8 @@ void SlamPipeline::Impl::AddKeyframe(std::size_t index, const LaserScan& scan,
   graph.Add({index, scan.timestamp, tracked.T_world, std::move(tracked.points),
              std::move(tracked.moved_points),
              MakeRangeView(scan, std::numeric_limits<double>::infinity()), tracker.path_distance(),
-             tracked.match_information});
+             tracked.match_information, chain_by_odometry});
+  chain_by_odometry = true;
 }
 
 void SlamPipeline::Impl::SearchLoopClosures() {
@@ -228,6 +235,7 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.moved_points = tr.moved_points;
   s.tracking_polished_again = tr.polished_again;
   s.degenerate_matches = tr.degenerate_matches;
+  s.tracking_constant_velocity = tr.constant_velocity;
   s.empty_scans = in.empty_scans;
   s.sparse_scans = in.sparse_scans;
   s.timestamps_backwards = in.timestamps_backwards;

@@ -32,19 +32,44 @@ Tracker::Tracker(const PipelineConfig& config)
       recovery_(config.tracking_recovery),
       polish_(config.tracking_polish),
       dynamic_(config.dynamic_filter),
-      odometry_noise_(config.odometry_noise) {}
+      odometry_noise_(config.odometry_noise),
+      motion_prior_(config.motion_prior) {}
 
-void Tracker::Start(const Pose2& odometry) {
-  last_odometry_ = odometry;
-  T_world_last_ = odometry;
+void Tracker::Start(const LaserScan& scan) {
+  KeepOdometry(scan);
+  T_world_last_ = scan.odometry;
+}
+
+void Tracker::KeepOdometry(const LaserScan& scan) {
+  last_odometry_ = scan.odometry;
+  last_has_odometry_ = scan.has_odometry;
+  last_timestamp_ = scan.timestamp;
+}
+
+Pose2 Tracker::Predict(const LaserScan& scan, bool& by_odometry) const {
+  const MotionPrior source = motion_prior_.source;
+  by_odometry = source == MotionPrior::kOdometry ||
+                (source == MotionPrior::kAuto && scan.has_odometry && last_has_odometry_);
+  if (by_odometry) return last_odometry_.between(scan.odometry);
+  // Constant velocity: the last motion over the new time step (the same step when the
+  // stamps give none), on the SE(2) geodesic.
+  const double dt = scan.timestamp - last_timestamp_;
+  double scale = 1.0;
+  if (dt > 0.0 && last_motion_dt_ > 0.0) scale = std::min(dt / last_motion_dt_, 4.0);
+  return Pose2::Exp(scale * last_motion_.Log());
 }
 
 TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enough, LocalMap& map,
                            double time, PipelineObserver* observer) {
-  const Pose2 delta = last_odometry_.between(scan.odometry);
-  last_odometry_ = scan.odometry;
+  bool by_odometry = true;
+  const Pose2 delta = Predict(scan, by_odometry);
+  const double dt = scan.timestamp - last_timestamp_;
+  KeepOdometry(scan);
   const Pose2 guess = T_world_last_ * delta;
+  const OdometryNoise& noise = by_odometry ? odometry_noise_ : motion_prior_.constant_velocity_noise;
+  if (!by_odometry) ++counts_.constant_velocity;
   TrackedScan out;
+  out.by_odometry = by_odometry;
   out.T_world = guess;
   if (enough) {
     MatchCounts counts;
@@ -65,20 +90,23 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
     counts_.researched += counts.researched;
     counts_.recovered += counts.recovered;
     counts_.polished_again += counts.polished_again;
-    out.T_world = Place(r, guess, delta, out);
+    out.T_world = Place(r, guess, delta, noise, out);
   } else {
     ++counts_.icp_failures;
   }
   out.points = std::move(points);
-  path_distance_ += T_world_last_.between(out.T_world).translation().norm();
+  last_motion_ = T_world_last_.between(out.T_world);
+  last_motion_dt_ = dt;
+  path_distance_ += last_motion_.translation().norm();
   T_world_last_ = out.T_world;
   return out;
 }
 
-Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta, TrackedScan& out) {
+Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
+                     const OdometryNoise& noise, TrackedScan& out) {
   const bool usable = UsableMatch(r);
   Eigen::Matrix3d odo_info = Eigen::Matrix3d::Zero();
-  if (usable) odo_info = SafeInverse(OdometryCovariance(delta, odometry_noise_));
+  if (usable) odo_info = SafeInverse(OdometryCovariance(delta, noise));
   // A poor match that odometry's noise cannot explain (TrackingRecoveryOptions).
   const bool contradicted =
       usable && recovery_.odometry_when_poor && r.rmse > recovery_.max_rmse &&

@@ -27,27 +27,31 @@ struct TrackedScan {
   PointCloud2 moved_points;  ///< seen through by the local map's keyframes (DynamicFilterOptions)
   /// The information of the match that placed it (kMatched only).
   std::optional<Eigen::Matrix3d> match_information;
+  /// Its motion was predicted by odometry (else by constant velocity, MotionPriorOptions).
+  bool by_odometry = true;
 };
 
 /// Counts of what tracking did, for PipelineStats.
 struct TrackingCounts {
   std::size_t icp_failures = 0, researched = 0, recovered = 0, poor_placed_by_odometry = 0;
   std::size_t moved_points = 0, polished_again = 0, degenerate_matches = 0;
+  std::size_t constant_velocity = 0;  ///< scans predicted by constant velocity
 };
 
-/// Owns the tracking frame: the pose of the last scan, the odometry it was predicted from,
-/// and the path travelled.
+/// Owns the tracking frame: the pose of the last scan, the odometry or the last tracked motion
+/// it was predicted from (MotionPriorOptions), and the path travelled.
 class Tracker {
  public:
   explicit Tracker(const PipelineConfig& config);
 
   /// The first tracked scan: its pose is its odometry.
-  void Start(const Pose2& odometry);
+  void Start(const LaserScan& scan);
   /// Waits for a first scan with enough points: keeps odometry's reading.
-  void SkipBeforeStart(const Pose2& odometry) { last_odometry_ = odometry; }
+  void SkipBeforeStart(const LaserScan& scan) { KeepOdometry(scan); }
   /// Places `scan` (its preprocessed `points`; `enough`: at least tracking_icp.min_points)
-  /// against `map`, from the last pose moved by odometry's increment. `time` is the scan's
-  /// time since the log's first scan (for the observer).
+  /// against `map`, from the last pose moved by the predicted increment (odometry's, or the
+  /// last tracked motion's). `time` is the scan's time since the log's first scan (for the
+  /// observer).
   TrackedScan Track(const LaserScan& scan, PointCloud2 points, bool enough, LocalMap& map,
                     double time, PipelineObserver* observer);
   /// Moves the tracking frame with a keyframe that the back end moved from `before` to `after`.
@@ -76,15 +80,26 @@ class Tracker {
   std::optional<std::pair<PointCloud2, PointCloud2>> SplitMovedPoints(const PointCloud2& points,
                                                                       const Pose2& T_world,
                                                                       const LocalMap& map) const;
-  /// The pose of a scan from its match (or odometry's `guess`), counted.
-  Pose2 Place(const IcpResult& r, const Pose2& guess, const Pose2& delta, TrackedScan& out);
+  /// The pose of a scan from its match (or the prediction `guess`), counted; `noise` is the
+  /// prediction's.
+  Pose2 Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
+              const OdometryNoise& noise, TrackedScan& out);
+  /// The motion since the last scan: odometry's increment, or the last tracked motion scaled
+  /// to the time step; sets `by_odometry`.
+  Pose2 Predict(const LaserScan& scan, bool& by_odometry) const;
+  void KeepOdometry(const LaserScan& scan);
 
   IcpOptions icp_;
   TrackingRecoveryOptions recovery_;
   TrackingPolishOptions polish_;
   DynamicFilterOptions dynamic_;
   OdometryNoise odometry_noise_;
+  MotionPriorOptions motion_prior_;
   Pose2 last_odometry_;
+  bool last_has_odometry_ = false;
+  double last_timestamp_ = 0.0;
+  Pose2 last_motion_;         ///< the last scan's tracked motion (constant velocity)
+  double last_motion_dt_ = 0.0;  ///< s, over which it was made
   Pose2 T_world_last_;  ///< pose of the last scan
   double path_distance_ = 0.0;
   TrackingCounts counts_;

@@ -4,14 +4,14 @@
 the bag reader's tests compare against. Each FLASER becomes a sensor_msgs/LaserScan on /scan
 (frame "laser", 180-degree scanner from -90 degrees as CARMEN defines FLASER) and its odometry
 pose a nav_msgs/Odometry on /odom (odom -> base_link) at the same stamp, or, with --odom-in-tf,
-a tf2_msgs/TFMessage on /tf. /tf_static holds base_link -> laser (--laser-offset X,Y,THETA).
+a tf2_msgs/TFMessage on /tf, or, with --no-odometry, nothing. /tf_static holds base_link -> laser (--laser-offset X,Y,THETA).
 Stamps are taken from the log's text, so they are exact; so are headings (see quaternion). The
 bag's record (receive) times never step back, as a recorder's do: a stamp earlier than the one
 before it (Intel has such) is recorded at the latest time so far, so the bag keeps the log's
 order.
 
   carmen_to_ros1_bag.py LOG OUT.bag [--compression none|bz2|lz4] [--max-scans N]
-      [--max-range R] [--odom-in-tf] [--laser-offset X,Y,THETA] [--no-return-inf]
+      [--max-range R] [--odom-in-tf | --no-odometry] [--laser-offset X,Y,THETA] [--no-return-inf]
 """
 import argparse
 import gzip
@@ -89,6 +89,7 @@ def main():
     p.add_argument("--max-scans", type=int, default=0)
     p.add_argument("--max-range", type=float, default=30.0)
     p.add_argument("--odom-in-tf", action="store_true")
+    p.add_argument("--no-odometry", action="store_true")
     p.add_argument("--no-return-inf", action="store_true")
     p.add_argument("--laser-offset", default="0,0,0")
     a = p.parse_args()
@@ -107,7 +108,9 @@ def main():
             if scans == 0:
                 bag.write("/tf_static", TFMessage([transform(t, "base_link", "laser", ox, oy, oth)]), latest)
             x, y, theta = (float(v) for v in f[n + 5:n + 8])
-            if a.odom_in_tf:
+            if a.no_odometry:
+                pass
+            elif a.odom_in_tf:
                 bag.write("/tf", TFMessage([transform(t, "odom", "base_link", x, y, theta)]), latest)
             else:
                 o = Odometry()

@@ -102,6 +102,27 @@ TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
   EXPECT_EQ(j["topics"]["/odom"]["frame"], "odom -> base_link");
 }
 
+TEST(BagCli, ABagWithoutOdometryIsTrackedByConstantVelocityAndSaysSo) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli_no_odom");
+  const fs::path bag = dir / "office.bag";
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " +
+                       slam2d::testing::SourcePath("data/office/log.clf.gz").string() + " " +
+                       bag.string() + " --max-scans 300 --no-odometry");
+  const RunResult r = RunSlam2d("run " + bag.string() + " -o " + (dir / "out").string() +
+                                " --no-map");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("ros1_bag, scan topic /scan, no odometry (base base_link)"),
+            std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "report.json"));
+  EXPECT_EQ(j["scans"], 300);
+  EXPECT_EQ(j["tracking"]["scans_predicted_by_constant_velocity"], 299);
+  const std::vector<std::string> w = j["warnings"].get<std::vector<std::string>>();
+  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& s) {
+    return s.find("no odometry") != std::string::npos;
+  }));
+}
+
 TEST(BagCli, TopicOptionsPickAmongSeveralScanTopics) {
   const fs::path dir = slam2d::testing::BagTempDir("cli_topics");
   const fs::path bag = dir / "two.bag";

@@ -170,9 +170,22 @@ TEST(Ros1Bag, ScansWhoseRangesDoNotMatchTheirAnglesAreSkipped) {
       << reader.warnings()[0];
 }
 
-TEST(Ros1Bag, NoOdometryIsAnError) {
+TEST(Ros1Bag, WithoutOdometryTheScansComeWithoutIt) {
   const fs::path bag = CaseBag("no_odom");
-  const std::string e = ErrorOf(bag);
+  LogReader reader(bag.string());
+  const std::vector<LaserScan> scans = Scans(reader);
+  ASSERT_EQ(scans.size(), 20u);
+  for (const LaserScan& s : scans) {
+    EXPECT_FALSE(s.has_odometry);
+    EXPECT_TRUE(s.odometry.isApprox(slam2d::Pose2(), 0.0));
+    // Placed on the root of the laser's static chain: base_link, with the laser's extrinsic.
+    EXPECT_NEAR(s.sensor_offset.x(), 0.3, 1e-12);
+    EXPECT_NEAR(s.sensor_offset.y(), -0.1, 1e-12);
+    EXPECT_NEAR(std::abs(s.sensor_offset.theta()), std::numbers::pi, 1e-6);
+  }
+  EXPECT_EQ(reader.description(), "scan topic /scan, no odometry (base base_link)");
+  // Frames the user named that do not move are still an error.
+  const std::string e = ErrorOf(bag, {"", "", "odom", ""});
   EXPECT_NE(e.find(bag.string() + ": no odometry for the scans on /scan"), std::string::npos) << e;
 }
 

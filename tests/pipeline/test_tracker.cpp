@@ -21,6 +21,14 @@ Pose2 BiasedOdometry(int i) {
   return TruePose(0) * Pose2(1.05 * d.x(), 1.05 * d.y(), 0.98 * d.theta());
 }
 
+/// A scan holding only odometry's reading at `stamp`, to start a tracker from.
+LaserScan OdometryOnly(const Pose2& odometry, double stamp = 0.0) {
+  LaserScan s;
+  s.odometry = odometry;
+  s.timestamp = stamp;
+  return s;
+}
+
 struct Recorder : PipelineObserver {
   int matches = 0;
   std::size_t moved = 0;
@@ -34,7 +42,7 @@ TEST(Tracker, CorrectsBiasedOdometryAgainstTheLocalMap) {
   KeyframeGraph graph(config);
   LocalMap map(config);
   Tracker tracker(config);
-  tracker.Start(BiasedOdometry(0));
+  tracker.Start(OdometryOnly(BiasedOdometry(0)));
   graph.Add(RoomKeyframe(world, TruePose(0), TruePose(0), 0, 0.0, config));
   map.Rebuild(graph);
   Recorder rec;
@@ -73,7 +81,7 @@ TEST(Tracker, LeavesOutWhatTheKeyframesSawThrough) {
   KeyframeGraph graph(config);
   LocalMap map(config);
   Tracker tracker(config);
-  tracker.Start(TruePose(4));
+  tracker.Start(OdometryOnly(TruePose(4), 4.0));
   for (int k = 0; k < 3; ++k) {
     graph.Add(RoomKeyframe(world, TruePose(2 * k), TruePose(2 * k), 2 * k, 0.1 * k, config));
   }
@@ -108,7 +116,7 @@ TEST(Tracker, LeavesOutWhatTheKeyframesSawThrough) {
 TEST(Tracker, FollowsTheKeyframeTheBackEndMoved) {
   const PipelineConfig config;
   Tracker tracker(config);
-  tracker.Start(Pose2(1.0, 2.0, 0.5));
+  tracker.Start(OdometryOnly(Pose2(1.0, 2.0, 0.5)));
   const Pose2 before(0.5, 1.5, 0.2), after(0.7, 1.1, 0.35);
   tracker.Follow(before, after);
   // The scan keeps its pose relative to the keyframe.
@@ -118,7 +126,7 @@ TEST(Tracker, FollowsTheKeyframeTheBackEndMoved) {
 TEST(Tracker, PlacesAScanWithoutPointsByOdometry) {
   const PipelineConfig config;
   Tracker tracker(config);
-  tracker.Start(Pose2(0.0, 0.0, 0.0));
+  tracker.Start(OdometryOnly(Pose2(0.0, 0.0, 0.0)));
   LocalMap map(config);
   LaserScan scan;
   scan.odometry = Pose2(0.3, 0.1, 0.05);
@@ -127,6 +135,70 @@ TEST(Tracker, PlacesAScanWithoutPointsByOdometry) {
   EXPECT_TRUE(t.T_world.isApprox(scan.odometry, 1e-12));
   EXPECT_EQ(tracker.counts().icp_failures, 1u);
   EXPECT_NEAR(tracker.path_distance(), std::hypot(0.3, 0.1), 1e-12);
+}
+
+/// A path of constant body velocity: 0.06 m and 0.02 rad per step.
+Pose2 SteadyPose(double step) {
+  return Pose2(2.0, 3.0, 0.2) * Pose2::Exp(step * Eigen::Vector3d(0.06, 0.005, 0.02));
+}
+
+TEST(Tracker, TracksALogWithoutOdometryByConstantVelocity) {
+  const PipelineConfig config;  // motion_prior.source: auto
+  const testing::World world = testing::RoomWorld();
+  KeyframeGraph graph(config);
+  LocalMap map(config);
+  Tracker tracker(config);
+  LaserScan first = RoomScan(world, SteadyPose(0), Pose2(), 0.0);
+  first.has_odometry = false;
+  tracker.Start(first);
+  graph.Add(RoomKeyframe(world, SteadyPose(0), Pose2(), 0, 0.0, config));
+  map.Rebuild(graph);
+  // Truth in the tracking frame, which starts at the first scan (identity odometry).
+  auto truth = [](double step) { return SteadyPose(0).between(SteadyPose(step)); };
+  double worst = 0.0;
+  for (int i = 1; i <= 30; ++i) {
+    LaserScan scan = RoomScan(world, SteadyPose(i), Pose2(), 0.2 * i);
+    scan.has_odometry = false;
+    const TrackedScan t = tracker.Track(scan, Preprocess(scan, config.preprocess), true, map,
+                                        0.2 * i, nullptr);
+    ASSERT_EQ(t.outcome, TrackingOutcome::kMatched) << i;
+    EXPECT_FALSE(t.by_odometry);
+    worst = std::max(worst, truth(i).between(t.T_world).translation().norm());
+    if (i % 5 == 0) {
+      graph.Add(RoomKeyframe(world, SteadyPose(i), t.T_world, i, tracker.path_distance(), config));
+      map.Rebuild(graph);
+    }
+  }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_EQ(tracker.counts().constant_velocity, 30u);
+  // A scan with nothing to match, twice the time step later, is placed by the prediction
+  // alone: two steps of the same velocity on.
+  LaserScan blind;
+  blind.has_odometry = false;
+  blind.timestamp = 0.2 * 32;
+  const TrackedScan t = tracker.Track(blind, {}, false, map, blind.timestamp, nullptr);
+  EXPECT_EQ(t.outcome, TrackingOutcome::kTooFewPoints);
+  EXPECT_LT(truth(32).between(t.T_world).translation().norm(), 0.03);
+  EXPECT_LT(std::abs(truth(32).between(t.T_world).theta()), 0.005);
+}
+
+TEST(Tracker, UsesOdometryWhereTheLogHasIt) {
+  PipelineConfig config;
+  Tracker tracker(config);
+  LocalMap map(config);
+  tracker.Start(OdometryOnly(Pose2(), 0.0));
+  LaserScan scan = OdometryOnly(Pose2(0.3, 0.1, 0.05), 0.1);
+  EXPECT_TRUE(tracker.Track(scan, {}, false, map, 0.1, nullptr).by_odometry);
+  // Forced constant velocity ignores odometry: the last motion again.
+  config.motion_prior.source = MotionPrior::kConstantVelocity;
+  Tracker forced(config);
+  forced.Start(OdometryOnly(Pose2(), 0.0));
+  forced.Track(scan, {}, false, map, 0.1, nullptr);  // no motion yet: stays put
+  const TrackedScan t = forced.Track(OdometryOnly(Pose2(5.0, 0.0, 0.0), 0.2), {}, false, map,
+                                     0.2, nullptr);
+  EXPECT_FALSE(t.by_odometry);
+  EXPECT_TRUE(t.T_world.isApprox(Pose2(), 1e-12));
+  EXPECT_EQ(forced.counts().constant_velocity, 2u);
 }
 
 }  // namespace

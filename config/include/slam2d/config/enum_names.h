@@ -11,6 +11,7 @@
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
+#include "slam2d/pipeline/pipeline_config.h"
 
 namespace slam2d {
 
@@ -23,6 +24,7 @@ struct EnumName {
 std::span<const EnumName<Solver>> EnumNames(Solver);            ///< gn, lm
 std::span<const EnumName<IcpKernel>> EnumNames(IcpKernel);      ///< none, huber, cauchy
 std::span<const EnumName<VoxelFilter>> EnumNames(VoxelFilter);  ///< none, grid, pcl
+std::span<const EnumName<MotionPrior>> EnumNames(MotionPrior);  ///< auto, odometry, ...
 
 /// The choices joined for a message: "a, b or c".
 std::string JoinChoices(std::span<const std::string_view> names, std::string_view last_sep);
@@ -43,5 +45,6 @@ E ParseEnum(std::string_view text);
 extern template Solver ParseEnum<Solver>(std::string_view);
 extern template IcpKernel ParseEnum<IcpKernel>(std::string_view);
 extern template VoxelFilter ParseEnum<VoxelFilter>(std::string_view);
+extern template MotionPrior ParseEnum<MotionPrior>(std::string_view);
 
 }  // namespace slam2d

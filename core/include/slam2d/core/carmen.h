@@ -78,6 +78,7 @@ class CarmenReader {
   std::string line_;
   Pose2 front_offset_, rear_offset_{0.0, 0.0, 3.141592653589793};
   Pose2 last_odometry_;
+  bool seen_odometry_ = false;  ///< an ODOM record came before (RAWLASER has no pose)
 };
 
 /// Infers the "no return" range of a log's FLASER scans from its first `max_scans` scans

@@ -21,6 +21,7 @@ struct LaserScan {
   std::vector<float> ranges;      ///< m, one per beam
   Pose2 pose;                     ///< pose stored with the scan (raw logs: odometry)
   Pose2 odometry;                 ///< odometry pose at the scan
+  bool has_odometry = true;       ///< false: the log has no odometry here (odometry is identity)
   Pose2 sensor_offset;            ///< T_robot_sensor
   std::string sensor;             ///< record type it came from (FLASER, RLASER, ...)
 

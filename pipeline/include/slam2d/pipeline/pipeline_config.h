@@ -63,6 +63,24 @@ struct OdometryNoise {
   double rotation_floor = 0.005;             ///< rad
 };
 
+/// What predicts each scan's motion for tracking.
+enum class MotionPrior {
+  kAuto,              ///< odometry where the log has it, else constant velocity
+  kOdometry,          ///< the log's odometry always (identity where it has none)
+  kConstantVelocity,  ///< the previous tracked motion, scaled to the time step
+};
+
+/// The motion prior, and the noise of its constant-velocity prediction (the same model as
+/// OdometryNoise, over the predicted increment).
+struct MotionPriorOptions {
+  MotionPrior source = MotionPrior::kAuto;
+  OdometryNoise constant_velocity_noise{.translation_noise = 0.3,
+                                        .rotation_noise = 0.3,
+                                        .translation_rotation_noise = 0.1,
+                                        .translation_floor = 0.05,
+                                        .rotation_floor = 0.02};
+};
+
 /// Model error added to every scan-match covariance (one sigma each).
 struct MatchNoiseFloor {
   double translation = 0.01;  ///< m
@@ -147,6 +165,7 @@ struct PipelineConfig {
                       .point_to_line_iterations = 10,
                       .point_to_point_weight = 0.3};
   OdometryNoise odometry_noise;
+  MotionPriorOptions motion_prior;
   MatchNoiseFloor match_noise;
   LoopClosureOptions loop_closure;
   /// Each re-optimisation on a loop closure (GN); the final optimisation's Levenberg-Marquardt

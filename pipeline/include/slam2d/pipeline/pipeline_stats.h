@@ -20,6 +20,7 @@ struct PipelineStats {
   std::size_t moved_points = 0;             ///< DynamicFilterOptions
   std::size_t tracking_polished_again = 0;  ///< TrackingPolishOptions
   std::size_t degenerate_matches = 0;
+  std::size_t tracking_constant_velocity = 0;  ///< MotionPriorOptions
   std::size_t empty_scans = 0;
   std::size_t sparse_scans = 0;  ///< InputChecks
   std::size_t timestamps_backwards = 0;
