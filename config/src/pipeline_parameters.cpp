@@ -39,10 +39,15 @@ constexpr ParameterSection kSections[] = {
      "|angle| + translation_rotation_noise * distance + rotation_floor."},
     {"motion_prior",
      "What predicts each scan's motion before it is matched. Without odometry the prediction "
-     "is the previous tracked motion scaled to the time step (constant velocity); its noise "
-     "follows odometry_noise's model over the predicted increment, and it takes odometry "
-     "noise's place in the match's fusion and in the keyframe chain's edges. report.json "
-     "counts the scans predicted that way (tracking.scans_predicted_by_constant_velocity)."},
+     "is the previous scan's tracked motion (constant velocity per scan, as logs' stamps "
+     "jitter), and the scan is matched from standing still as well, the better match kept "
+     "(more inliers, or as many and a smaller RMSE): a start or a stop is not foreseen. The "
+     "prediction's noise follows odometry_noise's model over the predicted increment and takes "
+     "odometry noise's place in the match's fusion and in the keyframe chain's edges. In a "
+     "corridor whose walls fix nothing along it, only odometry tells the motion along it: "
+     "without odometry the map of such a corridor comes out too short or too long. "
+     "report.json counts the scans predicted this way "
+     "(tracking.scans_predicted_by_constant_velocity)."},
     {"match_noise",
      "Model error added to every scan-match covariance: ICP's Hessian covariance ignores "
      "correlated and systematic errors and is far too confident on its own."},

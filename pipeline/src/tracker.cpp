@@ -8,6 +8,10 @@
 namespace slam2d::pipeline {
 namespace {
 
+// Matched from standing still, a scan without odometry replaces the constant-velocity match
+// when it has more inliers by this margin (Tracker::TrackFrom).
+constexpr double kHypothesisInlierMargin = 0.02;
+
 bool UsableMatch(const IcpResult& r) {
   return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
 }
@@ -43,7 +47,6 @@ void Tracker::Start(const LaserScan& scan) {
 void Tracker::KeepOdometry(const LaserScan& scan) {
   last_odometry_ = scan.odometry;
   last_has_odometry_ = scan.has_odometry;
-  last_timestamp_ = scan.timestamp;
 }
 
 Pose2 Tracker::Predict(const LaserScan& scan, bool& by_odometry) const {
@@ -51,19 +54,36 @@ Pose2 Tracker::Predict(const LaserScan& scan, bool& by_odometry) const {
   by_odometry = source == MotionPrior::kOdometry ||
                 (source == MotionPrior::kAuto && scan.has_odometry && last_has_odometry_);
   if (by_odometry) return last_odometry_.between(scan.odometry);
-  // Constant velocity: the last motion over the new time step (the same step when the
-  // stamps give none), on the SE(2) geodesic.
-  const double dt = scan.timestamp - last_timestamp_;
-  double scale = 1.0;
-  if (dt > 0.0 && last_motion_dt_ > 0.0) scale = std::min(dt / last_motion_dt_, 4.0);
-  return Pose2::Exp(scale * last_motion_.Log());
+  // Constant velocity per scan: the last scan's tracked motion again. Not scaled by the time
+  // steps: logs' stamps jitter (Intel's steps run from 1 ms to 1.3 s at a steady scan rate).
+  return last_motion_;
+}
+
+IcpResult Tracker::TrackFrom(const PointCloud2& points, const Pose2& guess, bool by_odometry,
+                             LocalMap& map, double time, PipelineObserver* observer,
+                             MatchCounts& counts) const {
+  IcpResult r = TrackPoints(points, guess, map, time, observer, counts);
+  if (by_odometry) return r;
+  // Without odometry a start or a stop (the robot's speed changing faster than it did) is
+  // not foreseen: the scan is matched from standing still too, and the better match kept.
+  MatchCounts still_counts;
+  const IcpResult still = TrackPoints(points, T_world_last_, map, time, nullptr, still_counts);
+  // RMSEs of matches that stopped at different gates do not compare: a good match replaces
+  // a poor one, and a converged one a match with fewer inliers by the margin.
+  const bool r_good = UsableMatch(r) && r.rmse <= recovery_.max_rmse;
+  const bool still_good = UsableMatch(still) && still.rmse <= recovery_.max_rmse;
+  const bool better = still_good && (!r_good || (still.status == IcpStatus::kConverged &&
+                                                 still.inlier_ratio > r.inlier_ratio +
+                                                                          kHypothesisInlierMargin));
+  if (!better) return r;
+  counts = still_counts;
+  return still;
 }
 
 TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enough, LocalMap& map,
                            double time, PipelineObserver* observer) {
   bool by_odometry = true;
   const Pose2 delta = Predict(scan, by_odometry);
-  const double dt = scan.timestamp - last_timestamp_;
   KeepOdometry(scan);
   const Pose2 guess = T_world_last_ * delta;
   const OdometryNoise& noise = by_odometry ? odometry_noise_ : motion_prior_.constant_velocity_noise;
@@ -73,7 +93,7 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
   out.T_world = guess;
   if (enough) {
     MatchCounts counts;
-    IcpResult r = TrackPoints(points, guess, map, time, observer, counts);
+    IcpResult r = TrackFrom(points, guess, by_odometry, map, time, observer, counts);
     // Moved points are told where a good match placed the scan: odometry's guess is too rough
     // for it on a turn, and a poor match can be as wrong.
     if (dynamic_.enabled && UsableMatch(r) && r.rmse <= recovery_.max_rmse) {
@@ -84,7 +104,7 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
         points = std::move(split->first);
         out.moved_points = std::move(split->second);
         counts = {};
-        r = TrackPoints(points, guess, map, time, observer, counts);
+        r = TrackFrom(points, guess, by_odometry, map, time, observer, counts);
       }
     }
     counts_.researched += counts.researched;
@@ -96,7 +116,6 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
   }
   out.points = std::move(points);
   last_motion_ = T_world_last_.between(out.T_world);
-  last_motion_dt_ = dt;
   path_distance_ += last_motion_.translation().norm();
   T_world_last_ = out.T_world;
   return out;

@@ -67,6 +67,10 @@ class Tracker {
   struct MatchCounts {
     std::size_t researched = 0, recovered = 0, polished_again = 0;
   };
+  /// TrackPoints from `guess`; without odometry from the last pose too, the better kept.
+  IcpResult TrackFrom(const PointCloud2& points, const Pose2& guess, bool by_odometry,
+                      LocalMap& map, double time, PipelineObserver* observer,
+                      MatchCounts& counts) const;
   /// MatchOrSearch, then a good match polished again (TrackingPolishOptions).
   IcpResult TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map, double time,
                         PipelineObserver* observer, MatchCounts& counts) const;
@@ -84,8 +88,8 @@ class Tracker {
   /// prediction's.
   Pose2 Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
               const OdometryNoise& noise, TrackedScan& out);
-  /// The motion since the last scan: odometry's increment, or the last tracked motion scaled
-  /// to the time step; sets `by_odometry`.
+  /// The motion since the last scan: odometry's increment, or the last scan's tracked motion;
+  /// sets `by_odometry`.
   Pose2 Predict(const LaserScan& scan, bool& by_odometry) const;
   void KeepOdometry(const LaserScan& scan);
 
@@ -97,9 +101,7 @@ class Tracker {
   MotionPriorOptions motion_prior_;
   Pose2 last_odometry_;
   bool last_has_odometry_ = false;
-  double last_timestamp_ = 0.0;
-  Pose2 last_motion_;         ///< the last scan's tracked motion (constant velocity)
-  double last_motion_dt_ = 0.0;  ///< s, over which it was made
+  Pose2 last_motion_;  ///< the last scan's tracked motion (constant velocity)
   Pose2 T_world_last_;  ///< pose of the last scan
   double path_distance_ = 0.0;
   TrackingCounts counts_;

@@ -171,15 +171,47 @@ TEST(Tracker, TracksALogWithoutOdometryByConstantVelocity) {
   }
   EXPECT_LT(worst, 0.02);
   EXPECT_EQ(tracker.counts().constant_velocity, 30u);
-  // A scan with nothing to match, twice the time step later, is placed by the prediction
-  // alone: two steps of the same velocity on.
+  // A scan with nothing to match is placed by the prediction alone: one step of the same
+  // velocity on, whatever its stamp says.
   LaserScan blind;
   blind.has_odometry = false;
-  blind.timestamp = 0.2 * 32;
+  blind.timestamp = 0.2 * 33;
   const TrackedScan t = tracker.Track(blind, {}, false, map, blind.timestamp, nullptr);
   EXPECT_EQ(t.outcome, TrackingOutcome::kTooFewPoints);
-  EXPECT_LT(truth(32).between(t.T_world).translation().norm(), 0.03);
-  EXPECT_LT(std::abs(truth(32).between(t.T_world).theta()), 0.005);
+  EXPECT_LT(truth(31).between(t.T_world).translation().norm(), 0.03);
+  EXPECT_LT(std::abs(truth(31).between(t.T_world).theta()), 0.005);
+}
+
+TEST(Tracker, WithoutOdometryATurnAndAStopAreTracked) {
+  const PipelineConfig config;
+  const testing::World world = testing::RoomWorld();
+  KeyframeGraph graph(config);
+  LocalMap map(config);
+  Tracker tracker(config);
+  LaserScan first = RoomScan(world, SteadyPose(0), Pose2(), 0.0);
+  first.has_odometry = false;
+  tracker.Start(first);
+  graph.Add(RoomKeyframe(world, SteadyPose(0), Pose2(), 0, 0.0, config));
+  map.Rebuild(graph);
+  // Turning on the spot at 0.3 rad a scan (from standing: the first turn unforeseen), then a
+  // dead stop: the prediction runs on by 0.3 rad a scan, which tracking must not follow.
+  auto turning = [](double step) { return SteadyPose(0) * Pose2(0.0, 0.0, 0.3 * step); };
+  auto truth = [&](double step) { return SteadyPose(0).between(turning(step)); };
+  for (int i = 1; i <= 12; ++i) {
+    const double step = std::min(i, 6);
+    LaserScan scan = RoomScan(world, turning(step), Pose2(), 0.2 * i);
+    scan.has_odometry = false;
+    const TrackedScan t = tracker.Track(scan, Preprocess(scan, config.preprocess), true, map,
+                                        0.2 * i, nullptr);
+    ASSERT_EQ(t.outcome, TrackingOutcome::kMatched) << i;
+    const Pose2 error = truth(step).between(t.T_world);
+    EXPECT_LT(error.translation().norm(), 0.015) << i;
+    EXPECT_LT(std::abs(error.theta()), i <= 6 ? 0.01 : 0.002) << i;
+    if (i <= 6) {
+      graph.Add(RoomKeyframe(world, turning(i), t.T_world, i, tracker.path_distance(), config));
+      map.Rebuild(graph);
+    }
+  }
 }
 
 TEST(Tracker, UsesOdometryWhereTheLogHasIt) {
@@ -198,6 +230,7 @@ TEST(Tracker, UsesOdometryWhereTheLogHasIt) {
                                      0.2, nullptr);
   EXPECT_FALSE(t.by_odometry);
   EXPECT_TRUE(t.T_world.isApprox(Pose2(), 1e-12));
+  EXPECT_TRUE(forced.pose().isApprox(Pose2(), 1e-12));
   EXPECT_EQ(forced.counts().constant_velocity, 2u);
 }
 

@@ -67,7 +67,7 @@ struct OdometryNoise {
 enum class MotionPrior {
   kAuto,              ///< odometry where the log has it, else constant velocity
   kOdometry,          ///< the log's odometry always (identity where it has none)
-  kConstantVelocity,  ///< the previous tracked motion, scaled to the time step
+  kConstantVelocity,  ///< the previous scan's tracked motion (and standing still, the better)
 };
 
 /// The motion prior, and the noise of its constant-velocity prediction (the same model as
