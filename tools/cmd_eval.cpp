@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `slam2d eval ESTIMATE (--relations FILE | --gt GT.tum) [--json] [--plot OUT.png]`: scores a
+// `slam2d eval ESTIMATE (--relations FILE | --gt GT.tum) [--json] [--plot PREFIX]`: scores a
 // trajectory against ground truth (and a run directory's loop closures, with --gt). One
 // function per mode; each adds a section to the report.
 #include <algorithm>
@@ -16,6 +16,7 @@
 #include <string>
 
 #include "commands.h"
+#include "eval_plots.h"
 #include "map_check_input.h"
 #if SLAM2D_HAVE_MAP_CHECK
 #include "map_check.h"
@@ -29,7 +30,6 @@
 #include "slam2d/eval/loop_closure_quality.h"
 #include "slam2d/eval/map_quality.h"
 #include "slam2d/eval/metrics.h"
-#include "slam2d/eval/plot_png.h"
 #include "slam2d/eval/stamped_graph.h"
 #include "slam2d/eval/trajectory_errors.h"
 
@@ -289,27 +289,13 @@ void EvalMap(const EvalOptions& o, EvalReport& report) {
                << " cell): " << q << "\n";
 }
 
-void PlotAte(const std::string& path, const Trajectory& estimate, const Trajectory& gt,
-             const AteResult& ate) {
-  PlotSeries g, e;
-  for (const StampedPose& p : gt) g.points.push_back(p.pose.translation());
-  for (const StampedPose& p : TransformTrajectory(ate.T_gt_est, estimate))
-    e.points.push_back(p.pose.translation());
-  g.color = {0, 0, 0};
-  g.thickness = 2;
-  e.color = {30, 90, 230};
-  WritePlotPng(path, {g, e}, {.equal_aspect = true});
-}
-
-void PlotRelations(const std::string& path, const RelationsMetric& m) {
-  PlotSeries s;
-  if (m.errors.empty()) throw Error("--plot: no scored relations to draw");
-  double t0 = m.errors.front().t1;
-  for (const RelationError& e : m.errors) t0 = std::min(t0, e.t1);
-  for (const RelationError& e : m.errors) s.points.emplace_back(e.t1 - t0, e.translation_m);
-  s.color = {220, 30, 30};
-  s.markers = true;
-  WritePlotPng(path, {s}, {.equal_aspect = false, .zero_line = true});
+/// The map drawn beneath the trajectory plot: --map, else a run directory's map.yaml.
+std::optional<MapImage> PlotMap(const EvalOptions& o) {
+  namespace fs = std::filesystem;
+  if (!o.map.empty()) return ReadMapYaml(o.map);
+  const fs::path yaml = fs::path(o.estimate) / "map.yaml";
+  if (fs::is_directory(o.estimate) && fs::exists(yaml)) return ReadMapYaml(yaml.string());
+  return std::nullopt;
 }
 
 void Run(const EvalOptions& o) {
@@ -321,6 +307,7 @@ void Run(const EvalOptions& o) {
   if (!(o.t_max_diff_s >= 0.0)) throw Error("--t-max-diff must be >= 0");
   if (!(o.max_gap_s > 0.0)) throw Error("--max-gap must be > 0");
   EvalReport report;
+  std::vector<std::string> plots;
   if (!o.relations.empty() || !o.gt.empty()) {
     if (o.estimate.empty()) throw CLI::ValidationError("slam2d eval", "ESTIMATE is required");
     const std::string est_path = ResolveEstimatePath(o.estimate);
@@ -330,16 +317,24 @@ void Run(const EvalOptions& o) {
 
     std::optional<RelationsMetric> relations;
     if (!o.relations.empty()) relations = EvalRelations(o, estimate, report);
+    EvalPlotInput plot{.estimate = &estimate, .aligned = !o.no_align};
+    Trajectory gt;
+    std::optional<AteResult> ate;
     if (!o.gt.empty()) {
-      const Trajectory gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
-      const AteResult ate = EvalGroundTruth(o, estimate, gt, report);
+      gt = ReadTrajectoryOrExplain(ResolveEstimatePath(o.gt), "ground truth");
+      ate = EvalGroundTruth(o, estimate, gt, report);
       EvalLoopClosures(o, gt, report);
-      if (!o.plot.empty()) PlotAte(o.plot, estimate, gt, ate);
-    } else if (!o.plot.empty()) {
-      PlotRelations(o.plot, *relations);
+      plot.ground_truth = &gt;
+      plot.ate = &*ate;
+    }
+    if (!o.plot.empty()) {
+      const std::optional<MapImage> map = ate ? PlotMap(o) : std::nullopt;
+      plot.map = map ? &*map : nullptr;
+      plot.relations = relations ? &*relations : nullptr;
+      plots = WriteEvalPlots(PlotPrefix(o.plot), plot);
     }
   }
-  if (!o.map.empty()) EvalMap(o, report);
+  if (!o.map.empty() && !(o.map_gt.empty() && !o.plot.empty())) EvalMap(o, report);
 #if SLAM2D_HAVE_MAP_CHECK
   if (!o.map_check.outdir.empty()) CheckRunMap(o.map_check, report.doc, report.table);
 #endif
@@ -348,7 +343,7 @@ void Run(const EvalOptions& o) {
     std::cout << report.doc.dump(2) << "\n";
   } else {
     std::cout << report.table.str();
-    if (!o.plot.empty()) std::cout << "plot written to " << o.plot << "\n";
+    for (const std::string& p : plots) std::cout << "plot written to " << p << "\n";
   }
 }
 
@@ -367,8 +362,9 @@ void RegisterEvalCommand(CLI::App& app) {
                   "loop closures' precision and recall");
   cmd->add_flag("--json", options->json, "Print the results as JSON instead of a table");
   cmd->add_option("--plot", options->plot,
-                  "Write a PNG: the aligned estimate over the ground truth (--gt), else the "
-                  "translational error of each relation over time");
+                  "Write figures (PNG and SVG) as PREFIX_trajectory and PREFIX_error (with --gt: "
+                  "the trajectories over the map, the error over time) and PREFIX_relations "
+                  "(with --relations: a histogram of the errors)");
   cmd->add_flag(
       "--allow-outside", options->allow_outside,
       "Skip (and count) relations whose stamps lie outside the estimate instead of failing");
@@ -386,7 +382,9 @@ void RegisterEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--all-pairs", options->all_pairs,
                 "RPE over all pairs at the delta, not consecutive ones");
-  cmd->add_option("--map", options->map, "Map to score (map_server YAML), needs --map-gt");
+  cmd->add_option("--map", options->map,
+                  "Map to score (map_server YAML), needs --map-gt; with --plot, the "
+                  "map drawn beneath the trajectories (default: a run directory's map.yaml)");
   cmd->add_option("--map-gt", options->map_gt, "Ground-truth map raster (map_server YAML)");
   cmd->add_option("--map-tolerance", options->map_tolerance_cells,
                   "Occupied cells match within this many cells")

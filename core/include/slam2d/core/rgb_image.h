@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // An 8-bit RGB raster with the one line rasteriser and the one PNG encoder (libpng) of slam2d:
-// map pictures (map_png.h) and evaluation plots (slam2d/eval/plot_png.h) both draw on it.
+// map pictures (map_png.h) draw on it, and evaluation figures (slam2d/eval/figure.h) embed it.
 #pragma once
 
 #include <array>
