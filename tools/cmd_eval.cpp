@@ -244,6 +244,7 @@ void EvalLoopClosures(const EvalOptions& o, const Trajectory& gt, EvalReport& re
   const std::string graph_path = (dir / "graph.g2o").string();
   const std::string keyframes_path = (dir / "keyframes.tum").string();
   if (!fs::exists(keyframes_path)) {
+    if (Output().quiet) return;
     std::cerr << "slam2d eval: note: " << dir.string()
               << " has no keyframes.tum (a run from an older slam2d): loop closures not scored\n";
     return;
@@ -289,15 +290,6 @@ void EvalMap(const EvalOptions& o, EvalReport& report) {
                << " cell): " << q << "\n";
 }
 
-/// The map drawn beneath the trajectory plot: --map, else a run directory's map.yaml.
-std::optional<MapImage> PlotMap(const EvalOptions& o) {
-  namespace fs = std::filesystem;
-  if (!o.map.empty()) return ReadMapYaml(o.map);
-  const fs::path yaml = fs::path(o.estimate) / "map.yaml";
-  if (fs::is_directory(o.estimate) && fs::exists(yaml)) return ReadMapYaml(yaml.string());
-  return std::nullopt;
-}
-
 void Run(const EvalOptions& o) {
   if (o.relations.empty() && o.gt.empty() && o.map.empty() && o.map_check.outdir.empty()) {
     throw CLI::ValidationError("slam2d eval",
@@ -328,7 +320,7 @@ void Run(const EvalOptions& o) {
       plot.ate = &*ate;
     }
     if (!o.plot.empty()) {
-      const std::optional<MapImage> map = ate ? PlotMap(o) : std::nullopt;
+      const std::optional<MapImage> map = ate ? PlotMap(o.map, o.estimate) : std::nullopt;
       plot.map = map ? &*map : nullptr;
       plot.relations = relations ? &*relations : nullptr;
       plots = WriteEvalPlots(PlotPrefix(o.plot), plot);
@@ -343,7 +335,9 @@ void Run(const EvalOptions& o) {
     std::cout << report.doc.dump(2) << "\n";
   } else {
     std::cout << report.table.str();
-    for (const std::string& p : plots) std::cout << "plot written to " << p << "\n";
+    if (!Output().quiet) {
+      for (const std::string& p : plots) std::cout << "plot written to " << p << "\n";
+    }
   }
 }
 

@@ -203,7 +203,7 @@ void RunMap(const MapCommandOptions& o) {
   if (!o.no_png) j["outputs"].push_back(o.prefix + ".png");
   if (o.json) {
     std::cout << j.dump(2) << "\n";
-  } else {
+  } else if (!Output().quiet) {
     std::cout << std::fixed << std::setprecision(1) << "matched " << matched << " of "
               << m.log_scans << " scans (" << 100.0 * coverage << "%: " << m.exact << " exact, "
               << m.interpolated << " interpolated, " << m.unmatched << " not covered by the trajectory";

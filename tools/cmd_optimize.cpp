@@ -27,8 +27,26 @@ struct OptimizeArgs {
   double tolerance = 1e-10;
   double reuse_factor_below = OptimizerOptions{}.reuse_factor_below_step;
   bool anchor_components = false;
-  bool quiet = false;
 };
+
+void PrintGuess(const OptimizeArgs& a, const GraphReadResult& read, InitialGuess init,
+                const InitialGuessChoice& guess) {
+  const PoseGraph& graph = read.graph;
+  std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s", a.input.c_str(),
+              ToString(read.format), graph.numNodes(), graph.numEdges(), ToString(guess.used));
+  if (init == InitialGuess::kAuto) {
+    std::printf(" (chi2 of LAGO %.6g; of the %s %.6g, largest heading residual %.3f rad)",
+                guess.lago_chi2, read.has_vertices ? "file's guess" : "spanning tree",
+                guess.given_chi2, guess.given_max_heading_residual);
+  }
+  std::printf(", %.3f ms", guess.seconds * 1e3);
+  if (guess.lago.heading_s > 0.0) {
+    std::printf(" (LAGO: %d wrapped edges, %d heading solves %.3f ms, positions %.3f ms)",
+                guess.lago.wrapped_edges, guess.lago.wrap_rounds, guess.lago.heading_s * 1e3,
+                guess.lago.position_s * 1e3);
+  }
+  std::printf("\n");
+}
 
 void Run(const OptimizeArgs& a) {
   OptimizerOptions opt;
@@ -66,21 +84,8 @@ void Run(const OptimizeArgs& a) {
   }
   ValidateGraph(graph);  // before LAGO reads the information matrices
   const InitialGuessChoice guess = InitializeGuess(graph, init, read.has_vertices);
-  std::printf("%s: %s, %zu nodes, %zu edges, initial guess: %s", a.input.c_str(),
-              ToString(read.format), graph.numNodes(), graph.numEdges(), ToString(guess.used));
-  if (init == InitialGuess::kAuto) {
-    std::printf(" (chi2 of LAGO %.6g; of the %s %.6g, largest heading residual %.3f rad)",
-                guess.lago_chi2, read.has_vertices ? "file's guess" : "spanning tree",
-                guess.given_chi2, guess.given_max_heading_residual);
-  }
-  std::printf(", %.3f ms", guess.seconds * 1e3);
-  if (guess.lago.heading_s > 0.0) {
-    std::printf(" (LAGO: %d wrapped edges, %d heading solves %.3f ms, positions %.3f ms)",
-                guess.lago.wrapped_edges, guess.lago.wrap_rounds, guess.lago.heading_s * 1e3,
-                guess.lago.position_s * 1e3);
-  }
-  std::printf("\n");
-  if (!a.quiet) {
+  if (!Output().quiet) PrintGuess(a, read, init, guess);
+  if (!Output().quiet) {
     std::printf("%4s %16s %12s %6s %11s %8s %9s\n", "iter", "chi2", "lambda", "step", "max|dx|",
                 "solve", "time_ms");
     opt.callback = [](const IterationStats& st) {
@@ -92,6 +97,7 @@ void Run(const OptimizeArgs& a) {
   }
   const OptimizationSummary s = Optimize(graph, opt);
   WriteG2o(a.output, graph);
+  if (Output().quiet) return;
   std::printf(
       "final chi2 %.6f (initial %.6f), robust cost %.6f, %d iterations (%d factorisations), %s, "
       "%s; total %.3f ms "
@@ -139,7 +145,6 @@ void RegisterOptimizeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--anchor-components", args->anchor_components,
                 "fix the first node of each disconnected component instead of failing");
-  cmd->add_flag("-q,--quiet", args->quiet, "no per-iteration lines");
   cmd->callback([args]() { Run(*args); });
 }
 

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <set>
+#include <sstream>
 
 #include "commands.h"
 #include "map_check.h"
@@ -37,12 +39,12 @@ struct RunArgs {
   bool print_config = false;
   bool markdown = false;
   bool strict = false;
-  bool verbose = false;
   bool no_map = false;
   bool map_keyframes_only = false;
   double resolution = 0.05;
   double max_range = 0.0;
   double flaser_increment_deg = 0.0;
+  std::string sensor;  ///< laser record type to use (empty: every laser record)
   BagReadOptions bag;
 };
 
@@ -75,8 +77,8 @@ Trajectory KeyframeTrajectory(const PoseGraph& graph) {
 
 /// Gives the log's scans to the pipeline, to the log's end or a signal, and keeps them for the
 /// map (unless --no-map); bad lines are skipped (unless --strict) and counted in `report`.
-void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>& scans,
-               RunReport& report) {
+void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pipeline,
+               std::vector<LaserScan>& scans, RunReport& report) {
   LogReadOptions read_options;
   read_options.carmen.flaser_max_range = a.max_range;
   read_options.carmen.flaser_angle_increment =
@@ -86,14 +88,17 @@ void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>&
   LogReader reader(a.log, read_options);
   report.read_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - open_start).count();
-  if (reader.format() != LogFormat::kCarmen) {
+  if (reader.format() != LogFormat::kCarmen && !Output().quiet) {
     std::cerr << "slam2d run: " << ToString(reader.format()) << ", " << reader.description()
               << "\n";
   }
-  const bool tty = ::isatty(STDERR_FILENO) == 1;
-  ProgressBar bar("slam2d run", !tty              ? 0
-                                : reader.carmen() ? CountScans(a.log)
-                                                  : reader.scanMessages());
+  const bool tty = ::isatty(STDERR_FILENO) == 1 && !Output().quiet;
+  ProgressBar bar("slam2d run", tty,
+                  !tty              ? 0
+                  : reader.carmen() ? CountScans(a.log)
+                                    : reader.scanMessages());
+  LogDuration clock{.max_step = config.input.max_time_gap};
+  std::set<std::string> other_sensors;  // of the laser records --sensor left out
   for (;;) {
     if (g_interrupted) break;
     std::optional<CarmenRecord> record;
@@ -113,11 +118,24 @@ void FeedScans(const RunArgs& a, SlamPipeline& pipeline, std::vector<LaserScan>&
     if (!record) break;
     auto* scan = std::get_if<LaserScan>(&*record);
     if (scan == nullptr) continue;
+    if (!a.sensor.empty() && scan->sensor != a.sensor) {
+      other_sensors.insert(scan->sensor);
+      continue;
+    }
+    clock.Add(scan->timestamp);
     pipeline.AddScan(*scan);
     if (!a.no_map) scans.push_back(std::move(*scan));
     bar.Update(pipeline.stats().scans, "loops " + std::to_string(pipeline.stats().loop_closures));
   }
   bar.Finish();
+  report.log_duration_s = clock.seconds;
+  if (pipeline.stats().scans == 0 && !a.sensor.empty()) {
+    std::string seen;
+    for (const std::string& name : other_sensors) seen += (seen.empty() ? "" : ", ") + name;
+    throw Error(
+        a.log + ": no laser record of --sensor " + a.sensor +
+        (seen.empty() ? std::string(" (the log has none)") : " (the log has: " + seen + ")"));
+  }
   // A bag's scans that could not be placed count as the log's bad records.
   report.bad_lines += reader.skippedScans();
   for (const std::string& w : reader.warnings()) {
@@ -147,12 +165,23 @@ double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
 }
 
 void PrintSummary(const RunArgs& a, const PipelineStats& s, const RunReport& r) {
-  const double duration = s.last_timestamp - s.first_timestamp;
+  if (Output().quiet) {
+    for (const auto& w : RunWarnings(s, r)) std::cerr << "slam2d run: warning: " << w << "\n";
+    return;
+  }
+  const std::optional<double> rtf = RealTimeFactor(r.log_duration_s, r.wall_s);
+  std::ostringstream speed;
+  speed << std::fixed << std::setprecision(0);
+  if (rtf) {
+    speed << *rtf << "x real time";
+  } else {
+    speed << "real-time factor n/a: the stamps give no duration";
+  }
   std::cout << "slam2d run: " << s.scans << " scans, " << s.keyframes << " keyframes, "
             << s.loop_closures << "/" << s.loop_candidates << " loop closures accepted, "
-            << std::fixed << std::setprecision(2) << r.wall_s << " s (" << std::setprecision(0)
-            << (r.wall_s > 0 ? duration / r.wall_s : 0.0) << "x real time), peak "
-            << r.peak_memory_mb << " MB" << (r.partial ? ", PARTIAL (interrupted)" : "") << "\n"
+            << std::fixed << std::setprecision(2) << r.wall_s << " s (" << speed.str() << "), peak "
+            << std::setprecision(0) << r.peak_memory_mb << " MB"
+            << (r.partial ? ", PARTIAL (interrupted)" : "") << "\n"
             << "  outputs in " << a.out << ": trajectory.tum graph.g2o keyframes.tum"
             << (a.no_map ? "" : " map.pgm map.yaml map.png") << " report.json\n";
   for (const auto& w : RunWarnings(s, r)) std::cout << "  warning: " << w << "\n";
@@ -178,12 +207,12 @@ void Run(const RunArgs& a) {
 
   SlamPipeline pipeline(config);
   VerboseObserver verbose(stderr);
-  if (a.verbose) pipeline.SetObserver(&verbose);
+  if (Output().verbose) pipeline.SetObserver(&verbose);
   std::vector<LaserScan> scans;  // kept for the map
   RunReport report;
   report.input = a.log;
   report.config = a.config.empty() ? "defaults" : a.config;
-  FeedScans(a, pipeline, scans, report);
+  FeedScans(a, config, pipeline, scans, report);
   report.partial = g_interrupted.load();
   if (pipeline.stats().scans == 0) {
     throw Error(a.log +
@@ -224,17 +253,17 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_flag("--markdown", a->markdown,
                 "With --print-config: print the parameter reference (docs/parameters.md) instead")
       ->needs(print_config);
-  cmd->add_flag("--verbose", a->verbose,
-                "Print every tracking match and loop-closure decision on stderr, one line each");
   cmd->add_flag("--strict", a->strict, "Stop at the first bad line instead of skipping it");
   cmd->add_flag("--no-map", a->no_map, "Skip the occupancy-grid outputs");
   cmd->add_flag("--map-keyframes-only", a->map_keyframes_only, "Build the map from keyframe scans only");
   cmd->add_option("--resolution", a->resolution, "Map resolution, m per cell")->check(CLI::PositiveNumber);
-  cmd->add_option("--max-range", a->max_range, "The log's 'no return' range, m (default: inferred)")
+  cmd->add_option("--max-range", a->max_range, "The log's 'no return' range, m (0: inferred)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--flaser-increment-deg", a->flaser_increment_deg,
-                  "FLASER/RLASER bearing step, deg (default: 180-degree scanner from -90)")
+                  "FLASER/RLASER bearing step, deg (0: a 180-degree scanner from -90)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--sensor", a->sensor,
+                  "Laser record type to use, e.g. FLASER or RLASER (default: every laser record)");
   AddBagOptions(*cmd, a->bag);
   cmd->callback([a] { Run(*a); });
 }

@@ -34,7 +34,8 @@ void RunSimulate(const SimulateArgs& a) {
     for (const std::string& n : BuiltinWorldNames()) std::cout << n << "\n";
     return;
   }
-  if (a.world.empty() || a.out.empty()) throw Error("simulate: --world and --out are required");
+  if (a.world.empty() || a.out.empty())
+    throw Error("simulate: --world and -o/--output are required");
   if (std::abs(a.fov_deg - 180.0) > 1e-9) {
     throw Error(
         "simulate: CARMEN FLASER logs hold 180-degree front scans (CarmenReader assumes beam i at "
@@ -76,6 +77,7 @@ void RunSimulate(const SimulateArgs& a) {
   out.header_comment = DescribeSimulation(name, o);
   WriteSimulation(a.out, world, result, o, out);
   const auto t2 = std::chrono::steady_clock::now();
+  if (Output().quiet) return;
 
   const SimulationStats s = ComputeStats(result, o.lidar.max_range);
   const double sim_s = std::chrono::duration<double>(t1 - t0).count();
@@ -104,7 +106,10 @@ void RegisterSimulateCommand(CLI::App& app) {
       "(FLASER + ODOM), groundtruth.tum, relations, groundtruth_map.pgm/.yaml and world.txt");
   cmd->add_option("--world", args->world,
                   "built-in world (office, corridor, hall, building) or a world file");
-  cmd->add_option("--out", args->out, "output directory");
+  cmd->add_option("-o,--output", args->out, "output directory");
+  // The old spelling, hidden from --help.
+  auto* out =
+      cmd->add_option("--out", args->out, "output directory (deprecated: -o/--output)")->group("");
   cmd->add_flag("--list-worlds", args->list, "print the built-in worlds and exit");
   cmd->add_option("--seed", o.seed, "random seed (the same seed gives byte-identical output)")
       ->capture_default_str();
@@ -157,7 +162,12 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--odom-rot-scale", o.odometry.rotation_scale,
                   "systematic odometry rotation scale")
       ->capture_default_str();
-  cmd->callback([args] { RunSimulate(*args); });
+  cmd->callback([args, out] {
+    if (out->count() > 0) {
+      std::cerr << "slam2d simulate: warning: --out is deprecated; use -o/--output\n";
+    }
+    RunSimulate(*args);
+  });
 }
 
 }  // namespace slam2d::tools

@@ -27,6 +27,18 @@ inline void AddBagOptions(CLI::App& cmd, BagReadOptions& o) {
                  "Bag: robot frame (default: the odometry's child_frame_id)");
 }
 
+/// The global -q/--quiet and -v/--verbose flags (main.cpp), set before a command runs.
+/// Quiet: a command prints its result (scores, reports, JSON) and its warnings and errors, no
+/// progress, notes or summaries. Verbose: more detail on stderr (run: each match and decision).
+struct OutputLevel {
+  bool quiet = false;
+  bool verbose = false;
+};
+inline OutputLevel& Output() {
+  static OutputLevel level;
+  return level;
+}
+
 /// Exit code of a command that failed on bad input or a failed run.
 inline constexpr int kExitFailure = 1;
 /// Exit code for bad usage (CLI11's own errors).

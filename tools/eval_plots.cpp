@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <utility>
 
 #include "slam2d/core/error.h"
@@ -108,6 +109,14 @@ Figure RelationsFigure(const RelationsMetric& m) {
   }
   f.series.push_back(s);
   return f;
+}
+
+std::optional<MapImage> PlotMap(const std::string& map, const std::string& estimate) {
+  namespace fs = std::filesystem;
+  if (!map.empty()) return ReadMapYaml(map);
+  const fs::path yaml = fs::path(estimate) / "map.yaml";
+  if (fs::is_directory(estimate) && fs::exists(yaml)) return ReadMapYaml(yaml.string());
+  return std::nullopt;
 }
 
 std::string PlotPrefix(const std::string& plot) {

@@ -2,6 +2,7 @@
 // `slam2d eval --plot PREFIX`: the figures of an evaluation, each as PREFIX_<name>.png and .svg.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ Figure TrajectoryFigure(const EvalPlotInput& in);
 Figure ErrorFigure(const EvalPlotInput& in);
 /// A histogram of the relations' translational errors.
 Figure RelationsFigure(const RelationsMetric& m);
+
+/// The map drawn beneath the trajectories: `map` (map_server YAML) when given, else the map.yaml
+/// of `estimate` when it is a `slam2d run` output directory, else none.
+std::optional<MapImage> PlotMap(const std::string& map, const std::string& estimate);
 
 /// "out.png" or "out.svg" -> "out"; anything else unchanged.
 std::string PlotPrefix(const std::string& plot);

@@ -13,6 +13,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "slam2d 0.1.0");
   using namespace slam2d::tools;
+  // Every option's default shows in --help; the global flags may follow the command's name.
+  app.option_defaults()->always_capture_default();
+  app.fallthrough();
+  auto* quiet = app.add_flag("-q,--quiet", Output().quiet,
+                             "Print only the result, warnings and errors (no progress or summary)");
+  app.add_flag("-v,--verbose", Output().verbose,
+               "Print more on stderr (run: every tracking match and loop-closure decision)")
+      ->excludes(quiet);
+  app.footer(
+      "Global options, before or after the command: -q,--quiet (only the result, warnings and "
+      "errors), -v,--verbose (more on stderr).");
 #ifdef SLAM2D_HAVE_CMD_RUN
   RegisterRunCommand(app);
 #endif

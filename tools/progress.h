@@ -14,8 +14,12 @@ namespace slam2d::tools {
 /// when stderr is a terminal; silent otherwise (the caller prints a summary line).
 class ProgressBar {
  public:
-  ProgressBar(std::string label, std::size_t total)
-      : label_(std::move(label)), total_(total), start_(Clock::now()), tty_(::isatty(STDERR_FILENO) == 1) {}
+  /// `enabled` false: silent even on a terminal (--quiet).
+  ProgressBar(std::string label, bool enabled, std::size_t total)
+      : label_(std::move(label)),
+        total_(total),
+        start_(Clock::now()),
+        tty_(enabled && ::isatty(STDERR_FILENO) == 1) {}
 
   void Update(std::size_t done, const std::string& extra = "") {
     if (!tty_) return;

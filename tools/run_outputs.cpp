@@ -77,6 +77,11 @@ std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport
   return warnings;
 }
 
+std::optional<double> RealTimeFactor(double log_s, double wall_s) {
+  if (!(log_s > 0.0) || !(wall_s > 0.0) || !std::isfinite(log_s)) return std::nullopt;
+  return log_s / wall_s;
+}
+
 void WriteRunReport(const std::string& path, const PipelineStats& s, const RunReport& run) {
   nlohmann::json j;
   for (const StatsField& f : PipelineStatsFields()) {
@@ -103,9 +108,11 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
   j["time_s"]["read"] = run.read_s;
   j["time_s"]["map"] = run.map_s;
   j["time_s"]["total_wall"] = run.wall_s;
-  const double duration = s.last_timestamp - s.first_timestamp;
-  j["log_duration_s"] = duration;
-  j["real_time_factor"] = run.wall_s > 0 ? duration / run.wall_s : 0.0;
+  j["log_duration_s"] =
+      run.log_duration_s > 0.0 ? nlohmann::json(run.log_duration_s) : nlohmann::json(nullptr);
+  j["log_stamp_span_s"] = s.last_timestamp - s.first_timestamp;
+  const std::optional<double> rtf = RealTimeFactor(run.log_duration_s, run.wall_s);
+  j["real_time_factor"] = rtf ? nlohmann::json(*rtf) : nlohmann::json(nullptr);
   j["peak_memory_mb"] = run.peak_memory_mb;
   j["input_issues"]["bad_lines_skipped"] = run.bad_lines;
   j["input_issues"]["examples"] = run.bad_examples;

@@ -3,7 +3,9 @@
 // map_server) and map.png, and report.json.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,23 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const std::vector<LaserScan>& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options);
 
+/// The log's duration for the real-time factor: the sum of the steps between consecutive scan
+/// stamps that are positive and at most `max_step` (the input check's time gap, s). Zero
+/// stamps, stamps stepping back and jumps (a corrupt stamp, a pause in the log) add nothing.
+struct LogDuration {
+  double max_step = 5.0;  ///< s
+  double seconds = 0.0;
+  double last = NAN;
+  void Add(double stamp) {
+    const double dt = stamp - last;
+    if (dt > 0.0 && dt <= max_step) seconds += dt;
+    last = stamp;
+  }
+};
+
+/// log_s / wall_s, or none ("n/a") when the log gives no duration or no time passed.
+std::optional<double> RealTimeFactor(double log_s, double wall_s);
+
 /// What the command adds to the pipeline's statistics in report.json.
 struct RunReport {
   std::string input;                      ///< the log
@@ -36,6 +55,7 @@ struct RunReport {
   std::size_t bad_lines = 0;              ///< log lines skipped as unreadable
   std::vector<std::string> bad_examples;  ///< the first few of them
   double read_s = 0.0, map_s = 0.0, wall_s = 0.0;
+  double log_duration_s = 0.0;  ///< LogDuration of the scans given to the pipeline
   double peak_memory_mb = 0.0;
   /// The pipeline's check of the map (none when switched off), with its keyframes' stamps.
   const MapConsistency* map_consistency = nullptr;
@@ -46,8 +66,9 @@ struct RunReport {
 std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run);
 
 /// Writes report.json at `path` (atomically): every PipelineStatsFields() entry under its
-/// group and key, the re-optimisation latencies, the log's duration and the real-time factor,
-/// and `run` (with map_consistency when the check ran).
+/// group and key, the re-optimisation latencies, the log's duration (null when the stamps give
+/// none), its stamps' span, the real-time factor (null: n/a), and `run` (with map_consistency
+/// when the check ran).
 void WriteRunReport(const std::string& path, const PipelineStats& stats, const RunReport& run);
 
 }  // namespace slam2d::tools

@@ -13,7 +13,7 @@ out="${2:-$root/out/campus}"
 config="${3:-}"
 mkdir -p "$out"
 [ -f "$out/sim/log.clf.gz" ] ||
-  "$slam2d" simulate --world "$root/bench/pipeline/campus_world.txt" --out "$out/sim" > /dev/null
+  "$slam2d" simulate --world "$root/bench/pipeline/campus_world.txt" -o "$out/sim" > /dev/null
 args=()
 [ -n "$config" ] && args+=(--config "$config")
 "$slam2d" run "$out/sim/log.clf.gz" -o "$out/run" --no-map "${args[@]}" > /dev/null

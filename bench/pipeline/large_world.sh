@@ -22,7 +22,7 @@ sim_args=(--seed 4 --rate 5 --speed 1.0 --accel 1.0 --odom-rot-scale 0.985 --alp
 mkdir -p "$out"
 if [ ! -f "$out/sim/log.clf.gz" ]; then
   "$here/make_large_world.py" world 1 > "$out/world.txt"
-  "$slam2d" simulate --world "$out/world.txt" --out "$out/sim" "${sim_args[@]}" > "$out/simulate.txt"
+  "$slam2d" simulate --world "$out/world.txt" -o "$out/sim" "${sim_args[@]}" > "$out/simulate.txt"
 fi
 "$here/make_large_world.py" drift "$out/sim" > "$out/drift.txt"
 # Occupied cells of the map match the true raster within MAP_TOLERANCE cells (0.05 m each;
@@ -62,5 +62,5 @@ print("|---|---|---|---|---|---|---|---|---|---|")
 print(f"| large | {t['mean']:.4f} | {e['ate']['translation_m']['rmse']:.3f} | "
       f"{lq['precision']:.4f} ({lq['scored'] - lq['correct']}) | {lq['revisit_recall']:.3f} | "
       f"{m['precision']:.4f} / {ms['precision']:.4f} | {lc['accepted']}+{lc['added_by_refinement']} | "
-      f"{r['time_s']['total_wall']:.1f} | {r['real_time_factor']:.0f}x | {r['peak_memory_mb']:.0f} |")
+      f"{r['time_s']['total_wall']:.1f} | {'n/a' if r['real_time_factor'] is None else '%.0fx' % r['real_time_factor']} | {r['peak_memory_mb']:.0f} |")
 PY

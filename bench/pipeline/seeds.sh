@@ -20,7 +20,7 @@ args=()
 for seed in $(seq "$first" "$last"); do
   sim="$out/sim/${world}_$seed"
   [ -f "$sim/log.clf.gz" ] ||
-    "$slam2d" simulate --world "$world" --seed "$seed" --rate "$rate" "$@" --out "$sim" > /dev/null
+    "$slam2d" simulate --world "$world" --seed "$seed" --rate "$rate" "$@" -o "$sim" > /dev/null
   dir="$out/$seed/$world"
   "$slam2d" run "$sim/log.clf.gz" -o "$dir" --no-map "${args[@]}" > /dev/null
   "$slam2d" eval "$dir" --relations "$sim/relations" --gt "$sim/groundtruth.tum" --json \

@@ -37,7 +37,13 @@ def runs(out, names):
               f"{'%.3f' % ate if ate is not None else '-'} | {lcq} | {r['scans']} | "
               f"{r['keyframes']} | {lc['accepted']}+{lc['added_by_refinement']} | "
               f"{r['reoptimizations']['median_ms']:.1f} | {r['time_s']['total_wall']:.1f} | "
-              f"{r['real_time_factor']:.0f}x | {r['peak_memory_mb']:.0f} |")
+              f"{rtf(r)} | {r['peak_memory_mb']:.0f} |")
+
+
+def rtf(report):
+    """The real-time factor, "n/a" when the log's stamps give no duration (null)."""
+    f = report["real_time_factor"]
+    return "n/a" if f is None else f"{f:.0f}x"
 
 
 def summary(values, digits):
@@ -73,7 +79,7 @@ def campus(d):
           f"{e['ate']['translation_m']['rmse']:.3f} | {lq['precision']:.4f} "
           f"({lq['scored'] - lq['correct']}) | {lq['keyframe_recall']:.3f} | "
           f"{lc['accepted']}+{lc['added_by_refinement']} | {r['time_s']['total_wall']:.1f} | "
-          f"{r['real_time_factor']:.0f}x |")
+          f"{rtf(r)} |")
 
 
 def main():

@@ -51,7 +51,7 @@ for seed in $(seq "$first" $((first + k - 1))); do
     # shellcheck disable=SC2086  # the argument lists are split on purpose
     "$here/make_large_world.py" world "$seed" $world_args > "$dir/world.txt"
     # shellcheck disable=SC2086
-    "$slam2d" simulate --world "$dir/world.txt" --out "$dir/sim" $sim_args > "$dir/simulate.txt"
+    "$slam2d" simulate --world "$dir/world.txt" -o "$dir/sim" $sim_args > "$dir/simulate.txt"
     echo "$world_args | $sim_args" > "$dir/params.txt"
   fi
   "$here/make_large_world.py" drift "$dir/sim" > "$dir/drift.txt"

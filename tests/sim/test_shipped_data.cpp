@@ -49,7 +49,7 @@ TEST_P(ShippedData, RegeneratesByteForByte) {
   const Shipped d = GetParam();
   const std::filesystem::path shipped = testing::SourcePath(std::string("data/") + d.dir);
   ASSERT_TRUE(std::filesystem::exists(shipped / "log.clf.gz")) << shipped;
-  // What `slam2d simulate --world W --seed S --rate R --out DIR` does.
+  // What `slam2d simulate --world W --seed S --rate R -o DIR` does.
   SimulationOptions o;
   o.seed = d.seed;
   o.motion.rate_hz = d.rate_hz;

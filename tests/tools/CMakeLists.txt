@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 slam2d_add_tests(slam2d_tools_tests
   test_cli.cpp
+  test_cli_options.cpp
   test_cli_plot.cpp
   test_config_yaml.cpp
   test_parameter_table.cpp

@@ -256,7 +256,7 @@ TEST(Cli, BadInputExitsNonZeroNamingFileAndLine) {
 
 TEST(Cli, SimulateAddsAFollowerAndRejectsOneInsideTheSensor) {
   const fs::path dir = TempDir("follower");
-  const RunResult r = RunSlam2d("simulate --world corridor --out " + (dir / "w").string() +
+  const RunResult r = RunSlam2d("simulate --world corridor -o " + (dir / "w").string() +
                                 " --follower 1.2,0.6 --follower-after 5 --no-gzip");
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream in(dir / "w" / "log.clf");
@@ -264,7 +264,7 @@ TEST(Cli, SimulateAddsAFollowerAndRejectsOneInsideTheSensor) {
   while (std::getline(in, line) && line.rfind('#', 0) == 0) header += line;
   EXPECT_NE(header.find("follower=1.2,0.6 follower_after=5"), std::string::npos) << header;
   const RunResult bad =
-      RunSlam2d("simulate --world corridor --out " + (dir / "bad").string() + " --follower 0.1,0");
+      RunSlam2d("simulate --world corridor -o " + (dir / "bad").string() + " --follower 0.1,0");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.output.find("--follower X,Y must be"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir / "bad" / "log.clf.gz"));

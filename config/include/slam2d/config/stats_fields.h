@@ -22,7 +22,7 @@ struct StatsField {
 
 /// Every scalar member of PipelineStats. The others reach report.json derived:
 /// optimization_ms as reoptimizations.median_ms, p95_ms and max_ms; first_timestamp and
-/// last_timestamp as log_duration_s; warnings as warnings.
+/// last_timestamp as log_stamp_span_s; warnings as warnings.
 std::span<const StatsField> PipelineStatsFields();
 
 }  // namespace slam2d
