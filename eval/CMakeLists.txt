@@ -18,8 +18,10 @@ add_library(slam2d_eval STATIC
 add_library(slam2d::eval ALIAS slam2d_eval)
 target_include_directories(slam2d_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slam2d_eval PUBLIC slam2d_core)
-# cairo draws the PNG figures (text included); its headers are private to src/figure_png.cpp.
+# cairo draws the PNG figures (text through fontconfig); their headers are private to
+# src/figure_png.cpp.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(slam2d_eval PRIVATE PkgConfig::CAIRO)
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
+target_link_libraries(slam2d_eval PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG)
 slam2d_warnings(slam2d_eval)

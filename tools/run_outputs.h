@@ -3,6 +3,7 @@
 // map_server) and map.png, and report.json.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -30,17 +31,27 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const std::vector<LaserScan>& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options);
 
-/// The log's duration for the real-time factor: the sum of the steps between consecutive scan
-/// stamps that are positive and at most `max_step` (the input check's time gap, s). Zero
-/// stamps, stamps stepping back and jumps (a corrupt stamp, a pause in the log) add nothing.
+/// The log's duration for the real-time factor: the time the scan stamps advance by steps of
+/// at most `max_step` (the input check's time gap, s). A step back of at most max_step (stamps
+/// out of order) is made up by the next steps forward before they count; a larger jump either
+/// way (a corrupt stamp, a pause, an unset first stamp) counts nothing. Zero stamps give 0.
 struct LogDuration {
   double max_step = 5.0;  ///< s
   double seconds = 0.0;
   double last = NAN;
+  double owed = 0.0;  ///< s stepped back, to make up before steps forward count
   void Add(double stamp) {
     const double dt = stamp - last;
-    if (dt > 0.0 && dt <= max_step) seconds += dt;
     last = stamp;
+    if (!(std::abs(dt) <= max_step)) {  // a jump, or the first stamp
+      owed = 0.0;
+    } else if (dt < 0.0) {
+      owed -= dt;
+    } else {
+      const double made_up = std::min(dt, owed);
+      owed -= made_up;
+      seconds += dt - made_up;
+    }
   }
 };
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The figure rendered by cairo (anti-aliased lines and real text through fontconfig) and encoded
-// as PNG by cairo. The only file that sees cairo's headers.
+// as PNG by cairo. The only file that sees cairo's (and fontconfig's) headers.
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -138,8 +140,21 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
   return CAIRO_STATUS_SUCCESS;
 }
 
+/// cairo's and fontconfig's caches live until exit; released then so that a leak checker
+/// (the sanitizer builds) sees only what slam2d itself leaves.
+void ReleaseFontCachesAtExit() {
+  static const bool registered = [] {
+    return std::atexit([] {
+      cairo_debug_reset_static_data();
+      FcFini();
+    }) == 0;
+  }();
+  (void)registered;
+}
+
 std::string RenderPng(const Figure& figure) {
   const FigureLayout layout = LayoutFigure(figure);
+  ReleaseFontCachesAtExit();
   Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, figure.width, figure.height));
   Check(cairo_surface_status(surface.get()), "image surface");
   {

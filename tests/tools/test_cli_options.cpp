@@ -177,6 +177,21 @@ TEST(CliOptions, RealTimeFactorIsNotApplicableWithoutADurationAndSkipsCorruptSta
   EXPECT_NEAR(j["real_time_factor"].get<double>(),
               expected / j["time_s"]["total_wall"].get<double>(), 1e-6 * expected);
   EXPECT_GT(j["log_stamp_span_s"].get<double>(), 1e8);
+
+  // Stamps out of order (scans 10 and 11 swapped, as in the Intel log): the step back is made
+  // up before the steps forward count, so the duration is the stamps' span.
+  scan = 0;
+  const fs::path swapped = EditLasers(log, dir / "swapped.clf", [&](auto& f, std::ofstream&) {
+    if (scan == 10 || scan == 11) {
+      f[f.size() - 3] = f.back() = std::to_string(stamps[scan == 10 ? 11 : 10]);
+    }
+    ++scan;
+    return true;
+  });
+  r = RunSlam2d("run -q " + swapped.string() + " -o " + (dir / "swapped_out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  j = Report(dir / "swapped_out");
+  EXPECT_NEAR(j["log_duration_s"].get<double>(), stamps.back() - stamps.front(), 1e-6);
   fs::remove_all(dir);
 }
 
