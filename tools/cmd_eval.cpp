@@ -355,10 +355,11 @@ void RegisterEvalCommand(CLI::App& app) {
                   "Ground-truth trajectory (TUM) for ATE and RPE, and for a run directory the "
                   "loop closures' precision and recall");
   cmd->add_flag("--json", options->json, "Print the results as JSON instead of a table");
-  cmd->add_option("--plot", options->plot,
-                  "Write figures (PNG and SVG) as PREFIX_trajectory and PREFIX_error (with --gt: "
-                  "the trajectories over the map, the error over time) and PREFIX_relations "
-                  "(with --relations: a histogram of the errors)");
+  cmd->add_option(
+      "--plot", options->plot,
+      "Write figures (PNG and SVG) as PREFIX_trajectory and PREFIX_error (with --gt: "
+      "the trajectories over the map, the error over time) and PREFIX_relations "
+      "(with --relations: a histogram of the errors); a .png or .svg ending is dropped");
   cmd->add_flag(
       "--allow-outside", options->allow_outside,
       "Skip (and count) relations whose stamps lie outside the estimate instead of failing");
