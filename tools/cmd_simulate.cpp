@@ -141,9 +141,10 @@ void RegisterSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--follower", args->follower,
                   "X,Y: a person walking with the robot at this offset (m, sensor frame: x ahead, "
-                  "y left) on every scan")
+                  "y left) on every scan (default: none)")
       ->expected(2)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->default_str("");
   cmd->add_option("--follower-after", o.follower_after,
                   "s after the first scan: the follower joins then")
       ->capture_default_str();
