@@ -15,13 +15,32 @@ option(SLAM2D_WERROR "Treat warnings as errors on slam2d's own targets" OFF)
 option(SLAM2D_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SLAM2D_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Ceres)" ON)
 option(SLAM2D_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# Each library's sources are compiled once (position-independent) into an object library that
+# makes both its static library and, with this option, its shared one. The sanitizer build
+# has no use for the shared libraries nor for the Python module (which would need the
+# sanitizer runtime preloaded into python3).
+if(SLAM2D_SANITIZE)
+  set(_slam2d_default_on OFF)
+else()
+  set(_slam2d_default_on ON)
+endif()
+option(SLAM2D_SHARED_LIBS "Also build the shared libraries (libslam2d_*.so)" ${_slam2d_default_on})
+option(SLAM2D_BUILD_PYTHON "Build the Python module slam2d (python/; pybind11, NumPy)"
+       ${_slam2d_default_on})
+option(SLAM2D_INSTALL "Install rules, CMake package, pkg-config file and CPack packages" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(Slam2dWarnings)
+include(Slam2dLibrary)
 
 if(SLAM2D_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SLAM2D_BUILD_TESTS)
+  enable_testing()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -33,8 +52,15 @@ foreach(module ${SLAM2D_MODULES})
   add_subdirectory(${module})
 endforeach()
 
+if(SLAM2D_BUILD_PYTHON AND "pipeline" IN_LIST SLAM2D_MODULES AND "config" IN_LIST SLAM2D_MODULES
+   AND "bag" IN_LIST SLAM2D_MODULES AND "eval" IN_LIST SLAM2D_MODULES)
+  add_subdirectory(python)
+endif()
+if(SLAM2D_INSTALL)
+  include(Slam2dPackage)
+endif()
+
 if(SLAM2D_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(SLAM2D_BUILD_BENCH)

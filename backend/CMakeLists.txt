@@ -2,7 +2,7 @@
 # slam2d_backend: sparse SE(2) pose-graph optimisation (Gauss-Newton / Levenberg-Marquardt on
 # CHOLMOD). CHOLMOD stays inside sparse_cholesky.cpp; links slam2d_core only.
 find_package(CHOLMOD REQUIRED)
-add_library(slam2d_backend STATIC
+slam2d_add_library(backend
   src/block_cholesky.cpp
   src/factor_method.cpp
   src/graph_check.cpp
@@ -19,9 +19,6 @@ add_library(slam2d_backend STATIC
   src/spanning_tree.cpp
   src/sparse_cholesky.cpp
 )
-add_library(slam2d::backend ALIAS slam2d_backend)
-target_include_directories(slam2d_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 get_target_property(_cholmod_inc CHOLMOD::CHOLMOD INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(slam2d_backend SYSTEM PRIVATE ${_cholmod_inc})
-target_link_libraries(slam2d_backend PUBLIC slam2d_core PRIVATE CHOLMOD::CHOLMOD)
-slam2d_warnings(slam2d_backend)
+target_include_directories(slam2d_backend_obj SYSTEM PRIVATE ${_cholmod_inc})
+slam2d_link(backend PUBLIC slam2d_core PRIVATE CHOLMOD::CHOLMOD)

@@ -10,7 +10,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(yaml-cpp REQUIRED)
 
-add_library(slam2d_bag_core STATIC
+slam2d_add_library(bag_core INTERNAL
   src/bag_scan_reader.cpp
   src/cdr.cpp
   src/float_angle.cpp
@@ -19,9 +19,7 @@ add_library(slam2d_bag_core STATIC
   src/rosbag2_folder.cpp
   src/tf_tree.cpp
 )
-target_include_directories(slam2d_bag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_bag_core PUBLIC slam2d_core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp)
-slam2d_warnings(slam2d_bag_core)
+slam2d_link(bag_core PUBLIC slam2d_core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp)
 
 option(SLAM2D_BAG_WITHOUT_ROS1 "Build only slam2d_bag_core (no rosbag_storage), as fuzz/ does" OFF)
 if(SLAM2D_BAG_WITHOUT_ROS1)
@@ -29,16 +27,12 @@ if(SLAM2D_BAG_WITHOUT_ROS1)
 endif()
 
 find_package(RosbagStorage REQUIRED)
-add_library(slam2d_bag_ros1 STATIC src/ros1_bag_source.cpp)
-set_target_properties(slam2d_bag_ros1 PROPERTIES CXX_STANDARD 17)
-target_link_libraries(slam2d_bag_ros1 PRIVATE Rosbag::storage slam2d_core)
-slam2d_warnings(slam2d_bag_ros1)
+slam2d_add_library(bag_ros1 INTERNAL NO_INCLUDE src/ros1_bag_source.cpp)
+set_target_properties(slam2d_bag_ros1_obj PROPERTIES CXX_STANDARD 17)
+slam2d_link(bag_ros1 PRIVATE Rosbag::storage slam2d_core)
 
-add_library(slam2d_bag STATIC
+slam2d_add_library(bag
   src/bag_summary.cpp
   src/log_reader.cpp
 )
-add_library(slam2d::bag ALIAS slam2d_bag)
-target_include_directories(slam2d_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_bag PUBLIC slam2d_core PRIVATE slam2d_bag_core slam2d_bag_ros1)
-slam2d_warnings(slam2d_bag)
+slam2d_link(bag PUBLIC slam2d_core PRIVATE slam2d_bag_core slam2d_bag_ros1)

@@ -3,7 +3,7 @@
 # with the YAML reader and printer it drives, the names of the options' enums, and the table
 # of the pipeline's statistics as report.json holds them.
 find_package(yaml-cpp REQUIRED)
-add_library(slam2d_config STATIC
+slam2d_add_library(config
   src/enum_names.cpp
   src/loop_parameters.cpp
   src/map_consistency_parameters.cpp
@@ -12,8 +12,5 @@ add_library(slam2d_config STATIC
   src/pipeline_parameters.cpp
   src/stats_fields.cpp
 )
-add_library(slam2d::config ALIAS slam2d_config)
-target_include_directories(slam2d_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(slam2d_config PUBLIC slam2d_pipeline PRIVATE yaml-cpp)
-slam2d_warnings(slam2d_config)
+target_include_directories(slam2d_config_obj PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+slam2d_link(config PUBLIC slam2d_pipeline PRIVATE yaml-cpp)

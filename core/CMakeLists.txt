@@ -4,7 +4,7 @@
 # src/map_yaml_reader.cpp only) are private.
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
-add_library(slam2d_core STATIC
+slam2d_add_library(core
   src/atomic_file.cpp
   src/carmen.cpp
   src/error.cpp
@@ -23,7 +23,4 @@ add_library(slam2d_core STATIC
   src/rgb_image.cpp
   src/trajectory.cpp
 )
-add_library(slam2d::core ALIAS slam2d_core)
-target_include_directories(slam2d_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB PNG::PNG yaml-cpp)
-slam2d_warnings(slam2d_core)
+slam2d_link(core PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB PNG::PNG yaml-cpp)

@@ -4,7 +4,7 @@
 find_package(nanoflann REQUIRED)
 find_package(PCL 1.10 QUIET COMPONENTS common filters)
 
-add_library(slam2d_frontend STATIC
+slam2d_add_library(frontend
   src/branch_and_bound.cpp
   src/correlative_lattice.cpp
   src/correlative_matcher.cpp
@@ -17,15 +17,14 @@ add_library(slam2d_frontend STATIC
   src/point_cloud.cpp
   src/preprocess.cpp
 )
-add_library(slam2d::frontend ALIAS slam2d_frontend)
-target_include_directories(slam2d_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_frontend PUBLIC slam2d_core PRIVATE nanoflann::nanoflann)
-slam2d_warnings(slam2d_frontend)
+slam2d_link(frontend PUBLIC slam2d_core PRIVATE nanoflann::nanoflann)
 
 # PCL's VoxelGrid behind the same interface as the hand-written 2-D voxel filter (comparison).
 if(PCL_FOUND)
-  target_sources(slam2d_frontend PRIVATE src/pcl_voxel_filter.cpp)
-  target_compile_definitions(slam2d_frontend PRIVATE SLAM2D_HAVE_PCL=1)
-  target_include_directories(slam2d_frontend SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-  target_link_libraries(slam2d_frontend PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+  target_sources(slam2d_frontend_obj PRIVATE src/pcl_voxel_filter.cpp)
+  target_compile_definitions(slam2d_frontend_obj PRIVATE SLAM2D_HAVE_PCL=1)
+  target_include_directories(slam2d_frontend_obj SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  # The libraries alone (their targets' usage requirements are PCL's own include folders).
+  slam2d_link(frontend PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+  set_property(GLOBAL PROPERTY SLAM2D_WITH_PCL ON)
 endif()

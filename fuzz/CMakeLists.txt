@@ -24,6 +24,7 @@ option(SLAM2D_WERROR "Treat warnings as errors on slam2d's own targets" OFF)
 get_filename_component(SLAM2D_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 list(APPEND CMAKE_MODULE_PATH "${SLAM2D_ROOT}/cmake")
 include(Slam2dWarnings)
+include(Slam2dLibrary)
 
 # Everything (the libraries too) gets coverage feedback and the sanitizers; UB aborts.
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # slam2d_sim: worlds, ray casting, robot motion, lidar and odometry noise, dataset output.
-add_library(slam2d_sim STATIC
+slam2d_add_library(sim
   src/builtin_worlds.cpp
   src/gzip.cpp
   src/lidar.cpp
@@ -14,7 +14,4 @@ add_library(slam2d_sim STATIC
   src/world_io.cpp
   src/world_raster.cpp
 )
-add_library(slam2d::sim ALIAS slam2d_sim)
-target_include_directories(slam2d_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_sim PUBLIC slam2d_core PRIVATE ZLIB::ZLIB)
-slam2d_warnings(slam2d_sim)
+slam2d_link(sim PUBLIC slam2d_core PRIVATE ZLIB::ZLIB)

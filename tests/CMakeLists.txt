@@ -26,3 +26,17 @@ foreach(dir core bag eval frontend backend sim pipeline tools regression)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The installed package (tests/consumer/): `cmake --install` into a temporary prefix, an
+# external CMake project and a pkg-config build against it, the Python module from it; and
+# the Debian packages CPack makes.
+if(SLAM2D_INSTALL AND TARGET slam2d_pipeline_shared AND TARGET slam2d)
+  add_test(NAME InstallConsumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/install_test.sh
+                                        ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  find_program(SLAM2D_DPKG_DEB dpkg-deb)
+  if(SLAM2D_DPKG_DEB)
+    add_test(NAME DebianPackages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/deb_test.sh
+                                         ${PROJECT_BINARY_DIR})
+  endif()
+  set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 600)
+endif()

@@ -10,6 +10,7 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
   python3-rosbag python3-sensor-msgs python3-nav-msgs python3-tf2-msgs libzstd-dev liblz4-dev
+  python3-dev python3-pybind11 python3-numpy python3-pytest file
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
