@@ -33,7 +33,7 @@ print(f"{stats['scans']} scans, {stats['keyframes']} keyframes, "
 trajectory = pipeline.trajectory()  # N x 4: t [s], x [m], y [m], theta [rad]
 slam2d.write_tum(out / "trajectory.tum", trajectory)
 grid = pipeline.map()  # occupancy: -1 unknown, 0 free .. 100 occupied; row 0 at the smallest y
-grid.write(str(out / "map"))
+grid.write(out / "map")
 occupied = np.count_nonzero(grid.occupancy >= 65)
 print(f"map {grid.width} x {grid.height} cells of {grid.resolution} m, origin {grid.origin}, "
       f"{occupied} occupied cells; written to {out}/map.pgm")

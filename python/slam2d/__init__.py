@@ -14,13 +14,46 @@ import tempfile
 
 import numpy as np
 
-from ._slam2d import (Error, LogReader, Map, Scan, default_config_yaml, read_relations,
-                      read_tum, write_tum)
+from ._slam2d import Error, Map, Scan, default_config_yaml
 from . import _slam2d
 
 __all__ = ["Error", "LogReader", "Map", "Pipeline", "Scan", "ate", "default_config_yaml",
            "read_relations", "read_tum", "relations_metric", "rpe", "run", "write_tum"]
 __version__ = "0.1.0"
+
+
+class LogReader(_slam2d._LogReader):
+    """Reads a laser log: CARMEN (.clf/.log, optionally .gz), ROS 1 bag, MCAP or rosbag2
+    folder, told apart by their first bytes. Iterating gives its Scans in log order (the
+    odometry is in each scan). Lines that cannot be read are skipped and counted in
+    bad_lines; strict=True raises Error (FILE:LINE: what is wrong) instead. max_range: the
+    FLASER "no return" range, m (0: inferred); scan_topic, odom_topic: for bags with several."""
+
+    def __init__(self, path, max_range=0.0, strict=False, scan_topic="", odom_topic=""):
+        super().__init__(os.fspath(path), max_range, strict, scan_topic, odom_topic)
+
+
+def read_tum(path):
+    """A TUM trajectory file as an N x 4 array (t, x, y, theta)."""
+    return _slam2d._read_tum(os.fspath(path))
+
+
+def write_tum(path, trajectory):
+    """Writes an N x 4 (t, x, y, theta) array as a TUM file, as slam2d run writes them."""
+    _slam2d._write_tum(os.fspath(path), trajectory)
+
+
+def read_relations(path):
+    """A relations file as an M x 5 array (t1, t2, x, y, theta of T_1_2)."""
+    return _slam2d._read_relations(os.fspath(path))
+
+
+def _write_map(self, prefix):
+    """Writes PREFIX.pgm and PREFIX.yaml (ROS map_server), as slam2d run writes map.*."""
+    self._write(os.fspath(prefix))
+
+
+Map.write = _write_map
 
 
 def _make_pipeline(config):

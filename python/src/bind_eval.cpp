@@ -3,6 +3,7 @@
 // `slam2d eval --json` reports them.
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <string>
 
 #include "bindings.h"

@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "slam2d/bag/log_reader.h"
 #include "slam2d/core/carmen.h"
+#include "slam2d/core/error.h"
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/relations.h"
 
@@ -137,7 +138,7 @@ Trajectory ArrayToTrajectory(const py::array_t<double, py::array::c_style | py::
 
 void BindLog(py::module_& m) {
   BindScan(m);
-  py::class_<PyLogReader>(m, "LogReader",
+  py::class_<PyLogReader>(m, "_LogReader",
                           "Reads a laser log: CARMEN (.clf/.log, optionally .gz), ROS 1 bag, MCAP "
                           "or rosbag2 folder (told apart by their first bytes); iterating gives "
                           "its Scans in log order")
@@ -157,14 +158,14 @@ void BindLog(py::module_& m) {
       .def_property_readonly("warnings", &PyLogReader::warnings)
       .def_property_readonly("description", &PyLogReader::description);
 
-  m.def("read_tum", [](const std::string& path) { return TrajectoryToArray(ReadTum(path)); },
+  m.def("_read_tum", [](const std::string& path) { return TrajectoryToArray(ReadTum(path)); },
         py::arg("path"), "A TUM trajectory file as an N x 4 array (t, x, y, theta)");
-  m.def("write_tum",
+  m.def("_write_tum",
         [](const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
           WriteTum(path, ArrayToTrajectory(a));
         },
         py::arg("path"), py::arg("trajectory"), "Writes an N x 4 (t, x, y, theta) array as TUM");
-  m.def("read_relations",
+  m.def("_read_relations",
         [](const std::string& path) {
           const std::vector<Relation> rel = ReadRelations(path);
           py::array_t<double> a({static_cast<py::ssize_t>(rel.size()), py::ssize_t{5}});

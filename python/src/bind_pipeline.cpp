@@ -134,7 +134,7 @@ void BindMap(py::module_& m) {
           "world (x, y) of the lower-left corner of cell (0, 0), m")
       .def_readonly("width", &MapImage::width)
       .def_readonly("height", &MapImage::height)
-      .def("write", [](const MapImage& map, const std::string& prefix) { WriteMapPgmYaml(prefix, map); },
+      .def("_write", [](const MapImage& map, const std::string& prefix) { WriteMapPgmYaml(prefix, map); },
            py::arg("prefix"), "Writes PREFIX.pgm and PREFIX.yaml (ROS map_server), as slam2d run");
 }
 
@@ -145,7 +145,7 @@ void BindPipelineClass(py::module_& m) {
       .def("finish", &PyPipeline::Finish)
       .def_property_readonly("finished", &PyPipeline::finished)
       .def("feed", &Feed, py::arg("log"), py::arg("max_range") = 0.0, py::arg("keep") = true,
-           py::arg("progress") = nullptr, py::arg("every") = 100)
+           py::arg("progress") = py::none(), py::arg("every") = 100)
       .def("trajectory", [](const PyPipeline& p) { return TrajectoryToArray(p.pipeline().trajectory()); })
       .def("keyframes", [](const PyPipeline& p) { return Keyframes(p.pipeline().graph()); })
       .def("loop_closures",
