@@ -28,7 +28,9 @@ pipeline = slam2d.run(data / "log.clf.gz",
 print(file=sys.stderr)
 stats = pipeline.stats()
 print(f"{stats['scans']} scans, {stats['keyframes']} keyframes, "
-      f"{stats['loop_closures']['accepted']} loop closures in {time.monotonic() - start:.1f} s")
+      f"{stats['loop_closures']['accepted']} loop closures accepted online and "
+      f"{stats['loop_closures']['added_by_refinement']} by refinement "
+      f"in {time.monotonic() - start:.1f} s")
 
 trajectory = pipeline.trajectory()  # N x 4: t [s], x [m], y [m], theta [rad]
 slam2d.write_tum(out / "trajectory.tum", trajectory)

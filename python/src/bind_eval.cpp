@@ -3,6 +3,7 @@
 // `slam2d eval --json` reports them.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -55,8 +56,8 @@ std::vector<Relation> ArrayToRelations(const Array& a) {
 }
 
 py::dict RelationsMetricDict(const Array& estimate, const Array& relations, double max_gap_s) {
-  const RelationsMetric m = ComputeRelationsMetric(ArrayToTrajectory(estimate),
-                                                   ArrayToRelations(relations), {.max_gap_s = max_gap_s});
+  const RelationsMetric m = ComputeRelationsMetric(
+      ArrayToTrajectory(estimate), ArrayToRelations(relations), {.max_gap_s = max_gap_s});
   py::array_t<double> errors({static_cast<py::ssize_t>(m.errors.size()), py::ssize_t{4}});
   auto e = errors.mutable_unchecked<2>();
   for (std::size_t i = 0; i < m.errors.size(); ++i) {

@@ -2,6 +2,7 @@
 // slam2d.Scan, slam2d.LogReader, slam2d.read_tum / write_tum / read_relations.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -28,7 +29,8 @@ py::array_t<float> RangesArray(const LaserScan& scan) {
   return a;
 }
 
-void SetRanges(LaserScan& scan, const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
+void SetRanges(LaserScan& scan,
+               const py::array_t<float, py::array::c_style | py::array::forcecast>& a) {
   if (a.ndim() != 1) throw py::value_error("Scan.ranges: a 1-D array of ranges (m) is needed");
   scan.ranges.assign(a.data(), a.data() + a.shape(0));
 }
@@ -83,13 +85,15 @@ class PyLogReader {
 };
 
 void BindScan(py::module_& m) {
-  py::class_<LaserScan>(m, "Scan", "One planar laser scan: beam i has bearing angle_min + i * "
-                                   "angle_increment (rad, counter-clockwise, sensor frame)")
+  py::class_<LaserScan>(m, "Scan",
+                        "One planar laser scan: beam i has bearing angle_min + i * "
+                        "angle_increment (rad, counter-clockwise, sensor frame)")
       .def(py::init<>())
       .def_readwrite("timestamp", &LaserScan::timestamp, "ipc timestamp, s")
       .def_readwrite("angle_min", &LaserScan::angle_min, "bearing of beam 0, rad")
       .def_readwrite("angle_increment", &LaserScan::angle_increment, "rad between beams")
-      .def_readwrite("max_range", &LaserScan::max_range, "readings >= this are no return (0 = unknown), m")
+      .def_readwrite("max_range", &LaserScan::max_range,
+                     "readings >= this are no return (0 = unknown), m")
       .def_property("ranges", &RangesArray, &SetRanges, "ranges, m (float32 array; a copy)")
       .def_property(
           "pose", [](const LaserScan& s) { return ToTuple(s.pose); },
@@ -105,8 +109,8 @@ void BindScan(py::module_& m) {
           "T_robot_sensor as (x, y, theta)")
       .def_readwrite("sensor", &LaserScan::sensor, "record type (FLASER, ROBOTLASER1, ...)")
       .def("__repr__", [](const LaserScan& s) {
-        return "<slam2d.Scan t=" + std::to_string(s.timestamp) + " beams=" +
-               std::to_string(s.ranges.size()) + ">";
+        return "<slam2d.Scan t=" + std::to_string(s.timestamp) +
+               " beams=" + std::to_string(s.ranges.size()) + ">";
       });
 }
 
@@ -125,14 +129,16 @@ py::array_t<double> TrajectoryToArray(const Trajectory& trajectory) {
   return a;
 }
 
-Trajectory ArrayToTrajectory(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+Trajectory ArrayToTrajectory(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
   if (a.ndim() != 2 || a.shape(1) != 4) {
     throw py::value_error("a trajectory is an N x 4 array of (t, x, y, theta)");
   }
   auto v = a.unchecked<2>();
   Trajectory t;
   t.reserve(static_cast<std::size_t>(a.shape(0)));
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) t.push_back({v(i, 0), Pose2(v(i, 1), v(i, 2), v(i, 3))});
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    t.push_back({v(i, 0), Pose2(v(i, 1), v(i, 2), v(i, 3))});
   return t;
 }
 
@@ -158,29 +164,33 @@ void BindLog(py::module_& m) {
       .def_property_readonly("warnings", &PyLogReader::warnings)
       .def_property_readonly("description", &PyLogReader::description);
 
-  m.def("_read_tum", [](const std::string& path) { return TrajectoryToArray(ReadTum(path)); },
-        py::arg("path"), "A TUM trajectory file as an N x 4 array (t, x, y, theta)");
-  m.def("_write_tum",
-        [](const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
-          WriteTum(path, ArrayToTrajectory(a));
-        },
-        py::arg("path"), py::arg("trajectory"), "Writes an N x 4 (t, x, y, theta) array as TUM");
-  m.def("_read_relations",
-        [](const std::string& path) {
-          const std::vector<Relation> rel = ReadRelations(path);
-          py::array_t<double> a({static_cast<py::ssize_t>(rel.size()), py::ssize_t{5}});
-          auto v = a.mutable_unchecked<2>();
-          for (std::size_t i = 0; i < rel.size(); ++i) {
-            const auto r = static_cast<py::ssize_t>(i);
-            v(r, 0) = rel[i].t1;
-            v(r, 1) = rel[i].t2;
-            v(r, 2) = rel[i].T_1_2.x();
-            v(r, 3) = rel[i].T_1_2.y();
-            v(r, 4) = rel[i].T_1_2.theta();
-          }
-          return a;
-        },
-        py::arg("path"), "A relations file as an M x 5 array (t1, t2, x, y, theta of T_1_2)");
+  m.def(
+      "_read_tum", [](const std::string& path) { return TrajectoryToArray(ReadTum(path)); },
+      py::arg("path"), "A TUM trajectory file as an N x 4 array (t, x, y, theta)");
+  m.def(
+      "_write_tum",
+      [](const std::string& path,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+        WriteTum(path, ArrayToTrajectory(a));
+      },
+      py::arg("path"), py::arg("trajectory"), "Writes an N x 4 (t, x, y, theta) array as TUM");
+  m.def(
+      "_read_relations",
+      [](const std::string& path) {
+        const std::vector<Relation> rel = ReadRelations(path);
+        py::array_t<double> a({static_cast<py::ssize_t>(rel.size()), py::ssize_t{5}});
+        auto v = a.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < rel.size(); ++i) {
+          const auto r = static_cast<py::ssize_t>(i);
+          v(r, 0) = rel[i].t1;
+          v(r, 1) = rel[i].t2;
+          v(r, 2) = rel[i].T_1_2.x();
+          v(r, 3) = rel[i].T_1_2.y();
+          v(r, 4) = rel[i].T_1_2.theta();
+        }
+        return a;
+      },
+      py::arg("path"), "A relations file as an M x 5 array (t1, t2, x, y, theta of T_1_2)");
 }
 
 }  // namespace slam2d::python

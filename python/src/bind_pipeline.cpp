@@ -3,6 +3,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -54,7 +55,8 @@ class PyPipeline {
         posed.push_back({trajectory[i].pose, scans_[i]});
       }
     } else {
-      for (std::size_t i = 0; i < scans_.size(); ++i) posed.push_back({trajectory[i].pose, scans_[i]});
+      for (std::size_t i = 0; i < scans_.size(); ++i)
+        posed.push_back({trajectory[i].pose, scans_[i]});
     }
     OccupancyGridOptions options;
     options.resolution = resolution;
@@ -130,12 +132,15 @@ void BindMap(py::module_& m) {
           "height x width int8 array: row 0 at the smallest y, -1 unknown, 0 free .. 100 occupied")
       .def_readonly("resolution", &MapImage::resolution, "m per cell")
       .def_property_readonly(
-          "origin", [](const MapImage& map) { return py::make_tuple(map.origin.x(), map.origin.y()); },
+          "origin",
+          [](const MapImage& map) { return py::make_tuple(map.origin.x(), map.origin.y()); },
           "world (x, y) of the lower-left corner of cell (0, 0), m")
       .def_readonly("width", &MapImage::width)
       .def_readonly("height", &MapImage::height)
-      .def("_write", [](const MapImage& map, const std::string& prefix) { WriteMapPgmYaml(prefix, map); },
-           py::arg("prefix"), "Writes PREFIX.pgm and PREFIX.yaml (ROS map_server), as slam2d run");
+      .def(
+          "_write",
+          [](const MapImage& map, const std::string& prefix) { WriteMapPgmYaml(prefix, map); },
+          py::arg("prefix"), "Writes PREFIX.pgm and PREFIX.yaml (ROS map_server), as slam2d run");
 }
 
 void BindPipelineClass(py::module_& m) {
@@ -146,7 +151,8 @@ void BindPipelineClass(py::module_& m) {
       .def_property_readonly("finished", &PyPipeline::finished)
       .def("feed", &Feed, py::arg("log"), py::arg("max_range") = 0.0, py::arg("keep") = true,
            py::arg("progress") = py::none(), py::arg("every") = 100)
-      .def("trajectory", [](const PyPipeline& p) { return TrajectoryToArray(p.pipeline().trajectory()); })
+      .def("trajectory",
+           [](const PyPipeline& p) { return TrajectoryToArray(p.pipeline().trajectory()); })
       .def("keyframes", [](const PyPipeline& p) { return Keyframes(p.pipeline().graph()); })
       .def("loop_closures",
            [](const PyPipeline& p) {
@@ -170,11 +176,14 @@ void BindPipelineClass(py::module_& m) {
 void BindPipeline(py::module_& m) {
   BindMap(m);
   BindPipelineClass(m);
-  m.def("default_config_yaml", [] {
-    std::ostringstream os;
-    PrintPipelineConfig(os, DefaultPipelineConfig());
-    return os.str();
-  }, "Every pipeline parameter with its default and meaning, as YAML (slam2d run --print-config)");
+  m.def(
+      "default_config_yaml",
+      [] {
+        std::ostringstream os;
+        PrintPipelineConfig(os, DefaultPipelineConfig());
+        return os.str();
+      },
+      "Every pipeline parameter with its default and meaning, as YAML (slam2d run --print-config)");
 }
 
 }  // namespace slam2d::python

@@ -21,6 +21,7 @@ void BindEval(py::module_& m);
 /// A trajectory as an N x 4 array of (t, x, y, theta): s, m, m, rad.
 py::array_t<double> TrajectoryToArray(const Trajectory& trajectory);
 /// The inverse; throws ValueError unless the array is N x 4.
-Trajectory ArrayToTrajectory(const py::array_t<double, py::array::c_style | py::array::forcecast>& a);
+Trajectory ArrayToTrajectory(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a);
 
 }  // namespace slam2d::python

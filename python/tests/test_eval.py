@@ -78,8 +78,8 @@ def test_ate_exact_answers():
     shifted = gt.copy()
     shifted[:, 1:3] += offsets
     plain = slam2d.ate(shifted, gt, align=False)
-    np.testing.assert_allclose(plain["translation_errors_m"], np.hypot(offsets[:, 0], offsets[:, 1]),
-                               atol=1e-12)
+    np.testing.assert_allclose(plain["translation_errors_m"],
+                               np.hypot(offsets[:, 0], offsets[:, 1]), atol=1e-12)
     assert plain["translation_m"]["rmse"] == pytest.approx(
         math.sqrt(np.mean(np.sum(offsets ** 2, axis=1))), rel=1e-12)
 

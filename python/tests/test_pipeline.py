@@ -35,7 +35,8 @@ def test_trajectory_equals_the_cli_one(office_py, office_cli, tmp_path):
     traj = office_py.trajectory()
     assert traj.shape == (4020, 4)
     slam2d.write_tum(tmp_path / "trajectory.tum", traj)
-    assert (tmp_path / "trajectory.tum").read_bytes() == (office_cli / "trajectory.tum").read_bytes()
+    cli_bytes = (office_cli / "trajectory.tum").read_bytes()
+    assert (tmp_path / "trajectory.tum").read_bytes() == cli_bytes
     rows = np.loadtxt(office_cli / "trajectory.tum", comments="#")
     np.testing.assert_allclose(traj[:, 1:3], rows[:, 1:3], atol=1e-8)
     yaw = 2.0 * np.arctan2(rows[:, 6], rows[:, 7])
@@ -49,7 +50,9 @@ def test_keyframes_and_counts_equal_the_cli_report(office_py, office_cli, tmp_pa
     stats = office_py.stats()
     assert stats["scans"] == report["scans"] == 4020
     assert stats["keyframes"] == report["keyframes"] == len(office_py.keyframes())
-    assert len(office_py.loop_closures()) == stats["loop_closures"]["accepted"] > 0
+    closures = stats["loop_closures"]
+    assert len(office_py.loop_closures()) == closures["accepted"] + closures["added_by_refinement"]
+    assert closures["accepted"] > 0
     counts = 0
     for key, value in stats.items():
         for sub_key, sub_value in (value.items() if isinstance(value, dict) else [(None, value)]):
