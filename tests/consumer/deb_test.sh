@@ -46,14 +46,15 @@ lacks "$dev" 'usr/bin|\.so\.'
 depends=$(field "$run" Depends)
 mkdir "$work/run"
 dpkg-deb -x "$work/$run" "$work/run"
+ldcache=$(ldconfig -p)
 for elf in "$work/run/usr/bin/slam2d" "$work"/run/usr/lib/libslam2d_*.so.*; do
   for needed in $(readelf -d "$elf" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
     [[ "$needed" == libslam2d_* ]] && continue  # in the package itself
-    path=$(ldconfig -p | awk -v n="$needed" '$1 == n && /x86-64/ {print $NF; exit}')
+    path=$(awk -v n="$needed" '$1 == n && /x86-64/ {print $NF}' <<<"$ldcache" | sed -n 1p)
     [ -n "$path" ] || fail "$needed (of $(basename "$elf")) not found"
-    owner=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | head -1 | cut -d: -f1)
-    [ -n "$owner" ] || owner=$(dpkg -S "$path" | head -1 | cut -d: -f1)
-    grep -qE "(^|, )${owner}( |,|$)" <<<"$depends" ||
+    owner=$( (dpkg -S "$(readlink -f "$path")" 2>/dev/null || dpkg -S "$path") | sed -n 1p |
+             cut -d: -f1)
+    [[ ", $depends," == *", $owner "* || ", $depends," == *", $owner,"* ]] ||
       fail "$(basename "$elf") loads $needed from $owner, which Depends ($depends) lacks"
   done
 done
