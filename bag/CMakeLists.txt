@@ -1,18 +1,21 @@
 # SPDX-License-Identifier: MIT
 # slam2d_bag: one reader for every laser log (CARMEN and ROS bags).
 #   slam2d_bag_core  the scan assembler (tf tree, odometry interpolation), the MCAP record reader
-#                    and the CDR decoders (zstd, lz4, zlib, yaml-cpp private); what fuzz/ builds
+#                    and the CDR decoders, the rosbag2 SQLite reader (zstd, lz4, zlib, sqlite3,
+#                    yaml-cpp private); what fuzz/ builds
 #   slam2d_bag_ros1  ROS 1 bags through rosbag_storage, whose headers stay in its one .cpp,
 #                    compiled as C++17 because ROS 1's generated headers do not compile as C++20
 #   slam2d_bag       LogReader and SummarizeBag over all of them
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(yaml-cpp REQUIRED)
 
 add_library(slam2d_bag_core STATIC
   src/bag_scan_reader.cpp
   src/cdr.cpp
+  src/db3_source.cpp
   src/float_angle.cpp
   src/mcap_reader.cpp
   src/mcap_source.cpp
@@ -20,7 +23,8 @@ add_library(slam2d_bag_core STATIC
   src/tf_tree.cpp
 )
 target_include_directories(slam2d_bag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_bag_core PUBLIC slam2d_core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB yaml-cpp)
+target_link_libraries(slam2d_bag_core PUBLIC slam2d_core PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::SQLITE3
+                                                                ZLIB::ZLIB yaml-cpp)
 slam2d_warnings(slam2d_bag_core)
 
 option(SLAM2D_BAG_WITHOUT_ROS1 "Build only slam2d_bag_core (no rosbag_storage), as fuzz/ does" OFF)

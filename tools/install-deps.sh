@@ -9,7 +9,7 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev libpng-dev libcairo2-dev libfontconfig-dev fonts-dejavu-core libtinyxml2-dev nlohmann-json3-dev zlib1g-dev
   clang-14 libclang-rt-14-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
-  python3-rosbag python3-sensor-msgs python3-nav-msgs python3-tf2-msgs libzstd-dev liblz4-dev
+  python3-rosbag python3-sensor-msgs python3-nav-msgs python3-tf2-msgs libzstd-dev liblz4-dev libsqlite3-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

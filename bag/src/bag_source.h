@@ -32,13 +32,37 @@ class BagSource {
 /// A ROS 1 bag (format 2.0), read with rosbag_storage. Throws slam2d::Error naming the file
 /// (and the byte offset, where the bag's header tells one) when it cannot be read.
 std::unique_ptr<BagSource> OpenRos1Bag(const std::string& path);
+/// The compression of a ROS 1 bag's first chunk ("none", "bz2", "lz4"; "none" without chunks),
+/// from its records; "unknown" when they cannot be read.
+std::string Ros1BagCompression(const std::string& path);
 
-/// An MCAP file (ROS 2, CDR messages), or a rosbag2 folder whose storage is one MCAP file.
+/// An MCAP file (ROS 2, CDR messages), or a rosbag2 folder (see OpenRosbag2Folder).
 /// Throws slam2d::Error naming the file and byte offset when it is malformed.
 std::unique_ptr<BagSource> OpenMcapBag(const std::string& path);
+/// A rosbag2 SQLite database (.db3), or a rosbag2 folder (see OpenRosbag2Folder). Throws
+/// slam2d::Error naming the file (and the message's row id) when it cannot be read.
+std::unique_ptr<BagSource> OpenDb3Bag(const std::string& path);
 
-/// The storage file a rosbag2 folder's metadata.yaml names (one file; split bags are not
-/// read). Throws Error naming metadata.yaml when it cannot be used.
-std::string Rosbag2StorageFile(const std::string& folder);
+/// One storage file of a bag: `file` is read, `path` is what path() tells.
+std::unique_ptr<BagSource> OpenMcapFile(const std::string& path, const std::string& file);
+std::unique_ptr<BagSource> OpenDb3File(const std::string& path, const std::string& file);
+
+/// What a rosbag2 folder's metadata.yaml says about its storage.
+struct Rosbag2Storage {
+  std::string identifier;          ///< storage_identifier: "mcap" or "sqlite3"
+  std::vector<std::string> files;  ///< relative_file_paths, resolved against the folder, in order
+};
+
+/// Reads `folder`/metadata.yaml. Throws Error naming it when it cannot be used (no storage
+/// file, a file that does not exist, an unknown storage_identifier).
+Rosbag2Storage ReadRosbag2Metadata(const std::string& folder);
+
+/// A rosbag2 folder: its storage files (MCAP or SQLite, as storage_identifier says) read as
+/// one bag, file after file, as `ros2 bag record` split them.
+std::unique_ptr<BagSource> OpenRosbag2Folder(const std::string& folder);
+
+/// `parts` read one after the other as one bag named `path` (a split bag's files).
+std::unique_ptr<BagSource> JoinBagSources(std::string path,
+                                          std::vector<std::unique_ptr<BagSource>> parts);
 
 }  // namespace slam2d::bag

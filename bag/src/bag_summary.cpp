@@ -15,6 +15,7 @@ namespace {
 std::unique_ptr<bag::BagSource> OpenBag(const std::string& path, LogFormat format) {
   if (format == LogFormat::kRos1Bag) return bag::OpenRos1Bag(path);
   if (format == LogFormat::kMcap) return bag::OpenMcapBag(path);
+  if (format == LogFormat::kSqlite) return bag::OpenDb3Bag(path);
   throw Error(path + ": not a bag slam2d reads (" + std::string(ToString(format)) + ")");
 }
 

@@ -59,7 +59,7 @@ class CdrReader {
     return v;
   }
   [[noreturn]] void Fail(const std::string& message) const {
-    throw Error(source_.file + ": byte offset " + std::to_string(source_.offset) + ": " +
+    throw Error(source_.file + ": " + source_.unit + " " + std::to_string(source_.offset) + ": " +
                 source_.topic + " message: CDR: " + message);
   }
 

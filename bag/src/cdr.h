@@ -15,12 +15,21 @@
 
 namespace slam2d::bag {
 
-/// Where a payload came from, for errors: "FILE: byte offset N: TOPIC message: ...".
+/// Where a payload came from, for errors: "FILE: byte offset N: TOPIC message: ..." (a .db3
+/// file's messages are told by their row: "FILE: row id N: ...").
 struct CdrSource {
   const std::string& file;
   std::uint64_t offset = 0;
   const std::string& topic;
+  const char* unit = "byte offset";
 };
+
+/// "sensor_msgs/msg/LaserScan" -> "sensor_msgs/LaserScan", the type names BagSource uses.
+inline std::string ShortRos2Type(std::string_view ros2) {
+  std::string t(ros2);
+  if (const auto p = t.find("/msg/"); p != std::string::npos) t.erase(p, 4);
+  return t;
+}
 
 /// Each decoder throws Error naming the source when the payload is malformed or short.
 ScanMessage DecodeLaserScan(std::string_view payload, const CdrSource& source);

@@ -19,7 +19,7 @@ std::string_view ToString(LogFormat format) {
     case LogFormat::kMcap:
       return "mcap";
     case LogFormat::kSqlite:
-      return "rosbag2_sqlite";
+      return "rosbag2_sqlite3";
   }
   return "unknown";
 }
@@ -30,11 +30,16 @@ LogFormat DetectLogFormat(const std::string& path) {
     if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml", ec)) {
       throw Error(path + ": a folder without metadata.yaml is not a rosbag2 bag");
     }
-    const LogFormat storage = DetectLogFormat(bag::Rosbag2StorageFile(path));
-    if (storage != LogFormat::kMcap && storage != LogFormat::kSqlite) {
-      throw Error(path + ": the storage file metadata.yaml names is neither MCAP nor SQLite");
+    const bag::Rosbag2Storage storage = bag::ReadRosbag2Metadata(path);
+    const LogFormat want = storage.identifier == "mcap" ? LogFormat::kMcap : LogFormat::kSqlite;
+    for (const std::string& file : storage.files) {
+      if (DetectLogFormat(file) != want) {
+        throw Error(file + ": not " + (want == LogFormat::kMcap ? "an MCAP" : "an SQLite") +
+                    " file, as metadata.yaml's storage_identifier " + storage.identifier +
+                    " says");
+      }
     }
-    return storage;
+    return want;
   }
   std::ifstream in(path, std::ios::binary);
   char head[16] = {};
@@ -64,7 +69,8 @@ LogReader::LogReader(const std::string& path, const LogReadOptions& options)
       bag_ = std::make_unique<bag::BagScanReader>(bag::OpenMcapBag(path), options.bag);
       break;
     case LogFormat::kSqlite:
-      throw Error(path + ": " + std::string(ToString(format_)) + " logs are not supported yet");
+      bag_ = std::make_unique<bag::BagScanReader>(bag::OpenDb3Bag(path), options.bag);
+      break;
   }
 }
 
@@ -84,6 +90,22 @@ std::size_t LogReader::skippedScans() const {
 
 std::vector<std::string> LogReader::warnings() const {
   return bag_ ? bag_->warnings() : std::vector<std::string>{};
+}
+
+std::string LogReader::formatName() const {
+  std::error_code ec;
+  if (format_ == LogFormat::kMcap && std::filesystem::is_directory(path_, ec)) return "rosbag2_mcap";
+  return std::string(ToString(format_));
+}
+
+std::string LogReader::compression() const {
+  return format_ == LogFormat::kRos1Bag ? bag::Ros1BagCompression(path_) : std::string();
+}
+
+BagReadOptions LogReader::chosen() const {
+  if (!bag_) return {};
+  const bag::BagSelection& s = bag_->selection();
+  return {s.scan_topic, s.odom_topic, s.odom_frame, s.base_frame};
 }
 
 std::string LogReader::description() const {

@@ -13,13 +13,6 @@
 namespace slam2d::bag {
 namespace {
 
-/// "sensor_msgs/msg/LaserScan" -> "sensor_msgs/LaserScan", the type names BagSource uses.
-std::string ShortType(std::string_view ros2) {
-  std::string t(ros2);
-  if (const auto p = t.find("/msg/"); p != std::string::npos) t.erase(p, 4);
-  return t;
-}
-
 struct ChannelInfo {
   std::string topic, type, encoding;
 };
@@ -32,7 +25,7 @@ class McapSource final : public BagSource {
     McapRecord r;
     while (reader.Next(r)) {
       if (r.kind == McapRecord::Kind::kSchema) {
-        schemas_[r.id] = ShortType(r.name);
+        schemas_[r.id] = ShortRos2Type(r.name);
       } else if (r.kind == McapRecord::Kind::kChannel) {
         const auto s = schemas_.find(r.schema_id);
         channels_[r.id] = {std::string(r.name), s == schemas_.end() ? "" : s->second,
@@ -124,11 +117,14 @@ class McapSource final : public BagSource {
 
 }  // namespace
 
+std::unique_ptr<BagSource> OpenMcapFile(const std::string& path, const std::string& file) {
+  return std::make_unique<McapSource>(path, file);
+}
+
 std::unique_ptr<BagSource> OpenMcapBag(const std::string& path) {
   std::error_code ec;
-  const std::string file =
-      std::filesystem::is_directory(path, ec) ? Rosbag2StorageFile(path) : path;
-  return std::make_unique<McapSource>(path, file);
+  if (std::filesystem::is_directory(path, ec)) return OpenRosbag2Folder(path);
+  return OpenMcapFile(path, path);
 }
 
 }  // namespace slam2d::bag

@@ -36,30 +36,50 @@ std::uint64_t FileSize(const std::string& path) {
   return in ? static_cast<std::uint64_t>(in.tellg()) : 0;
 }
 
-/// The index position the bag header record (right after "#ROSBAG V2.0\n") announces, if it
-/// can be read: a truncated or unfinished bag is then reported with offsets.
-std::optional<std::uint64_t> IndexPosition(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[13];
-  if (!in.read(magic, 13) || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0) return std::nullopt;
+/// The fields of the record at the stream's position ("op", "compression", "index_pos", ...,
+/// values as raw bytes), skipping its data; empty when it cannot be read.
+std::map<std::string, std::string> NextRecordHeader(std::ifstream& in) {
   std::uint32_t header_len = 0;
-  if (!in.read(reinterpret_cast<char*>(&header_len), 4) || header_len > 4096) return std::nullopt;
+  if (!in.read(reinterpret_cast<char*>(&header_len), 4) || header_len > (1u << 20)) return {};
   std::string header(header_len, '\0');
-  if (!in.read(header.data(), header_len)) return std::nullopt;
+  if (!in.read(header.data(), header_len)) return {};
+  std::map<std::string, std::string> fields;
   for (std::size_t p = 0; p + 4 <= header.size();) {
     std::uint32_t len = 0;
     std::memcpy(&len, header.data() + p, 4);
     p += 4;
-    if (len > header.size() - p) break;
+    if (len > header.size() - p) return {};
     const std::string field = header.substr(p, len);
     p += len;
-    if (field.rfind("index_pos=", 0) == 0 && field.size() == 18) {
-      std::uint64_t pos = 0;
-      std::memcpy(&pos, field.data() + 10, 8);
-      return pos;
-    }
+    const std::size_t eq = field.find('=');
+    if (eq != std::string::npos) fields[field.substr(0, eq)] = field.substr(eq + 1);
   }
-  return std::nullopt;
+  std::uint32_t data_len = 0;
+  if (!in.read(reinterpret_cast<char*>(&data_len), 4)) return {};
+  in.seekg(data_len, std::ios::cur);
+  return fields;
+}
+
+/// The stream after "#ROSBAG V2.0\n", or a failed stream.
+std::ifstream AfterMagic(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[13];
+  if (!in.read(magic, 13) || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
+    in.setstate(std::ios::failbit);
+  return in;
+}
+
+/// The index position the bag header record (right after "#ROSBAG V2.0\n") announces, if it
+/// can be read: a truncated or unfinished bag is then reported with offsets.
+std::optional<std::uint64_t> IndexPosition(const std::string& path) {
+  std::ifstream in = AfterMagic(path);
+  if (!in) return std::nullopt;
+  const std::map<std::string, std::string> header = NextRecordHeader(in);
+  const auto it = header.find("index_pos");
+  if (it == header.end() || it->second.size() != 8) return std::nullopt;
+  std::uint64_t pos = 0;
+  std::memcpy(&pos, it->second.data(), 8);
+  return pos;
 }
 
 std::string DescribeOpenFailure(const std::string& path, const std::string& what) {
@@ -206,6 +226,21 @@ class Ros1BagSource final : public BagSource {
 };
 
 }  // namespace
+
+std::string Ros1BagCompression(const std::string& path) {
+  std::ifstream in = AfterMagic(path);
+  if (!in) return "unknown";
+  // The bag header record (op 0x03), then the chunks (op 0x05), then the index records.
+  for (;;) {
+    const std::map<std::string, std::string> record = NextRecordHeader(in);
+    const auto op = record.find("op");
+    if (op == record.end() || op->second.size() != 1) return record.empty() ? "none" : "unknown";
+    if (op->second[0] == 0x03) continue;
+    if (op->second[0] != 0x05) return "none";
+    const auto c = record.find("compression");
+    return c == record.end() ? "unknown" : c->second;
+  }
+}
 
 std::unique_ptr<BagSource> OpenRos1Bag(const std::string& path) {
   return std::make_unique<Ros1BagSource>(path);

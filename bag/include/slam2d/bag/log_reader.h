@@ -22,13 +22,13 @@ enum class LogFormat {
   kCarmen,   ///< CARMEN text log (.clf, .log, .gfs.log, optionally gzipped)
   kRos1Bag,  ///< ROS 1 bag, format 2.0 ("#ROSBAG V2.0")
   kMcap,     ///< MCAP ("\x89MCAP0\r\n"), as rosbag2 writes since ROS 2 Iron
-  kSqlite,   ///< rosbag2's SQLite storage (.db3)
+  kSqlite,   ///< rosbag2's SQLite storage ("SQLite format 3\0", .db3), the default before Iron
 };
 
 std::string_view ToString(LogFormat format);
 
-/// The format of `path` from its first bytes; a directory holding metadata.yaml is the rosbag2
-/// storage file it names. Anything else is taken for a CARMEN log (its reader reports errors).
+/// The format of `path` from its first bytes; a directory holding metadata.yaml is a rosbag2
+/// bag of the storage its storage_identifier names (each file checked). Anything else is taken for a CARMEN log (its reader reports errors).
 LogFormat DetectLogFormat(const std::string& path);
 
 struct LogReadOptions {
@@ -60,6 +60,14 @@ class LogReader {
   /// and the first few reasons.
   std::size_t skippedScans() const;
   std::vector<std::string> warnings() const;
+  /// The format as report.json names it: ToString(format()), but "rosbag2_mcap" for a
+  /// rosbag2 folder of MCAP files.
+  std::string formatName() const;
+  /// A ROS 1 bag's chunk compression ("none", "bz2", "lz4"); empty for the other formats.
+  std::string compression() const;
+  /// The topics and frames a bag reader picked (odom_topic empty: odometry from tf); all
+  /// empty for a CARMEN log.
+  BagReadOptions chosen() const;
   /// For bags: "scan topic /scan, odometry /odom (odom -> base_link)".
   std::string description() const;
 
