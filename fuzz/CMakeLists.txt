@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # libFuzzer harnesses for every slam2d reader. A separate CMake project (the main build uses
 # GCC; libFuzzer needs clang) that builds only slam2d_core, slam2d_sim, slam2d_config (the
-# YAML config reader) and slam2d_bag_core (MCAP, CDR; not the ROS 1 reader), instrumented with -fsanitize=fuzzer-no-link,address,undefined:
+# YAML config reader) and slam2d_bag_core (MCAP, CDR, .db3; not the ROS 1 reader), instrumented with -fsanitize=fuzzer-no-link,address,undefined:
 #
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14
 #   cmake --build build-fuzz -j2
@@ -51,7 +51,7 @@ target_link_libraries(slam2d_fuzz_pipeline_headers PUBLIC slam2d_core)
 add_library(slam2d_pipeline ALIAS slam2d_fuzz_pipeline_headers)
 add_subdirectory(${SLAM2D_ROOT}/config config)
 
-set(SLAM2D_FUZZERS carmen g2o toro tum relations world config mcap)
+set(SLAM2D_FUZZERS carmen g2o toro tum relations world config mcap cdr db3)
 foreach(name ${SLAM2D_FUZZERS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -60,5 +60,7 @@ foreach(name ${SLAM2D_FUZZERS})
 endforeach()
 target_link_libraries(fuzz_world PRIVATE slam2d_sim)
 target_link_libraries(fuzz_config PRIVATE slam2d_config)
-target_link_libraries(fuzz_mcap PRIVATE slam2d_bag_core)
-target_include_directories(fuzz_mcap PRIVATE ${SLAM2D_ROOT}/bag/src)
+foreach(name mcap cdr db3)
+  target_link_libraries(fuzz_${name} PRIVATE slam2d_bag_core)
+  target_include_directories(fuzz_${name} PRIVATE ${SLAM2D_ROOT}/bag/src)
+endforeach()

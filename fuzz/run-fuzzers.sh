@@ -16,7 +16,7 @@ build="${FUZZ_BUILD:-${src}/build-fuzz}"
 seconds="${FUZZ_SECONDS:-30}"
 jobs="${JOBS:-$(nproc)}"
 fuzzers=("$@")
-[[ ${#fuzzers[@]} -gt 0 ]] || fuzzers=(carmen g2o toro tum relations world config mcap)
+[[ ${#fuzzers[@]} -gt 0 ]] || fuzzers=(carmen g2o toro tum relations world config mcap cdr db3)
 
 start=$(date +%s)
 # shellcheck disable=SC2086

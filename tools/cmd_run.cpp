@@ -83,14 +83,21 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
   read_options.carmen.flaser_max_range = a.max_range;
   read_options.carmen.flaser_angle_increment =
       a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
-  read_options.bag = a.bag;
+  read_options.bag = OverriddenBy(config.bag, a.bag);
   const auto open_start = std::chrono::steady_clock::now();
   LogReader reader(a.log, read_options);
   report.read_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - open_start).count();
+  report.input_format = reader.formatName();
+  report.input_compression = reader.compression();
+  if (reader.format() != LogFormat::kCarmen) {
+    report.input_is_bag = true;
+    report.input_topics = reader.chosen();
+  }
   if (reader.format() != LogFormat::kCarmen && !Output().quiet) {
-    std::cerr << "slam2d run: " << ToString(reader.format()) << ", " << reader.description()
-              << "\n";
+    std::cerr << "slam2d run: " << report.input_format
+              << (report.input_compression.empty() ? "" : " (" + report.input_compression + ")")
+              << ", " << reader.description() << "\n";
   }
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !Output().quiet;
   ProgressBar bar("slam2d run", tty,

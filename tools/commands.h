@@ -15,7 +15,8 @@ void RegisterEvalCommand(CLI::App& app);
 void RegisterMapCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 
-/// The options that pick a ROS bag's topics and frames (each empty = automatic).
+/// The options that pick a ROS bag's topics and frames (each empty = the config's, else
+/// automatic).
 inline void AddBagOptions(CLI::App& cmd, BagReadOptions& o) {
   cmd.add_option("--scan-topic", o.scan_topic,
                  "Bag: sensor_msgs/LaserScan topic (default: the only one)");
@@ -37,6 +38,16 @@ struct OutputLevel {
 inline OutputLevel& Output() {
   static OutputLevel level;
   return level;
+}
+
+/// The options a config file gave (section input), each replaced by the command line's when
+/// that one is given.
+inline BagReadOptions OverriddenBy(BagReadOptions file, const BagReadOptions& cli) {
+  for (auto member : {&BagReadOptions::scan_topic, &BagReadOptions::odom_topic,
+                      &BagReadOptions::odom_frame, &BagReadOptions::base_frame}) {
+    if (!(cli.*member).empty()) file.*member = cli.*member;
+  }
+  return file;
 }
 
 /// Exit code of a command that failed on bad input or a failed run.

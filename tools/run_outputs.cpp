@@ -89,6 +89,15 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
     std::visit([&](auto member) { group[std::string(f.key)] = s.*member; }, f.member);
   }
   j["input"] = run.input;
+  j["input_format"] = run.input_format;
+  if (!run.input_compression.empty()) j["input_compression"] = run.input_compression;
+  if (run.input_is_bag) {
+    const BagReadOptions& t = run.input_topics;
+    j["input_topics"] = {{"scan_topic", t.scan_topic},
+                         {"odometry", t.odom_topic.empty() ? "tf" : t.odom_topic},
+                         {"odom_frame", t.odom_frame},
+                         {"base_frame", t.base_frame}};
+  }
   j["config"] = run.config;
   j["partial"] = run.partial;
   if (run.partial) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "slam2d/core/bag_read_options.h"
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/map_consistency.h"
@@ -61,6 +62,10 @@ std::optional<double> RealTimeFactor(double log_s, double wall_s);
 /// What the command adds to the pipeline's statistics in report.json.
 struct RunReport {
   std::string input;                      ///< the log
+  std::string input_format;               ///< LogReader::formatName(): "carmen_log", "mcap", ...
+  std::string input_compression;          ///< a ROS 1 bag's chunks: "none", "bz2", "lz4"
+  bool input_is_bag = false;
+  BagReadOptions input_topics;  ///< the bag's topics and frames read (odom_topic "": from tf)
   std::string config;                     ///< the config file, or "defaults"
   bool partial = false;                   ///< interrupted by a signal
   std::size_t bad_lines = 0;              ///< log lines skipped as unreadable

@@ -183,13 +183,14 @@ class Db3Source final : public BagSource {
     while (t.Step()) by_id_[t.Int(0)] = {t.Text(1), t.Text(2), t.Text(3)};
     std::map<std::int64_t, TopicInfo> info;
     Statement m(db_, file_,
-                "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages "
+                "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp), MIN(id) FROM messages "
                 "GROUP BY topic_id");
     while (m.Step()) {
       const auto it = by_id_.find(m.Int(0));
       if (it == by_id_.end()) {
-        throw Error(file_ + ": " + std::to_string(m.Int(1)) + " messages on topic id " +
-                    std::to_string(m.Int(0)) + ", which the topics table does not define");
+        throw Error(file_ + ": row id " + std::to_string(m.Int(4)) + ": message on topic id " +
+                    std::to_string(m.Int(0)) + ", which the topics table does not define (" +
+                    std::to_string(m.Int(1)) + " such messages)");
       }
       info[m.Int(0)] = {it->second.name, ShortRos2Type(it->second.type),
                         static_cast<std::size_t>(m.Int(1)), static_cast<double>(m.Int(2)) * 1e-9,

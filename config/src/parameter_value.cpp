@@ -56,6 +56,16 @@ std::string KernelChoices() {
   return JoinChoices(views, " or ") + ", optionally :param > 0";
 }
 
+/// A YAML double-quoted string ("" for an empty one).
+std::string Quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + '"';
+}
+
 }  // namespace
 
 std::string Parameter::name() const {
@@ -71,6 +81,8 @@ std::string FormatParameter(const ParameterRef& ref) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, bool>) {
           return *p ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return Quoted(*p);
         } else if constexpr (std::is_same_v<T, double>) {
           return FormatNumber(*p);
         } else if constexpr (std::is_integral_v<T>) {
@@ -91,6 +103,8 @@ std::string ParameterRange(const Parameter& parameter) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, bool>) {
           return "true or false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return "a name, \"\" = automatic";
         } else if constexpr (std::is_same_v<T, double> || std::is_integral_v<T>) {
           std::string range = "[";
           range += FormatNumber(parameter.min);

@@ -76,6 +76,8 @@ void Assign(const Parameter& row, const ParameterRef& ref, const YAML::Node& nod
           } catch (const YAML::Exception&) {
             throw Error("'" + text + "' is not true or false");
           }
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          *p = text;
         } else if constexpr (std::is_same_v<T, RobustKernel>) {
           *p = ParseRobustKernel(text);
         } else if constexpr (std::is_same_v<T, FactorMethod>) {

@@ -11,8 +11,10 @@ namespace {
 
 constexpr ParameterSection kSections[] = {
     {"input",
-     "Thresholds of the input checks. They only decide what is reported as degraded "
-     "(report.json, warnings); no estimate depends on them."},
+     "Which topics and frames of a ROS bag make the scan stream (the --scan-topic, "
+     "--odom-topic, --odom-frame and --base-frame options override them; a CARMEN log has none), "
+     "and the thresholds of the input checks. The thresholds only decide what is reported as "
+     "degraded (report.json, warnings); no estimate depends on them."},
     {"preprocess",
      "How each scan becomes points: range gating, then the voxel filter, then the "
      "isolated-point filter."},
@@ -69,6 +71,7 @@ constexpr ParameterSection kSections[] = {
      "wall drawn where another pass saw through, as a missed or wrong loop closure leaves it."},
 };
 
+using Bag = BagReadOptions;
 using In = InputChecks;
 using Pre = PreprocessOptions;
 using Kf = KeyframeOptions;
@@ -76,6 +79,7 @@ using Lm = LocalMapOptions;
 using Rec = TrackingRecoveryOptions;
 using Dyn = DynamicFilterOptions;
 using Pts = DynamicPointOptions;
+constexpr auto kBag = &PipelineConfig::bag;
 constexpr auto kIn = &PipelineConfig::input;
 constexpr auto kPre = &PipelineConfig::preprocess;
 constexpr auto kKf = &PipelineConfig::keyframes;
@@ -86,6 +90,16 @@ constexpr auto kDyn = &PipelineConfig::dynamic_filter;
 void AddInputAndMapRows(ParameterRows& rows) {
   // clang-format off
   rows.insert(rows.end(), {
+    {"input", "scan_topic", At<kBag, &Bag::scan_topic>, "",
+     "ROS bag: the sensor_msgs/LaserScan topic (\"\": the only one)"},
+    {"input", "odom_topic", At<kBag, &Bag::odom_topic>, "",
+     "ROS bag: the nav_msgs/Odometry topic (\"\": the only one; none: odometry from tf)"},
+    {"input", "odom_frame", At<kBag, &Bag::odom_frame>, "",
+     "ROS bag: the odometry's fixed frame, e.g. odom (\"\": the odometry's frame_id, else the "
+     "parent of the lowest moving tf edge above the laser's frame)"},
+    {"input", "base_frame", At<kBag, &Bag::base_frame>, "",
+     "ROS bag: the robot's frame, e.g. base_link (\"\": the odometry's child_frame_id, else "
+     "the child of that tf edge)"},
     {"input", "max_time_gap", At<kIn, &In::max_time_gap>, "s",
      "a longer forward step between consecutive scans' stamps is reported as a time gap (the "
      "logger paused): the motion across it rests on odometry and one scan match", 0, 1e9},

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The bag reader against bags written by independent implementations: Debian's python3-rosbag
-# (ROS 1) and @mcap/core with @foxglove/rosmsg2-serialization (MCAP, npm). The fixture scripts run at test time with Debian's python3, where python3-rosbag lives.
+# (ROS 1), @mcap/core with @foxglove/rosmsg2-serialization (MCAP, npm), and Python's sqlite3 with
+# those CDR payloads (rosbag2 .db3). The fixture scripts run at test time with Debian's python3, where python3-rosbag lives.
 find_program(SLAM2D_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SLAM2D_DEBIAN_PYTHON)
   set(SLAM2D_DEBIAN_PYTHON /usr/bin/python3)
@@ -10,6 +11,7 @@ set(SLAM2D_MCAP_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/mcap_fixture)
 configure_file(mcap_fixture/package.json ${SLAM2D_MCAP_FIXTURE_DIR}/package.json COPYONLY)
 slam2d_add_tests(slam2d_bag_tests
   test_cdr.cpp
+  test_db3.cpp
   test_float_angle.cpp
   test_mcap.cpp
   test_ros1_bag.cpp

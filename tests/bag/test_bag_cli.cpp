@@ -45,9 +45,15 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   ASSERT_EQ(a.code, 0) << a.output;
   const RunResult b = RunSlam2d("run " + bag.string() + " -o " + (dir / "bag").string());
   ASSERT_EQ(b.code, 0) << b.output;
-  EXPECT_NE(b.output.find("ros1_bag, scan topic /scan, odometry /odom (odom -> base_link)"),
-            std::string::npos)
+  EXPECT_NE(
+      b.output.find("ros1_bag (lz4), scan topic /scan, odometry /odom (odom -> base_link)"),
+      std::string::npos)
       << b.output;
+  const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "bag" / "report.json"));
+  EXPECT_EQ(report["input_format"], "ros1_bag");
+  EXPECT_EQ(report["input_compression"], "lz4");
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "carmen" / "report.json"))["input_format"],
+            "carmen_log");
   for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml"}) {
     const std::string want = Slurp(dir / "carmen" / f);
     ASSERT_FALSE(want.empty()) << f;
@@ -121,6 +127,77 @@ TEST(BagCli, ABagWithoutOdometryIsTrackedByConstantVelocityAndSaysSo) {
   EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& s) {
     return s.find("no odometry") != std::string::npos;
   }));
+}
+
+TEST(BagCli, RunOnADb3GivesTheMcapRunByteForByte) {
+  SLAM2D_REQUIRE_MCAP_FIXTURE();
+  const fs::path dir = slam2d::testing::BagTempDir("cli_db3");
+  const fs::path log = dir / "office.clf";
+  const std::string cut = "gzip -dc " +
+                          slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
+                          " | head -n 1204 > " + log.string();
+  ASSERT_EQ(std::system(cut.c_str()), 0);
+  const fs::path mcap = dir / "office.mcap", db3 = dir / "office.db3";
+  SLAM2D_WRITE_MCAP(log.string() + " " + mcap.string() + " --compression none");
+  SLAM2D_WRITE_FIXTURE("mcap_to_db3.py " + mcap.string() + " " + db3.string());
+  const RunResult a =
+      RunSlam2d("run " + mcap.string() + " -o " + (dir / "mcap").string() + " --no-map");
+  ASSERT_EQ(a.code, 0) << a.output;
+  const RunResult b =
+      RunSlam2d("run " + db3.string() + " -o " + (dir / "db3").string() + " --no-map");
+  ASSERT_EQ(b.code, 0) << b.output;
+  for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum"}) {
+    const std::string want = Slurp(dir / "mcap" / f);
+    ASSERT_FALSE(want.empty()) << f;
+    EXPECT_TRUE(Slurp(dir / "db3" / f) == want) << f << " differs";
+  }
+  // And so within the MCAP test's tolerance of the CARMEN run (headings an ulp apart).
+  const RunResult c =
+      RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
+  ASSERT_EQ(c.code, 0) << c.output;
+  const slam2d::Trajectory ta = slam2d::ReadTum((dir / "carmen" / "trajectory.tum").string());
+  const slam2d::Trajectory tb = slam2d::ReadTum((dir / "db3" / "trajectory.tum").string());
+  ASSERT_EQ(ta.size(), tb.size());
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    sum2 += (ta[i].pose.translation() - tb[i].pose.translation()).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(ta.size())), 0.05);
+  const nlohmann::json r = nlohmann::json::parse(Slurp(dir / "db3" / "report.json"));
+  EXPECT_EQ(r["input_format"], "rosbag2_sqlite3");
+  EXPECT_FALSE(r.contains("input_compression"));
+  EXPECT_EQ(r["input_topics"],
+            nlohmann::json({{"scan_topic", "/scan"}, {"odometry", "/odom"},
+                            {"odom_frame", "odom"}, {"base_frame", "base_link"}}));
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "mcap" / "report.json"))["input_format"], "mcap");
+  // A bad message: exit 1 naming the file and the row, no outputs.
+  const fs::path bad = dir / "bad.db3";
+  SLAM2D_WRITE_FIXTURE("mcap_to_db3.py " + mcap.string() + " " + bad.string() +
+                       " --break short-row");
+  const RunResult e = RunSlam2d("run " + bad.string() + " -o " + (dir / "bad").string());
+  EXPECT_EQ(e.code, 1) << e.output;
+  EXPECT_NE(e.output.find("slam2d: error: " + bad.string() + ": row id 21: /scan message: CDR"),
+            std::string::npos)
+      << e.output;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "trajectory.tum"));
+}
+
+TEST(BagCli, ConfigInputKeysPickTheTopicsAndTheCommandLineOverridesThem) {
+  const fs::path dir = slam2d::testing::BagTempDir("cli_config_topics");
+  const fs::path bag = dir / "two.bag";
+  SLAM2D_WRITE_FIXTURE("ros1_bag_cases.py two_scans " + bag.string());
+  const fs::path config = dir / "topics.yaml";
+  std::ofstream(config) << "input:\n  scan_topic: /scan2\n  odom_topic: /odom\n";
+  auto chosen = [&](const std::string& name, const std::string& options) {
+    const RunResult r = RunSlam2d("run " + bag.string() + " -o " + (dir / name).string() +
+                                  " --no-map --config " + config.string() + options);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(Slurp(dir / name / "report.json"));
+    return j["input_topics"]["scan_topic"].get<std::string>() + " " +
+           j["input_topics"]["odometry"].get<std::string>();
+  };
+  EXPECT_EQ(chosen("file", ""), "/scan2 /odom");
+  EXPECT_EQ(chosen("cli", " --scan-topic /scan"), "/scan /odom");
 }
 
 TEST(BagCli, TopicOptionsPickAmongSeveralScanTopics) {

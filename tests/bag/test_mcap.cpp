@@ -108,7 +108,7 @@ TEST(Mcap, TruncatedCorruptOrUnknownCompressionIsAnErrorNamingTheFileAndOffset) 
       << unknown;
 }
 
-TEST(Mcap, FolderWithoutMetadataOrWithSplitFilesIsAnError) {
+TEST(Mcap, FolderWithoutMetadataOrAStorageFileIsAnError) {
   const fs::path dir = slam2d::testing::BagTempDir("mcap_folder");
   EXPECT_NE(
       ErrorOf(dir).find(dir.string() + ": a folder without metadata.yaml is not a rosbag2 bag"),
@@ -116,7 +116,9 @@ TEST(Mcap, FolderWithoutMetadataOrWithSplitFilesIsAnError) {
   std::ofstream(dir / "metadata.yaml")
       << "rosbag2_bagfile_information:\n  storage_identifier: mcap\n"
          "  relative_file_paths:\n    - a_0.mcap\n    - a_1.mcap\n";
-  EXPECT_NE(ErrorOf(dir).find("metadata.yaml: the bag is split into 2 files"), std::string::npos)
+  EXPECT_NE(ErrorOf(dir).find("metadata.yaml: storage file " + (dir / "a_0.mcap").string() +
+                              " does not exist"),
+            std::string::npos)
       << ErrorOf(dir);
 }
 

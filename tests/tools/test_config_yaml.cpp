@@ -56,6 +56,8 @@ std::string OtherValue(const Parameter& p) {
           os << (d->type == RobustKernelType::kCauchy ? "huber:0.5" : "cauchy:2.5");
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
           os << (*d == FactorMethod::kSimplicial ? "block" : "simplicial");
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          os << (d->empty() ? "\"/other \\\"name\\\"\"" : "\"\"");
         } else {
           for (const auto& n : EnumNames(T{})) {
             if (n.value != *d) return std::string(n.name);
@@ -124,8 +126,12 @@ TEST(ConfigYaml, KeysSetTheMembersTheyName) {
             "loop_closure:\n  enabled: false\n  kernel: cauchy:2\n  grid_max_extent: 300\n"
             "optimizer:\n  solver: lm\n  factor: simplicial\n  pcg_max_iterations: 7\n"
             "  loop_closure_kernel: huber:3\n  final_iterations: 12\n"
-            "preprocess:\n  voxel_filter: none\n"));
+            "preprocess:\n  voxel_filter: none\n"
+            "input:\n  scan_topic: /base_scan\n  base_frame: 'base_footprint'\n"));
   const PipelineConfig d;
+  EXPECT_EQ(c.bag.scan_topic, "/base_scan");
+  EXPECT_EQ(c.bag.base_frame, "base_footprint");
+  EXPECT_EQ(c.bag.odom_topic, "");
   EXPECT_DOUBLE_EQ(c.keyframes.min_translation, 0.5);
   EXPECT_DOUBLE_EQ(c.tracking_icp.gate_rmse_factor, 5.0);
   EXPECT_EQ(c.tracking_icp.kernel, IcpKernel::kCauchy);

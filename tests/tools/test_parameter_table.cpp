@@ -58,7 +58,8 @@ std::size_t Rows(std::string_view section) {
 
 TEST(ParameterTable, EveryMemberOfEveryOptionsStructHasARow) {
   constexpr std::size_t kGrid = FieldCount<LikelihoodGridOptions>();
-  EXPECT_EQ(Rows("input"), FieldCount<InputChecks>());
+  // The bag's topics and frames (PipelineConfig::bag) are in the input section too.
+  EXPECT_EQ(Rows("input"), FieldCount<InputChecks>() + FieldCount<BagReadOptions>());
   EXPECT_EQ(Rows("preprocess"), FieldCount<PreprocessOptions>());
   EXPECT_EQ(Rows("keyframes"), FieldCount<KeyframeOptions>());
   EXPECT_EQ(Rows("local_map"), FieldCount<LocalMapOptions>());
@@ -80,8 +81,8 @@ TEST(ParameterTable, EveryMemberOfEveryOptionsStructHasARow) {
   const std::size_t kernels = std::tuple_size_v<KernelSet>;
   EXPECT_EQ(Rows("optimizer"),
             FieldCount<OptimizerOptions>() - 3 + kernels + FieldCount<PcgOptions>() + 1);
-  // One section per PipelineConfig member, but final_iterations.
-  EXPECT_EQ(PipelineParameterSections().size() + 1, FieldCount<PipelineConfig>());
+  // One section per PipelineConfig member, but final_iterations and bag.
+  EXPECT_EQ(PipelineParameterSections().size() + 2, FieldCount<PipelineConfig>());
 }
 
 TEST(ParameterTable, NamesAreUniqueAndSectionsContiguousInTheirOrder) {

@@ -7,6 +7,7 @@
 
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/robust_kernel.h"
+#include "slam2d/core/bag_read_options.h"
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/frontend/free_space.h"
 #include "slam2d/frontend/icp.h"
@@ -149,6 +150,8 @@ struct DynamicFilterOptions {
 /// component library's own, it is set here.
 struct PipelineConfig {
   InputChecks input;
+  /// A ROS bag's topics and frames; only the log reader uses them (YAML section input too).
+  BagReadOptions bag;
   PreprocessOptions preprocess{.min_range = 0.1, .max_range = 30.0, .voxel_size = 0.05};
   KeyframeOptions keyframes;
   LocalMapOptions local_map;
