@@ -184,20 +184,24 @@ TEST(BagCli, RunOnADb3GivesTheMcapRunByteForByte) {
 
 TEST(BagCli, ConfigInputKeysPickTheTopicsAndTheCommandLineOverridesThem) {
   const fs::path dir = slam2d::testing::BagTempDir("cli_config_topics");
-  const fs::path bag = dir / "two.bag";
-  SLAM2D_WRITE_FIXTURE("ros1_bag_cases.py two_scans " + bag.string());
+  const fs::path bag = dir / "office.bag";
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " +
+                       slam2d::testing::SourcePath("data/office/log.clf.gz").string() + " " +
+                       bag.string() + " --max-scans 150");
   const fs::path config = dir / "topics.yaml";
-  std::ofstream(config) << "input:\n  scan_topic: /scan2\n  odom_topic: /odom\n";
-  auto chosen = [&](const std::string& name, const std::string& options) {
-    const RunResult r = RunSlam2d("run " + bag.string() + " -o " + (dir / name).string() +
-                                  " --no-map --config " + config.string() + options);
-    EXPECT_EQ(r.code, 0) << r.output;
-    const nlohmann::json j = nlohmann::json::parse(Slurp(dir / name / "report.json"));
-    return j["input_topics"]["scan_topic"].get<std::string>() + " " +
-           j["input_topics"]["odometry"].get<std::string>();
-  };
-  EXPECT_EQ(chosen("file", ""), "/scan2 /odom");
-  EXPECT_EQ(chosen("cli", " --scan-topic /scan"), "/scan /odom");
+  std::ofstream(config) << "input:\n  scan_topic: /base_scan\n  odom_topic: /odom\n"
+                           "  base_frame: base_link\n";
+  const std::string run = "run " + bag.string() + " --no-map --config " + config.string();
+  const RunResult file = RunSlam2d(run + " -o " + (dir / "file").string());
+  EXPECT_EQ(file.code, 1);
+  EXPECT_NE(file.output.find(bag.string() + ": no topic /base_scan"), std::string::npos)
+      << file.output;
+  const RunResult cli = RunSlam2d(run + " -o " + (dir / "cli").string() + " --scan-topic /scan");
+  ASSERT_EQ(cli.code, 0) << cli.output;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "cli" / "report.json"));
+  EXPECT_EQ(j["input_topics"]["scan_topic"], "/scan");
+  EXPECT_EQ(j["input_topics"]["odometry"], "/odom");
+  EXPECT_EQ(j["input_compression"], "none");
 }
 
 TEST(BagCli, TopicOptionsPickAmongSeveralScanTopics) {

@@ -136,11 +136,12 @@ TEST(Db3, BadDatabaseIsAnErrorNamingTheFileAndWhatIsWrong) {
             std::string::npos)
       << ErrorOf(other);
   const fs::path typed = broken("scan-type");
-  EXPECT_NE(ErrorOf(typed, {.scan_topic = "/scan"})
-                .find(typed.string() + ": topic /scan holds std_msgs/String, not " +
-                      "sensor_msgs/LaserScan"),
+  slam2d::BagReadOptions scan;
+  scan.scan_topic = "/scan";
+  EXPECT_NE(ErrorOf(typed, scan).find(typed.string() + ": topic /scan holds std_msgs/String, " +
+                                      "not sensor_msgs/LaserScan"),
             std::string::npos)
-      << ErrorOf(typed, {.scan_topic = "/scan"});
+      << ErrorOf(typed, scan);
   // Truncated: the header's page count says how long the file should be.
   const fs::path good = broken("");
   std::ifstream in(good, std::ios::binary);
