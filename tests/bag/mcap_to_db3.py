@@ -96,6 +96,7 @@ def write_db3(path, schema, topics, messages, broken):
         return
     for sql in [TOPICS[schema], MESSAGES] + EXTRA[schema]:
         db.execute(sql)
+    db.execute("CREATE INDEX timestamp_idx ON messages (timestamp ASC)")
     ids = {}
     for name, type_ in topics:
         ids[name] = len(ids) + 1
