@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view payload(reinterpret_cast<const char*>(data), size);
   static const std::string file = "fuzz input", topic = "/fuzz";
   const slam2d::bag::CdrSource source{file, 0, topic};
-  slam2d::fuzz::ExpectOnlySlam2dErrors([&] { (void)slam2d::bag::DecodeLaserScan(payload, source); });
+  slam2d::fuzz::ExpectOnlySlam2dErrors(
+      [&] { (void)slam2d::bag::DecodeLaserScan(payload, source); });
   slam2d::fuzz::ExpectOnlySlam2dErrors([&] { (void)slam2d::bag::DecodeOdometry(payload, source); });
   slam2d::fuzz::ExpectOnlySlam2dErrors([&] {
     std::vector<slam2d::bag::TransformMessage> out;

@@ -45,9 +45,9 @@ void CheckHeader(const std::string& file) {
   if (page == 1) page = 65536;
   const std::uint64_t pages = be32(28);
   if (pages != 0 && be32(24) == be32(92) && page * pages > size) {
-    throw Error(file + ": byte offset " + std::to_string(size) + ": SQLite database is truncated: " +
-                "its header declares " + std::to_string(pages) + " pages of " +
-                std::to_string(page) + " bytes (" + std::to_string(page * pages) +
+    throw Error(file + ": byte offset " + std::to_string(size) +
+                ": SQLite database is truncated: its header declares " + std::to_string(pages) +
+                " pages of " + std::to_string(page) + " bytes (" + std::to_string(page * pages) +
                 " bytes) but the file has " + std::to_string(size));
   }
 }
@@ -159,8 +159,8 @@ class Db3Source final : public BagSource {
   bool NextScan(ScanMessage& scan) override {
     Db3Row row;
     if (!scans_ || !NextRow(*scans_, row)) return false;
-    scan = DecodeLaserScan(
-        row.data, {file_, static_cast<std::uint64_t>(row.id), row.topic->name, "row id"});
+    scan = DecodeLaserScan(row.data,
+                           {file_, static_cast<std::uint64_t>(row.id), row.topic->name, "row id"});
     return true;
   }
 
@@ -173,8 +173,8 @@ class Db3Source final : public BagSource {
       if (tables.count(need) != 0) continue;
       std::string have;
       for (const std::string& t : tables) have += (have.empty() ? "" : ", ") + t;
-      throw Error(file_ + ": not a rosbag2 database: no '" + need + "' table (tables: " +
-                  (have.empty() ? "none" : have) + ")");
+      throw Error(file_ + ": not a rosbag2 database: no '" + need +
+                  "' table (tables: " + (have.empty() ? "none" : have) + ")");
     }
   }
 
@@ -215,7 +215,8 @@ class Db3Source final : public BagSource {
     if (!s.Step()) return false;
     row.id = s.Int(0);
     const auto it = by_id_.find(s.Int(1));
-    if (it == by_id_.end()) throw Error(file_ + ": row id " + std::to_string(row.id) + ": no topic");
+    if (it == by_id_.end())
+      throw Error(file_ + ": row id " + std::to_string(row.id) + ": no topic");
     row.topic = &it->second;
     if (row.topic->serialization != "cdr") {
       throw Error(file_ + ": row id " + std::to_string(row.id) + ": topic " + row.topic->name +

@@ -94,7 +94,8 @@ std::vector<std::string> LogReader::warnings() const {
 
 std::string LogReader::formatName() const {
   std::error_code ec;
-  if (format_ == LogFormat::kMcap && std::filesystem::is_directory(path_, ec)) return "rosbag2_mcap";
+  const bool folder = std::filesystem::is_directory(path_, ec);
+  if (format_ == LogFormat::kMcap && folder) return "rosbag2_mcap";
   return std::string(ToString(format_));
 }
 

@@ -99,7 +99,8 @@ Rosbag2Storage ReadRosbag2Metadata(const std::string& folder) {
   }
   if (storage.files.empty()) throw Error(m + ": relative_file_paths names no storage file");
   for (const std::string& file : storage.files) {
-    if (!std::filesystem::exists(file)) throw Error(m + ": storage file " + file + " does not exist");
+    if (!std::filesystem::exists(file))
+      throw Error(m + ": storage file " + file + " does not exist");
   }
   return storage;
 }

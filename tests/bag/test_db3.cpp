@@ -113,8 +113,8 @@ TEST(Db3, BadDatabaseIsAnErrorNamingTheFileAndWhatIsWrong) {
   const fs::path mcap = OfficeMcap(dir, 40);
   auto broken = [&](const std::string& how) {
     const fs::path db3 = dir / ((how.empty() ? "good" : how) + ".db3");
-    EXPECT_TRUE(slam2d::testing::RunFixture("mcap_to_db3.py " + mcap.string() + " " +
-                                            db3.string() + (how.empty() ? "" : " --break " + how)));
+    EXPECT_TRUE(slam2d::testing::RunFixture("mcap_to_db3.py " + mcap.string() + " " + db3.string() +
+                                            (how.empty() ? "" : " --break " + how)));
     return db3;
   };
   const fs::path row = broken("short-row");
@@ -138,8 +138,9 @@ TEST(Db3, BadDatabaseIsAnErrorNamingTheFileAndWhatIsWrong) {
   const fs::path typed = broken("scan-type");
   slam2d::BagReadOptions scan;
   scan.scan_topic = "/scan";
-  EXPECT_NE(ErrorOf(typed, scan).find(typed.string() + ": topic /scan holds std_msgs/String, " +
-                                      "not sensor_msgs/LaserScan"),
+  EXPECT_NE(ErrorOf(typed, scan)
+                .find(typed.string() + ": topic /scan holds std_msgs/String, " +
+                      "not sensor_msgs/LaserScan"),
             std::string::npos)
       << ErrorOf(typed, scan);
   // Truncated: the header's page count says how long the file should be.
