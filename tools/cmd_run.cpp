@@ -96,7 +96,9 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
   }
   if (reader.format() != LogFormat::kCarmen && !Output().quiet) {
     std::cerr << "slam2d run: " << report.input_format
-              << (report.input_compression.empty() ? "" : " (" + report.input_compression + ")")
+              << (report.input_compression.empty() || report.input_compression == "none"
+                      ? ""
+                      : " (" + report.input_compression + ")")
               << ", " << reader.description() << "\n";
   }
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !Output().quiet;

@@ -94,7 +94,9 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
   if (run.input_is_bag) {
     const BagReadOptions& t = run.input_topics;
     j["input_topics"] = {{"scan_topic", t.scan_topic},
-                         {"odometry", t.odom_topic.empty() ? "tf" : t.odom_topic},
+                         {"odometry", !t.odom_topic.empty()  ? t.odom_topic
+                                      : !t.odom_frame.empty() ? std::string("tf")
+                                                              : std::string("none")},
                          {"odom_frame", t.odom_frame},
                          {"base_frame", t.base_frame}};
   }

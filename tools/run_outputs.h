@@ -65,7 +65,9 @@ struct RunReport {
   std::string input_format;               ///< LogReader::formatName(): "carmen_log", "mcap", ...
   std::string input_compression;          ///< a ROS 1 bag's chunks: "none", "bz2", "lz4"
   bool input_is_bag = false;
-  BagReadOptions input_topics;  ///< the bag's topics and frames read (odom_topic "": from tf)
+  /// The bag's topics and frames read: odom_topic "" is odometry from tf (odom_frame set) or
+  /// none at all (odom_frame "" too).
+  BagReadOptions input_topics;
   std::string config;                     ///< the config file, or "defaults"
   bool partial = false;                   ///< interrupted by a signal
   std::size_t bad_lines = 0;              ///< log lines skipped as unreadable

@@ -123,6 +123,8 @@ TEST(BagCli, ABagWithoutOdometryIsTrackedByConstantVelocityAndSaysSo) {
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "report.json"));
   EXPECT_EQ(j["scans"], 300);
   EXPECT_EQ(j["tracking"]["scans_predicted_by_constant_velocity"], 299);
+  EXPECT_EQ(j["input_topics"]["odometry"], "none");
+  EXPECT_EQ(j["input_topics"]["base_frame"], "base_link");
   const std::vector<std::string> w = j["warnings"].get<std::vector<std::string>>();
   EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& s) {
     return s.find("no odometry") != std::string::npos;
