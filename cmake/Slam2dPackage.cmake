@@ -41,7 +41,7 @@ foreach(name config pipeline backend frontend bag eval sim core)
   endif()
 endforeach()
 string(STRIP "${SLAM2D_PC_LIBS}" SLAM2D_PC_LIBS)
-set(SLAM2D_PC_REQUIRES_PRIVATE "yaml-cpp libpng zlib libzstd liblz4 cairo fontconfig")
+set(SLAM2D_PC_REQUIRES_PRIVATE "yaml-cpp libpng zlib libzstd liblz4 sqlite3 cairo fontconfig")
 set(SLAM2D_PC_LIBS_PRIVATE "-lslam2d_bag_core")
 if(SLAM2D_HAS_ROS1)
   string(APPEND SLAM2D_PC_LIBS_PRIVATE " -lslam2d_bag_ros1 -lrosbag_storage -lroscpp_serialization"
