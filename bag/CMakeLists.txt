@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 # slam2d_bag: one reader for every laser log (CARMEN and ROS bags).
 #   slam2d_bag_core  the scan assembler (tf tree, odometry interpolation), the MCAP record reader
-#                    and the CDR decoders (zstd, lz4, zlib, yaml-cpp private); what fuzz/ builds
+#                    and the CDR decoders, the MCAP and CDR writers (zstd, lz4, zlib, yaml-cpp
+#                    private); what fuzz/ builds
 #   slam2d_bag_ros1  ROS 1 bags through rosbag_storage, whose headers stay in its one .cpp,
 #                    compiled as C++17 because ROS 1's generated headers do not compile as C++20
-#   slam2d_bag       LogReader and SummarizeBag over all of them
+#   slam2d_bag       LogReader, SummarizeBag and ConvertLog over all of them
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
@@ -13,9 +14,12 @@ find_package(yaml-cpp REQUIRED)
 add_library(slam2d_bag_core STATIC
   src/bag_scan_reader.cpp
   src/cdr.cpp
+  src/cdr_writer.cpp
   src/float_angle.cpp
+  src/mcap_bag_writer.cpp
   src/mcap_reader.cpp
   src/mcap_source.cpp
+  src/mcap_writer.cpp
   src/rosbag2_folder.cpp
   src/tf_tree.cpp
 )
@@ -29,16 +33,19 @@ if(SLAM2D_BAG_WITHOUT_ROS1)
 endif()
 
 find_package(RosbagStorage REQUIRED)
-add_library(slam2d_bag_ros1 STATIC src/ros1_bag_source.cpp)
+add_library(slam2d_bag_ros1 STATIC src/ros1_bag_source.cpp src/ros1_bag_writer.cpp)
 set_target_properties(slam2d_bag_ros1 PROPERTIES CXX_STANDARD 17)
 target_link_libraries(slam2d_bag_ros1 PRIVATE Rosbag::storage slam2d_core)
 slam2d_warnings(slam2d_bag_ros1)
 
 add_library(slam2d_bag STATIC
+  src/bag_sink.cpp
   src/bag_summary.cpp
+  src/carmen_sink.cpp
+  src/log_convert.cpp
   src/log_reader.cpp
 )
 add_library(slam2d::bag ALIAS slam2d_bag)
 target_include_directories(slam2d_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slam2d_bag PUBLIC slam2d_core PRIVATE slam2d_bag_core slam2d_bag_ros1)
+target_link_libraries(slam2d_bag PUBLIC slam2d_core PRIVATE slam2d_bag_core slam2d_bag_ros1 ZLIB::ZLIB)
 slam2d_warnings(slam2d_bag)

@@ -14,6 +14,7 @@ void RegisterSimulateCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
 void RegisterMapCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
+void RegisterConvertCommand(CLI::App& app);
 
 /// The options that pick a ROS bag's topics and frames (each empty = automatic).
 inline void AddBagOptions(CLI::App& cmd, BagReadOptions& o) {

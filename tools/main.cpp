@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   RegisterSimulateCommand(app);
 #endif
   RegisterInfoCommand(app);
+  RegisterConvertCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
