@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <variant>
@@ -26,7 +28,15 @@ class TempOutput {
   TempOutput(std::string out, bool folder) : out_(std::move(out)), folder_(folder) {
     while (out_.size() > 1 && out_.back() == '/') out_.pop_back();
     tmp_ = out_ + ".tmp." + std::to_string(::getpid());
+    fs::path parent = fs::path(out_).parent_path();
+    if (parent.empty()) parent = ".";
     std::error_code ec;
+    if (!fs::is_directory(parent, ec)) {
+      throw Error("cannot write " + out_ + ": no folder " + parent.string());
+    }
+    if (::access(parent.c_str(), W_OK) != 0) {
+      throw Error("cannot write " + out_ + ": " + parent.string() + ": " + std::strerror(errno));
+    }
     fs::remove_all(tmp_, ec);
     if (folder_ && !fs::create_directory(tmp_, ec)) {
       throw Error("cannot write " + out_ + ": cannot create " + tmp_ + ": " + ec.message());

@@ -14,6 +14,9 @@ slam2d_add_tests(slam2d_bag_tests
   test_mcap.cpp
   test_ros1_bag.cpp
   test_bag_cli.cpp
+  test_convert.cpp
+  test_convert_errors.cpp
+  test_convert_units.cpp
 )
 target_include_directories(slam2d_bag_tests PRIVATE ${PROJECT_SOURCE_DIR}/bag/src)
 find_package(nlohmann_json REQUIRED)

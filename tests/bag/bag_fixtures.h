@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -57,6 +60,35 @@ inline bool RunMcapFixture(const std::string& args) {
                           "/node_modules node " + SLAM2D_BAG_FIXTURES +
                           "/mcap_fixture/carmen_to_mcap.js " + args + " > /dev/null";
   return std::system(cmd.c_str()) == 0;
+}
+
+/// What a checker script printed (stdout and stderr) and its exit status.
+struct CheckerResult {
+  int code = -1;
+  std::string output;
+};
+
+inline CheckerResult RunCommand(const std::string& cmd) {
+  CheckerResult r;
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// Runs a checker of tests/bag with Debian's python3 (where python3-rosbag lives).
+inline CheckerResult RunPythonChecker(const std::string& script_and_args) {
+  return RunCommand(std::string(SLAM2D_DEBIAN_PYTHON) + " " + SLAM2D_BAG_FIXTURES + "/" +
+                    script_and_args);
+}
+
+/// Runs tests/bag/mcap_fixture/check_mcap.js with node and the fixture's npm packages.
+inline CheckerResult RunMcapChecker(const std::string& args) {
+  return RunCommand("NODE_PATH=" + std::string(SLAM2D_MCAP_FIXTURE_DIR) + "/node_modules node " +
+                    SLAM2D_BAG_FIXTURES + "/mcap_fixture/check_mcap.js " + args);
 }
 
 }  // namespace slam2d::testing
