@@ -28,7 +28,8 @@ RosTime StampFromSeconds(double t, const std::string& name) {
   RosTime out;
   out.sec = std::stoll(s.substr(0, dot));
   if (dot != std::string::npos) {
-    out.nsec = static_cast<std::uint32_t>(std::stoul((s.substr(dot + 1) + "000000000").substr(0, 9)));
+    out.nsec =
+        static_cast<std::uint32_t>(std::stoul((s.substr(dot + 1) + "000000000").substr(0, 9)));
   }
   return out;
 }
@@ -83,8 +84,9 @@ class BagSink final : public RecordSink {
       sensor_ = s.sensor;
       if (counts_) counts_->first = stamp;
       const Pose2& o = s.sensor_offset;
-      writer_->WriteTf({{stamp, "base_link", "laser", PlanarTransform(o.x(), o.y(), o.theta()), true}},
-                       true, record_);
+      writer_->WriteTf(
+          {{stamp, "base_link", "laser", PlanarTransform(o.x(), o.y(), o.theta()), true}}, true,
+          record_);
       Count(kTfStaticTopic);
       started_ = true;
     } else if (s.sensor != sensor_) {

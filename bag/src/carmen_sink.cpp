@@ -47,8 +47,8 @@ class CarmenSink final : public RecordSink {
   bool Scan(const LaserScan& scan) override {
     LaserScan s = scan;
     // CARMEN has no "no reading": a non-finite one becomes the "no return" range (or 0).
-    const float none = s.max_range > 0.0 && std::isfinite(s.max_range)
-                           ? static_cast<float>(s.max_range) : 0.0f;
+    const float none =
+        s.max_range > 0.0 && std::isfinite(s.max_range) ? static_cast<float>(s.max_range) : 0.0f;
     for (float& r : s.ranges) {
       if (!std::isfinite(r)) r = none;
     }
@@ -96,10 +96,9 @@ class CarmenSink final : public RecordSink {
       out += buf;
     }
     const Pose2 laser = s.odometry * s.sensor_offset;
-    std::snprintf(buf, sizeof buf,
-                  " 0 %.6f %.6f %.6f %.6f %.6f %.6f 0 0 0 0 0 %.6f slam2d %.6f", laser.x(),
-                  laser.y(), laser.theta(), s.odometry.x(), s.odometry.y(), s.odometry.theta(),
-                  s.timestamp, s.logger_timestamp);
+    std::snprintf(buf, sizeof buf, " 0 %.6f %.6f %.6f %.6f %.6f %.6f 0 0 0 0 0 %.6f slam2d %.6f",
+                  laser.x(), laser.y(), laser.theta(), s.odometry.x(), s.odometry.y(),
+                  s.odometry.theta(), s.timestamp, s.logger_timestamp);
     return out + buf;
   }
   void Line(const std::string& line) {

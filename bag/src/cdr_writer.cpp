@@ -73,7 +73,7 @@ std::string EncodeOdometry(const OdometryMessage& o) {
   PutHeader(w, o.stamp, o.frame_id);
   w.String(o.child_frame_id);
   PutTransform(w, o.pose);
-  w.Zeros(36);     // pose covariance
+  w.Zeros(36);      // pose covariance
   w.Zeros(6 + 36);  // twist and its covariance
   return w.Take();
 }

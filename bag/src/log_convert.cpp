@@ -70,21 +70,24 @@ std::uint64_t Nanos(bag::RosTime t) {
 void WriteRosbag2Metadata(const std::string& folder, const std::string& file,
                           const bag::BagCounts& counts, const std::string& name) {
   static const std::map<std::string, std::string> kTypes = {
-      {bag::kScanTopic, "sensor_msgs/msg/LaserScan"}, {bag::kOdomTopic, "nav_msgs/msg/Odometry"},
-      {bag::kTfTopic, "tf2_msgs/msg/TFMessage"}, {bag::kTfStaticTopic, "tf2_msgs/msg/TFMessage"}};
+      {bag::kScanTopic, "sensor_msgs/msg/LaserScan"},
+      {bag::kOdomTopic, "nav_msgs/msg/Odometry"},
+      {bag::kTfTopic, "tf2_msgs/msg/TFMessage"},
+      {bag::kTfStaticTopic, "tf2_msgs/msg/TFMessage"}};
   std::size_t total = 0;
   std::string topics;
   for (const auto& [topic, n] : counts.messages) {
     total += n;
-    topics += "    - topic_metadata:\n        name: " + topic + "\n        type: " +
-              kTypes.at(topic) + "\n        serialization_format: cdr\n" +
+    topics += "    - topic_metadata:\n        name: " + topic +
+              "\n        type: " + kTypes.at(topic) + "\n        serialization_format: cdr\n" +
               "        offered_qos_profiles: \"\"\n      message_count: " + std::to_string(n) +
               "\n";
   }
   std::ofstream out(folder + "/metadata.yaml", std::ios::binary | std::ios::trunc);
   out << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n"
-      << "  relative_file_paths:\n    - " << file << "\n  duration:\n    nanoseconds: "
-      << Nanos(counts.last) - Nanos(counts.first) << "\n  starting_time:\n"
+      << "  relative_file_paths:\n    - " << file
+      << "\n  duration:\n    nanoseconds: " << Nanos(counts.last) - Nanos(counts.first)
+      << "\n  starting_time:\n"
       << "    nanoseconds_since_epoch: " << Nanos(counts.first) << "\n  message_count: " << total
       << "\n  topics_with_message_count:\n"
       << topics << "  compression_format: \"\"\n  compression_mode: \"\"\n";
@@ -105,9 +108,8 @@ std::unique_ptr<bag::RecordSink> MakeSink(ConvertFormat format, const TempOutput
                               &counts);
     case ConvertFormat::kRosbag2:
       mcap_name = fs::path(tmp.out()).filename().string() + "_0.mcap";
-      return bag::MakeBagSink(
-          bag::CreateMcapBagWriter(tmp.path() + "/" + mcap_name, tmp.out(), c), tmp.out(),
-          &counts);
+      return bag::MakeBagSink(bag::CreateMcapBagWriter(tmp.path() + "/" + mcap_name, tmp.out(), c),
+                              tmp.out(), &counts);
     case ConvertFormat::kCarmen:
       if (!c.empty() && c != "none")
         throw Error(tmp.out() + ": a CARMEN log has no compression option (name it .gz)");
@@ -125,10 +127,14 @@ void Note(ConvertStats& stats, std::map<std::string, std::size_t>& left, const s
 
 std::string_view ToString(ConvertFormat format) {
   switch (format) {
-    case ConvertFormat::kRos1Bag: return "ros1_bag";
-    case ConvertFormat::kMcap: return "mcap";
-    case ConvertFormat::kRosbag2: return "rosbag2";
-    case ConvertFormat::kCarmen: return "carmen";
+    case ConvertFormat::kRos1Bag:
+      return "ros1_bag";
+    case ConvertFormat::kMcap:
+      return "mcap";
+    case ConvertFormat::kRosbag2:
+      return "rosbag2";
+    case ConvertFormat::kCarmen:
+      return "carmen";
   }
   return "unknown";
 }
@@ -154,12 +160,14 @@ ConvertStats ConvertLog(const std::string& in, const LogReadOptions& read, const
   TempOutput tmp(out, folder);
   stats.output = tmp.out();
   std::error_code ec;
-  if (folder && fs::exists(tmp.out(), ec) && !(fs::is_directory(tmp.out(), ec) && fs::is_empty(tmp.out(), ec))) {
+  if (folder && fs::exists(tmp.out(), ec) &&
+      !(fs::is_directory(tmp.out(), ec) && fs::is_empty(tmp.out(), ec))) {
     throw Error(tmp.out() + ": exists and is not an empty folder: remove it or name another");
   }
   bag::BagCounts counts;
   std::string mcap_name;
-  std::unique_ptr<bag::RecordSink> sink = MakeSink(stats.format, tmp, in, options, counts, mcap_name);
+  std::unique_ptr<bag::RecordSink> sink =
+      MakeSink(stats.format, tmp, in, options, counts, mcap_name);
   std::map<std::string, std::size_t> left;
   while (std::optional<CarmenRecord> r = reader.Next()) {
     if (const auto* s = std::get_if<LaserScan>(&*r)) {
@@ -169,11 +177,15 @@ ConvertStats ConvertLog(const std::string& in, const LogReadOptions& read, const
         Note(stats, left, s->sensor + " scans (a bag holds the first laser's)");
       }
     } else if (const auto* o = std::get_if<OdometryRecord>(&*r)) {
-      if (sink->Odometry(*o)) ++stats.odometry;
-      else Note(stats, left, "ODOM records (the bag's odometry is each scan's)");
+      if (sink->Odometry(*o))
+        ++stats.odometry;
+      else
+        Note(stats, left, "ODOM records (the bag's odometry is each scan's)");
     } else if (const auto* p = std::get_if<ParamRecord>(&*r)) {
-      if (sink->Param(*p)) ++stats.params;
-      else Note(stats, left, "PARAM records");
+      if (sink->Param(*p))
+        ++stats.params;
+      else
+        Note(stats, left, "PARAM records");
     } else {
       Note(stats, left, "TRUEPOS records");
     }
@@ -182,7 +194,8 @@ ConvertStats ConvertLog(const std::string& in, const LogReadOptions& read, const
   sink->Close();
   if (folder) WriteRosbag2Metadata(tmp.path(), mcap_name, counts, tmp.out());
   tmp.Commit();
-  for (const auto& [what, n] : left) stats.notes.push_back(std::to_string(n) + " " + what + " left out");
+  for (const auto& [what, n] : left)
+    stats.notes.push_back(std::to_string(n) + " " + what + " left out");
   return stats;
 }
 

@@ -75,8 +75,8 @@ class McapBagWriter final : public BagWriter {
                   "' for an MCAP file (none, lz4 or zstd)");
     }
     mcap_ = std::make_unique<McapWriter>(out_, c, "ros2");
-    const std::uint16_t scan = mcap_->AddSchema("sensor_msgs/msg/LaserScan", "ros2msg",
-                                                LaserScanDefinition());
+    const std::uint16_t scan =
+        mcap_->AddSchema("sensor_msgs/msg/LaserScan", "ros2msg", LaserScanDefinition());
     const std::uint16_t odom =
         mcap_->AddSchema("nav_msgs/msg/Odometry", "ros2msg", OdometryDefinition());
     const std::uint16_t tf = mcap_->AddSchema("tf2_msgs/msg/TFMessage", "ros2msg", TfDefinition());

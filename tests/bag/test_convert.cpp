@@ -30,12 +30,13 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
-/// The first 600 scans of the office world (4 comment lines, then ODOM + FLASER per scan).
-fs::path OfficeCut(const fs::path& dir) {
-  const fs::path log = dir / "office.clf";
+/// The first `scans` scans of a shipped world's log (4 comment lines, then ODOM + FLASER per
+/// scan).
+fs::path WorldCut(const fs::path& dir, const std::string& world, int scans = 600) {
+  const fs::path log = dir / (world + ".clf");
   const std::string cut = "gzip -dc " +
-                          slam2d::testing::SourcePath("data/office/log.clf.gz").string() +
-                          " | head -n 1204 > " + log.string();
+                          slam2d::testing::SourcePath("data/" + world + "/log.clf.gz").string() +
+                          " | head -n " + std::to_string(4 + 2 * scans) + " > " + log.string();
   EXPECT_EQ(std::system(cut.c_str()), 0);
   return log;
 }
@@ -69,13 +70,14 @@ struct Case {
   std::string out, options, summary;
 };
 
-/// Converts the office cut to each case's OUT, runs slam2d on it and converts it back to CARMEN:
+/// Converts a world's cut to each case's OUT, runs slam2d on it and converts it back to CARMEN:
 /// the trajectory is the CARMEN run's byte for byte, the scans the log's.
-void RoundTrip(const std::string& name, const std::vector<Case>& cases) {
+void RoundTrip(const std::string& name, const std::vector<Case>& cases,
+               const std::string& world = "office", int scans = 600) {
   const fs::path dir = slam2d::testing::BagTempDir(name);
-  const fs::path log = OfficeCut(dir);
-  const RunResult base = RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() +
-                                   " --no-map");
+  const fs::path log = WorldCut(dir, world, scans);
+  const RunResult base =
+      RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
   ASSERT_EQ(base.code, 0) << base.output;
   const std::string want = Slurp(dir / "carmen" / "trajectory.tum");
   ASSERT_FALSE(want.empty());
@@ -109,9 +111,15 @@ TEST(Convert, OfficeThroughARosbag2FolderAndGzippedCarmenRunsToTheCarmenTrajecto
   EXPECT_TRUE(fs::exists(dir / "office_bag" / "office_bag_0.mcap"));
 }
 
+TEST(Convert, CorridorAndBuildingThroughMcapAndRos1BagRunToTheirCarmenTrajectories) {
+  RoundTrip("convert_corridor", {{"corridor.mcap", " --compression lz4", "400 scans (mcap"}},
+            "corridor", 400);
+  RoundTrip("convert_building", {{"building.bag", "", "400 scans (ros1_bag"}}, "building", 400);
+}
+
 TEST(Convert, CarmenToCarmenKeepsEveryRecord) {
   const fs::path dir = slam2d::testing::BagTempDir("convert_carmen");
-  const fs::path log = OfficeCut(dir);
+  const fs::path log = WorldCut(dir, "office");
   const RunResult r = RunSlam2d("convert " + log.string() + " " + (dir / "copy.log").string());
   ASSERT_EQ(r.code, 0) << r.output;
   // The records are the log's lines (the simulator wrote them as the CARMEN writer does);
@@ -131,7 +139,7 @@ TEST(Convert, CarmenToCarmenKeepsEveryRecord) {
 
 TEST(Convert, Python3RosbagReadsTheBagAsTheLogSays) {
   const fs::path dir = slam2d::testing::BagTempDir("convert_rosbag");
-  const fs::path log = OfficeCut(dir);
+  const fs::path log = WorldCut(dir, "office");
   const fs::path bag = dir / "office.bag";
   const RunResult r =
       RunSlam2d("convert " + log.string() + " " + bag.string() + " --compression bz2");
@@ -149,9 +157,10 @@ TEST(Convert, Python3RosbagReadsTheBagAsTheLogSays) {
 TEST(Convert, McapCoreReadsTheMcapAndTheRosbag2FolderAsTheLogSays) {
   SLAM2D_REQUIRE_MCAP_FIXTURE();
   const fs::path dir = slam2d::testing::BagTempDir("convert_mcap");
-  const fs::path log = OfficeCut(dir);
+  const fs::path log = WorldCut(dir, "office");
   const fs::path mcap = dir / "office.mcap", folder = dir / "office_bag";
-  ASSERT_EQ(RunSlam2d("convert " + log.string() + " " + mcap.string() + " --compression lz4").code, 0);
+  ASSERT_EQ(RunSlam2d("convert " + log.string() + " " + mcap.string() + " --compression lz4").code,
+            0);
   ASSERT_EQ(RunSlam2d("convert " + log.string() + " " + folder.string() + " --rosbag2").code, 0);
   for (const fs::path& p : {mcap, folder}) {
     const auto check = slam2d::testing::RunMcapChecker(log.string() + " " + p.string());

@@ -37,11 +37,11 @@ struct ConvertOptions {
 
 struct ConvertStats {
   ConvertFormat format = ConvertFormat::kCarmen;
-  std::string output;       ///< the file or folder written
-  std::size_t scans = 0;    ///< laser scans written
-  std::size_t odometry = 0; ///< ODOM records written (CARMEN output)
-  std::size_t params = 0;   ///< PARAM records written (CARMEN output)
-  std::size_t left_out = 0; ///< records the output cannot hold (see notes)
+  std::string output;              ///< the file or folder written
+  std::size_t scans = 0;           ///< laser scans written
+  std::size_t odometry = 0;        ///< ODOM records written (CARMEN output)
+  std::size_t params = 0;          ///< PARAM records written (CARMEN output)
+  std::size_t left_out = 0;        ///< records the output cannot hold (see notes)
   std::vector<std::string> notes;  ///< what was left out, and why
 };
 
