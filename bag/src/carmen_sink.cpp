@@ -85,18 +85,20 @@ class CarmenSink final : public RecordSink {
  private:
   /// ROBOTLASER1 laser_type start_angle fov resolution max_range accuracy remission_mode n
   /// r_1..r_n 0 laser_x laser_y laser_theta robot_x robot_y robot_theta tv rv forward_safety
-  /// side_safety turn_axis ipc_timestamp ipc_hostname logger_timestamp.
+  /// side_safety turn_axis ipc_timestamp ipc_hostname logger_timestamp. Angles and the laser
+  /// pose with all their digits: the reader derives the sensor offset from the two poses.
   static std::string FormatRobotLaser(const LaserScan& s) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "ROBOTLASER1 0 %.17g %.17g %.17g %.17g 0.01 0 %zu", s.angle_min,
-                  s.fieldOfView(), s.angle_increment, s.max_range, s.ranges.size());
+                  s.fieldOfView(), s.angle_increment,
+                  std::isfinite(s.max_range) ? s.max_range : 0.0, s.ranges.size());
     std::string out = buf;
     for (float r : s.ranges) {
       std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(r));
       out += buf;
     }
     const Pose2 laser = s.odometry * s.sensor_offset;
-    std::snprintf(buf, sizeof buf, " 0 %.6f %.6f %.6f %.6f %.6f %.6f 0 0 0 0 0 %.6f slam2d %.6f",
+    std::snprintf(buf, sizeof buf, " 0 %.17g %.17g %.17g %.6f %.6f %.6f 0 0 0 0 0 %.6f slam2d %.6f",
                   laser.x(), laser.y(), laser.theta(), s.odometry.x(), s.odometry.y(),
                   s.odometry.theta(), s.timestamp, s.logger_timestamp);
     return out + buf;
