@@ -196,6 +196,11 @@ ConvertStats ConvertLog(const std::string& in, const LogReadOptions& read, const
   tmp.Commit();
   for (const auto& [what, n] : left)
     stats.notes.push_back(std::to_string(n) + " " + what + " left out");
+  if (reader.skippedScans() != 0) {
+    stats.notes.push_back(std::to_string(reader.skippedScans()) + " scans of " + in +
+                          " skipped by its reader:");
+    for (const std::string& w : reader.warnings()) stats.notes.push_back("  " + w);
+  }
   return stats;
 }
 
