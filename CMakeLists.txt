@@ -57,6 +57,9 @@ if(SLAM2D_BUILD_PYTHON AND "pipeline" IN_LIST SLAM2D_MODULES AND "config" IN_LIS
   add_subdirectory(python)
 endif()
 if(SLAM2D_INSTALL)
+  # `cmake --install` and cpack install what is built; they never build (a test packages the
+  # build tree while other tests run its programs).
+  set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
   include(Slam2dPackage)
 endif()
 

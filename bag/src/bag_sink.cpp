@@ -93,12 +93,16 @@ class BagSink final : public RecordSink {
       return false;
     }
     if (Before(record_, stamp)) record_ = stamp;
-    const Transform3 odom = PlanarTransform(s.odometry.x(), s.odometry.y(), s.odometry.theta());
-    writer_->WriteOdometry({stamp, "odom", "base_link", odom}, record_);
-    writer_->WriteTf({{stamp, "odom", "base_link", odom, false}}, false, record_);
+    // A scan without odometry gets none: a bag without it is read back so.
+    if (s.has_odometry) {
+      const Transform3 odom =
+          PlanarTransform(s.odometry.x(), s.odometry.y(), s.odometry.theta());
+      writer_->WriteOdometry({stamp, "odom", "base_link", odom}, record_);
+      writer_->WriteTf({{stamp, "odom", "base_link", odom, false}}, false, record_);
+      Count(kOdomTopic);
+      Count(kTfTopic);
+    }
     writer_->WriteScan(Message(s, stamp), record_);
-    Count(kOdomTopic);
-    Count(kTfTopic);
     Count(kScanTopic);
     if (counts_) counts_->last = record_;
     return true;

@@ -53,6 +53,7 @@ class CarmenSink final : public RecordSink {
       if (!std::isfinite(r)) r = none;
     }
     const Pose2& o = s.sensor_offset;
+    if (!s.has_odometry) return RawLaser(s);
     if (HasFlaserAngles(s) && o.y() == 0.0 && o.theta() == 0.0 &&
         (o.x() == 0.0 || o.x() == front_offset_)) {
       Line(FormatFlaser(s));
@@ -102,6 +103,36 @@ class CarmenSink final : public RecordSink {
                   laser.x(), laser.y(), laser.theta(), s.odometry.x(), s.odometry.y(),
                   s.odometry.theta(), s.timestamp, s.logger_timestamp);
     return out + buf;
+  }
+  /// A scan without odometry: RAWLASER1, which holds no pose (the reader marks it so); its
+  /// forward laser offset said by a PARAM line before it.
+  bool RawLaser(const LaserScan& s) {
+    const Pose2& o = s.sensor_offset;
+    if (o.y() != 0.0 || o.theta() != 0.0) {
+      char where[64];
+      std::snprintf(where, sizeof where, "%.6f", s.timestamp);
+      throw Error("cannot write " + name_ + ": the scan at " + where +
+                  " s has no odometry, and CARMEN's RAWLASER1 holds only a forward laser offset, "
+                  "not this one's sideways or turned offset");
+    }
+    if (o.x() != front_offset_) Param({"robot_frontlaser_offset", FormatNumber(o.x())});
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "RAWLASER1 0 %.17g %.17g %.17g %.17g 0.01 0 %zu", s.angle_min,
+                  s.fieldOfView(), s.angle_increment,
+                  std::isfinite(s.max_range) ? s.max_range : 0.0, s.ranges.size());
+    std::string out = buf;
+    for (float r : s.ranges) {
+      std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(r));
+      out += buf;
+    }
+    std::snprintf(buf, sizeof buf, " 0 %.6f slam2d %.6f", s.timestamp, s.logger_timestamp);
+    Line(out + buf);
+    return true;
+  }
+  static std::string FormatNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
   }
   void Line(const std::string& line) {
     if (gz_ != nullptr) {

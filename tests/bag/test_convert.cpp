@@ -117,6 +117,34 @@ TEST(Convert, CorridorAndBuildingThroughMcapAndRos1BagRunToTheirCarmenTrajectori
   RoundTrip("convert_building", {{"building.bag", "", "400 scans (ros1_bag"}}, "building", 400);
 }
 
+TEST(Convert, ALogWithoutOdometryStaysWithoutIt) {
+  const fs::path dir = slam2d::testing::BagTempDir("convert_no_odom");
+  const fs::path bag = dir / "office.bag";
+  SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " +
+                       slam2d::testing::SourcePath("data/office/log.clf.gz").string() + " " +
+                       bag.string() + " --max-scans 300 --no-odometry");
+  const RunResult direct = RunSlam2d("run " + bag.string() + " -o " + (dir / "bag").string() +
+                                     " --no-map");
+  ASSERT_EQ(direct.code, 0) << direct.output;
+  const std::string want = Slurp(dir / "bag" / "trajectory.tum");
+  // To CARMEN as RAWLASER1 (no pose, no ODOM) and to MCAP without /odom or /tf, and back.
+  for (const char* out : {"office.clf", "office.mcap"}) {
+    const RunResult c = RunSlam2d("convert " + bag.string() + " " + (dir / out).string());
+    ASSERT_EQ(c.code, 0) << c.output;
+    const RunResult r = RunSlam2d("run " + (dir / out).string() + " -o " +
+                                  (dir / (std::string("run_") + out)).string() + " --no-map");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(Slurp(dir / (std::string("run_") + out) / "trajectory.tum") == want) << out;
+  }
+  const std::vector<slam2d::LaserScan> scans = Scans(dir / "office.clf");
+  ASSERT_EQ(scans.size(), 300u);
+  for (const slam2d::LaserScan& s : scans) {
+    ASSERT_FALSE(s.has_odometry);
+    ASSERT_EQ(s.sensor, "RAWLASER1");
+  }
+  EXPECT_EQ(Slurp(dir / "office.clf").find("ODOM "), std::string::npos);
+}
+
 TEST(Convert, CarmenToCarmenKeepsEveryRecord) {
   const fs::path dir = slam2d::testing::BagTempDir("convert_carmen");
   const fs::path log = WorldCut(dir, "office");

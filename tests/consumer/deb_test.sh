@@ -62,7 +62,7 @@ done
 py="python3-slam2d_${version}_amd64.deb"
 if [ -f "$work/$py" ]; then
   has "$py" usr/lib/python3/dist-packages/slam2d/__init__.py
-  dpkg-deb -c "$work/$py" | grep -qE 'usr/lib/python3/dist-packages/slam2d/_slam2d\..*\.so$' ||
+  dpkg-deb -c "$work/$py" | grep -E 'usr/lib/python3/dist-packages/slam2d/_slam2d\..*\.so$' >/dev/null ||
     fail "$py lacks the compiled module"
   [[ "$(field "$py" Depends)" == *python3-numpy* ]] || fail "$py Depends lacks python3-numpy"
 fi

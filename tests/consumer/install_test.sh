@@ -41,7 +41,7 @@ done
 if ldd "$work/consumer/slam2d_consumer" | grep -F "$build/"; then
   echo "install_test: slam2d_consumer loads libraries from the build tree"; exit 1
 fi
-ldd "$work/consumer/slam2d_consumer" | grep -q "$prefix/lib/libslam2d_pipeline.so" ||
+ldd "$work/consumer/slam2d_consumer" | grep -F "$prefix/lib/libslam2d_pipeline.so" >/dev/null ||
   { echo "install_test: slam2d_consumer does not load the prefix's libslam2d_pipeline.so"; exit 1; }
 
 # pkg-config consumer (shared libraries; the prefix's lib folder as run path).
