@@ -47,7 +47,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 
 # Every library by default; a developer may build a subset, e.g. -DSLAM2D_MODULES="core;bag;eval;tools".
-set(SLAM2D_MODULES core bag eval frontend backend sim pipeline config tools CACHE STRING "Folders to build")
+set(SLAM2D_MODULES core bag eval frontend backend sim session pipeline config tools CACHE STRING "Folders to build")
 foreach(module ${SLAM2D_MODULES})
   add_subdirectory(${module})
 endforeach()

@@ -35,7 +35,7 @@ install(FILES ${PROJECT_BINARY_DIR}/slam2dConfig.cmake ${PROJECT_BINARY_DIR}/sla
 # pkg-config: the libraries in link order (users first); the static ones' own dependencies in
 # Requires.private / Libs.private for `pkg-config --static`.
 set(SLAM2D_PC_LIBS "")
-foreach(name config pipeline backend frontend bag eval sim core)
+foreach(name config pipeline session backend frontend bag eval sim core)
   if(TARGET slam2d_${name})
     string(APPEND SLAM2D_PC_LIBS " -lslam2d_${name}")
   endif()

@@ -24,6 +24,7 @@
 #include "slam2d/core/line_reader.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/slam_pipeline.h"
+#include "slam2d/session/session_io.h"
 #include "verbose_observer.h"
 
 namespace slam2d::tools {
@@ -132,6 +133,7 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
       continue;
     }
     clock.Add(scan->timestamp);
+    if (!report.laser) report.laser = GeometryOf(*scan);
     pipeline.AddScan(*scan);
     if (!a.no_map) scans.push_back(std::move(*scan));
     bar.Update(pipeline.stats().scans, "loops " + std::to_string(pipeline.stats().loop_closures));
@@ -173,6 +175,17 @@ double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// session.slam2d: the keyframes, the graph, the configuration and the laser, for localize.
+void WriteSessionFile(const RunArgs& a, const PipelineConfig& config, const SlamPipeline& pipeline,
+                      const RunReport& report) {
+  Session session = pipeline.MakeSession();
+  session.laser = report.laser.value_or(LaserGeometry{});
+  std::ostringstream yaml;
+  PrintPipelineConfig(yaml, config);
+  session.config_yaml = yaml.str();
+  WriteSession((std::filesystem::path(a.out) / "session.slam2d").string(), session);
+}
+
 void PrintSummary(const RunArgs& a, const PipelineStats& s, const RunReport& r) {
   if (Output().quiet) {
     for (const auto& w : RunWarnings(s, r)) std::cerr << "slam2d run: warning: " << w << "\n";
@@ -191,7 +204,7 @@ void PrintSummary(const RunArgs& a, const PipelineStats& s, const RunReport& r) 
             << std::fixed << std::setprecision(2) << r.wall_s << " s (" << speed.str() << "), peak "
             << std::setprecision(0) << r.peak_memory_mb << " MB"
             << (r.partial ? ", PARTIAL (interrupted)" : "") << "\n"
-            << "  outputs in " << a.out << ": trajectory.tum graph.g2o keyframes.tum"
+            << "  outputs in " << a.out << ": trajectory.tum graph.g2o keyframes.tum session.slam2d"
             << (a.no_map ? "" : " map.pgm map.yaml map.png") << " report.json\n";
   for (const auto& w : RunWarnings(s, r)) std::cout << "  warning: " << w << "\n";
 }
@@ -232,6 +245,7 @@ void Run(const RunArgs& a) {
   pipeline.Finish();
 
   report.map_s = WriteEstimates(a, config, pipeline, scans);
+  WriteSessionFile(a, config, pipeline, report);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.peak_memory_mb = PeakMemoryMb();
   if (config.map_consistency.enabled) {

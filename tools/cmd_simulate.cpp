@@ -25,6 +25,7 @@ struct SimulateArgs {
   bool list = false;
   double fov_deg = 180.0;
   std::vector<double> follower;  ///< x, y of a person walking with the robot (sensor frame)
+  std::size_t start_index = 0;   ///< the tour starts at this waypoint (0 = the world's start)
   sim::SimulationOptions options;
 };
 
@@ -68,6 +69,7 @@ void RunSimulate(const SimulateArgs& a) {
   }
   const std::string name =
       world.name.empty() ? std::filesystem::path(a.world).stem().string() : world.name;
+  world = TourFrom(world, a.start_index);
 
   const auto t0 = std::chrono::steady_clock::now();
   const SimulationResult result = Simulate(world, o);
@@ -75,6 +77,12 @@ void RunSimulate(const SimulateArgs& a) {
   OutputOptions out;
   out.gzip = !a.no_gzip;
   out.header_comment = DescribeSimulation(name, o);
+  if (a.start_index != 0) out.header_comment += " start_index=" + std::to_string(a.start_index);
+  if (o.start_time != SimulationOptions{}.start_time) {
+    char t[64];
+    std::snprintf(t, sizeof t, " start_time=%.6f", o.start_time);
+    out.header_comment += t;
+  }
   WriteSimulation(a.out, world, result, o, out);
   const auto t2 = std::chrono::steady_clock::now();
   if (Output().quiet) return;
@@ -116,6 +124,11 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--max-scans", o.max_scans, "stop after this many scans (0 = whole tour)")
       ->capture_default_str();
   cmd->add_flag("--no-gzip", args->no_gzip, "write log.clf instead of log.clf.gz");
+  cmd->add_option("--start-index", args->start_index,
+                  "start the tour at this waypoint, facing the next (0 = the world's start)")
+      ->capture_default_str();
+  cmd->add_option("--start-time", o.start_time, "ipc timestamp of the first scan, s")
+      ->capture_default_str();
   // Robot.
   cmd->add_option("--rate", o.motion.rate_hz, "lidar and odometry rate, Hz")->capture_default_str();
   cmd->add_option("--speed", o.motion.max_speed, "maximum speed, m/s")->capture_default_str();

@@ -15,6 +15,7 @@ void RegisterEvalCommand(CLI::App& app);
 void RegisterMapCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterConvertCommand(CLI::App& app);
+void RegisterLocalizeCommand(CLI::App& app);
 
 /// The options that pick a ROS bag's topics and frames (each empty = the config's, else
 /// automatic).

@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
 #ifdef SLAM2D_HAVE_CMD_RUN
   RegisterRunCommand(app);
 #endif
+#ifdef SLAM2D_HAVE_CMD_LOCALIZE
+  RegisterLocalizeCommand(app);
+#endif
 #ifdef SLAM2D_HAVE_CMD_OPTIMIZE
   RegisterOptimizeCommand(app);
 #endif

@@ -78,6 +78,7 @@ struct RunReport {
   /// The pipeline's check of the map (none when switched off), with its keyframes' stamps.
   const MapConsistency* map_consistency = nullptr;
   std::vector<double> keyframe_stamps;
+  std::optional<LaserGeometry> laser;  ///< the first scan's, for the session file
 };
 
 /// The pipeline's warnings, the command's and the map check's.

@@ -301,4 +301,18 @@ std::size_t SlamPipeline::keyframe_scan_index(std::size_t node_index) const {
   return impl_->graph[node_index].scan_index;
 }
 
+Session SlamPipeline::MakeSession() const {
+  const pipeline::KeyframeGraph& g = impl_->graph;
+  Session s;
+  s.keyframes.reserve(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    const pipeline::Keyframe& f = g[k];
+    s.keyframes.push_back({f.id, f.scan_index, f.timestamp, g.pose(k), f.path_distance, f.points,
+                           f.moved_points, f.view, f.edge_cov});
+  }
+  s.edges = g.graph().edges();
+  s.fixed = g.graph().fixed();
+  return s;
+}
+
 }  // namespace slam2d

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 #include "slam2d/core/error.h"
 
@@ -201,6 +202,27 @@ void ValidateWorld(const World& world, const std::string& file, const WorldCheck
     }
     prev = w;
   }
+}
+
+World TourFrom(const World& world, std::size_t index) {
+  if (index == 0) return world;
+  const std::vector<Eigen::Vector2d>& w = world.waypoints;
+  if (index >= w.size()) {
+    throw Error("the tour has " + std::to_string(w.size()) + " waypoints: no waypoint " +
+                std::to_string(index) + " to start at");
+  }
+  World out = world;
+  const Eigen::Vector2d ahead = w[(index + 1) % w.size()] - w[index];
+  out.start = Pose2(w[index], ahead.norm() > 0.0 ? std::atan2(ahead.y(), ahead.x()) : 0.0);
+  out.waypoints.assign(w.begin() + static_cast<std::ptrdiff_t>(index) + 1, w.end());
+  if ((w.back() - world.start.translation()).norm() > 1e-9) {
+    out.waypoints.push_back(world.start.translation());
+  }
+  out.waypoints.insert(out.waypoints.end(), w.begin(),
+                       w.begin() + static_cast<std::ptrdiff_t>(index) + 1);
+  out.waypoint_lines.assign(out.waypoints.size(), 0);
+  ValidateWorld(out, "<" + world.name + " from waypoint " + std::to_string(index) + ">");
+  return out;
 }
 
 }  // namespace slam2d::sim

@@ -12,6 +12,7 @@
 #include "slam2d/pipeline/pipeline_config.h"
 #include "slam2d/pipeline/pipeline_observer.h"
 #include "slam2d/pipeline/pipeline_stats.h"
+#include "slam2d/session/session.h"
 
 namespace slam2d {
 
@@ -56,6 +57,9 @@ class SlamPipeline {
   const MapConsistency& map_consistency() const;
   /// Keyframe scans' points in their robot frame, by node index (for maps of keyframes only).
   std::size_t keyframe_scan_index(std::size_t node_index) const;
+  /// The keyframes (optimised poses, points, views) and the graph's edges as a Session; the
+  /// caller adds the laser geometry and the configuration's text.
+  Session MakeSession() const;
 
  private:
   struct Impl;

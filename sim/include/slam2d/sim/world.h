@@ -80,6 +80,13 @@ struct WorldCheckOptions {
 void ValidateWorld(const World& world, const std::string& file,
                    const WorldCheckOptions& options = {});
 
+/// The world with its tour started at waypoint `index` instead (another start pose on the same
+/// tour): the robot starts there facing the next waypoint, drives to the tour's end, back to
+/// the original start (when the tour does not end there) and on through the waypoints up to
+/// `index`. Index 0 returns the world unchanged. Throws Error when `index` is not a waypoint
+/// and ParseError (ValidateWorld) when a new leg crosses a wall.
+World TourFrom(const World& world, std::size_t index);
+
 /// True when segments [p1, p2] and [q1, q2] intersect or touch.
 bool SegmentsIntersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
                        const Eigen::Vector2d& q1, const Eigen::Vector2d& q2);

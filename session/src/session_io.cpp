@@ -1,0 +1,305 @@
+// SPDX-License-Identifier: MIT
+// The session file: header, then checksummed sections (docs/session.md).
+#include "slam2d/session/session_io.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+
+#include "slam2d/core/atomic_file.h"
+#include "slam2d/core/error.h"
+
+namespace slam2d {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "the session format is little-endian");
+
+constexpr std::array<char, 8> kMagic = {'S', 'L', 'A', 'M', '2', 'D', 'S', 'N'};
+constexpr std::size_t kHeaderSize = 20;  // magic, version, section count, header CRC
+constexpr const char* kSectionTags[] = {"LASR", "CONF", "KEYF", "EDGE", "FIXD"};
+
+std::uint32_t Crc32(const char* data, std::size_t size) {
+  return static_cast<std::uint32_t>(
+      crc32(0L, reinterpret_cast<const Bytef*>(data), static_cast<uInt>(size)));
+}
+
+/// Appends little-endian values.
+class Writer {
+ public:
+  template <typename T>
+  void Put(T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out_.append(b, sizeof(T));
+  }
+  void PutPose(const Pose2& p) {
+    Put(p.x());
+    Put(p.y());
+    Put(p.theta());
+  }
+  void PutMatrix(const Eigen::Matrix3d& m) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) Put(m(r, c));
+  }
+  void PutPoints(const PointCloud2& points) {
+    Put<std::uint64_t>(points.size());
+    for (const Eigen::Vector2d& p : points) {
+      Put(p.x());
+      Put(p.y());
+    }
+  }
+  void PutBytes(const std::string& s) { out_ += s; }
+  std::string& str() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+/// Reads one section's payload; errors name the file, the byte offset and the section.
+class Reader {
+ public:
+  Reader(const std::string& file, const char* data, std::size_t size, std::size_t base,
+         std::string tag)
+      : file_(file), data_(data), size_(size), base_(base), tag_(std::move(tag)) {}
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    std::ostringstream os;
+    os << "byte " << base_ + pos_ << ", section " << tag_ << ": " << what;
+    throw ParseError(file_, 0, os.str());
+  }
+  template <typename T>
+  T Get() {
+    if (size_ - pos_ < sizeof(T)) Fail("ends inside a value (damaged section)");
+    T v;
+    std::memcpy(&v, data_ + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  /// A count of items of `item_size` bytes each that must fit in what is left.
+  std::size_t Count(std::size_t item_size) {
+    const auto n = Get<std::uint64_t>();
+    if (n > (size_ - pos_) / item_size) Fail("a count of " + std::to_string(n) + " is too large");
+    return static_cast<std::size_t>(n);
+  }
+  Pose2 GetPose() {
+    const double x = Get<double>(), y = Get<double>(), t = Get<double>();
+    return {x, y, t};
+  }
+  Eigen::Matrix3d GetMatrix() {
+    Eigen::Matrix3d m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m(r, c) = Get<double>();
+    return m;
+  }
+  PointCloud2 GetPoints() {
+    PointCloud2 points(Count(16));
+    for (Eigen::Vector2d& p : points) {
+      p.x() = Get<double>();
+      p.y() = Get<double>();
+    }
+    return points;
+  }
+  std::string Rest() {
+    std::string s(data_ + pos_, size_ - pos_);
+    pos_ = size_;
+    return s;
+  }
+  void ExpectEnd() const {
+    if (pos_ != size_) Fail(std::to_string(size_ - pos_) + " bytes left over after its content");
+  }
+
+ private:
+  const std::string& file_;
+  const char* data_;
+  std::size_t size_, base_, pos_ = 0;
+  std::string tag_;
+};
+
+void PutKeyframe(Writer& w, const SessionKeyframe& k) {
+  w.Put<std::int64_t>(k.id.value);
+  w.Put<std::uint64_t>(k.scan_index);
+  w.Put(k.timestamp);
+  w.PutPose(k.pose);
+  w.Put(k.path_distance);
+  w.PutMatrix(k.edge_cov);
+  w.PutPoints(k.points);
+  w.PutPoints(k.moved_points);
+  w.PutPose(k.view.T_robot_sensor);
+  w.Put(k.view.angle_min);
+  w.Put(k.view.angle_increment);
+  w.Put<std::uint64_t>(k.view.ranges.size());
+  for (float r : k.view.ranges) w.Put(r);
+}
+
+SessionKeyframe GetKeyframe(Reader& r) {
+  SessionKeyframe k;
+  k.id = NodeId(r.Get<std::int64_t>());
+  k.scan_index = static_cast<std::size_t>(r.Get<std::uint64_t>());
+  k.timestamp = r.Get<double>();
+  k.pose = r.GetPose();
+  k.path_distance = r.Get<double>();
+  k.edge_cov = r.GetMatrix();
+  k.points = r.GetPoints();
+  k.moved_points = r.GetPoints();
+  k.view.T_robot_sensor = r.GetPose();
+  k.view.angle_min = r.Get<double>();
+  k.view.angle_increment = r.Get<double>();
+  k.view.ranges.resize(r.Count(sizeof(float)));
+  for (float& v : k.view.ranges) v = r.Get<float>();
+  return k;
+}
+
+std::string SectionPayload(const Session& s, const std::string& tag) {
+  Writer w;
+  if (tag == "LASR") {
+    w.Put(s.laser.beams);
+    w.Put(s.laser.angle_min);
+    w.Put(s.laser.angle_increment);
+    w.Put(s.laser.max_range);
+  } else if (tag == "CONF") {
+    w.PutBytes(s.config_yaml);
+  } else if (tag == "KEYF") {
+    w.Put<std::uint64_t>(s.keyframes.size());
+    for (const SessionKeyframe& k : s.keyframes) PutKeyframe(w, k);
+  } else if (tag == "EDGE") {
+    w.Put<std::uint64_t>(s.edges.size());
+    for (const Edge& e : s.edges) {
+      w.Put<std::int64_t>(e.from.value);
+      w.Put<std::int64_t>(e.to.value);
+      w.PutPose(e.measurement);
+      w.PutMatrix(e.information);
+      w.Put<std::uint8_t>(static_cast<std::uint8_t>(e.kind));
+    }
+  } else {  // FIXD
+    w.Put<std::uint64_t>(s.fixed.size());
+    for (NodeId id : s.fixed) w.Put<std::int64_t>(id.value);
+  }
+  return std::move(w.str());
+}
+
+void ParseSection(Reader& r, const std::string& tag, Session& s) {
+  if (tag == "LASR") {
+    s.laser.beams = r.Get<std::uint32_t>();
+    s.laser.angle_min = r.Get<double>();
+    s.laser.angle_increment = r.Get<double>();
+    s.laser.max_range = r.Get<double>();
+  } else if (tag == "CONF") {
+    s.config_yaml = r.Rest();
+  } else if (tag == "KEYF") {
+    s.keyframes.resize(r.Count(8));
+    for (SessionKeyframe& k : s.keyframes) k = GetKeyframe(r);
+  } else if (tag == "EDGE") {
+    s.edges.resize(r.Count(8));
+    for (Edge& e : s.edges) {
+      e.from = NodeId(r.Get<std::int64_t>());
+      e.to = NodeId(r.Get<std::int64_t>());
+      e.measurement = r.GetPose();
+      e.information = r.GetMatrix();
+      const auto kind = r.Get<std::uint8_t>();
+      if (kind > static_cast<std::uint8_t>(EdgeKind::kLoopClosure)) {
+        r.Fail("edge kind " + std::to_string(kind) + " is unknown");
+      }
+      e.kind = static_cast<EdgeKind>(kind);
+    }
+  } else {  // FIXD
+    s.fixed.resize(r.Count(8));
+    for (NodeId& id : s.fixed) id = NodeId(r.Get<std::int64_t>());
+  }
+  r.ExpectEnd();
+}
+
+}  // namespace
+
+std::string SerializeSession(const Session& session) {
+  Writer w;
+  w.PutBytes(std::string(kMagic.begin(), kMagic.end()));
+  w.Put<std::uint32_t>(session.version);
+  w.Put<std::uint32_t>(std::size(kSectionTags));
+  w.Put<std::uint32_t>(Crc32(w.str().data(), w.str().size()));
+  for (const char* tag : kSectionTags) {
+    const std::string payload = SectionPayload(session, tag);
+    w.PutBytes(tag);
+    w.Put<std::uint64_t>(payload.size());
+    w.PutBytes(payload);
+    w.Put<std::uint32_t>(Crc32(payload.data(), payload.size()));
+  }
+  return std::move(w.str());
+}
+
+Session ParseSession(const std::string& bytes, const std::string& file) {
+  Reader header(file, bytes.data(), std::min(bytes.size(), kHeaderSize), 0, "header");
+  if (bytes.size() < kMagic.size() || std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
+    header.Fail("not a slam2d session file (its first bytes are not \"SLAM2DSN\")");
+  }
+  if (bytes.size() < kHeaderSize) header.Fail("the file ends inside its header (truncated)");
+
+  Session s;
+  std::memcpy(&s.version, bytes.data() + 8, 4);
+  std::uint32_t sections = 0, crc = 0;
+  std::memcpy(&sections, bytes.data() + 12, 4);
+  std::memcpy(&crc, bytes.data() + 16, 4);
+  if (crc != Crc32(bytes.data(), 16)) header.Fail("header checksum mismatch (damaged file)");
+  if (s.version == 0 || s.version > kSessionFormatVersion) {
+    header.Fail("format version " + std::to_string(s.version) + " (this slam2d reads versions 1 to " +
+                std::to_string(kSessionFormatVersion) + ": written by a newer slam2d?)");
+  }
+  std::set<std::string> seen;
+  std::size_t pos = kHeaderSize;
+  for (std::uint32_t i = 0; i < sections; ++i) {
+    std::ostringstream number;
+    number << '#' << i + 1;
+    Reader at(file, bytes.data() + pos, bytes.size() - pos, pos, number.str());
+    if (bytes.size() - pos < 12) at.Fail("the file ends inside a section header (truncated)");
+    const std::string tag(bytes.data() + pos, 4);
+    std::uint64_t length = 0;
+    std::memcpy(&length, bytes.data() + pos + 4, 8);
+    Reader named(file, bytes.data() + pos, bytes.size() - pos, pos, tag);
+    if (std::find(std::begin(kSectionTags), std::end(kSectionTags), tag) == std::end(kSectionTags)) {
+      named.Fail("unknown section tag (damaged file)");
+    }
+    if (!seen.insert(tag).second) named.Fail("the section appears twice");
+    if (bytes.size() - pos - 12 < 4 || length > bytes.size() - pos - 16) {
+      named.Fail("the section's " + std::to_string(length) +
+                 " bytes run past the end of the file (truncated)");
+    }
+    const char* payload = bytes.data() + pos + 12;
+    std::uint32_t stored = 0;
+    std::memcpy(&stored, payload + length, 4);
+    if (stored != Crc32(payload, static_cast<std::size_t>(length))) {
+      named.Fail("checksum mismatch (damaged file)");
+    }
+    Reader r(file, payload, static_cast<std::size_t>(length), pos + 12, tag);
+    ParseSection(r, tag, s);
+    pos += 16 + static_cast<std::size_t>(length);
+  }
+  for (const char* tag : kSectionTags) {
+    if (!seen.count(tag)) {
+      Reader(file, bytes.data(), bytes.size(), pos, tag).Fail("missing (truncated file?)");
+    }
+  }
+  if (pos != bytes.size()) {
+    Reader(file, bytes.data(), bytes.size(), pos, "end").Fail("trailing bytes after the last section");
+  }
+  return s;
+}
+
+void WriteSession(const std::string& path, const Session& session) {
+  WriteBytesAtomically(path, SerializeSession(session));
+}
+
+Session ReadSession(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the session file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(path + ": cannot read the session file");
+  return ParseSession(bytes, path);
+}
+
+}  // namespace slam2d
