@@ -21,7 +21,7 @@ function(slam2d_add_tests name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core bag eval frontend backend sim pipeline tools regression)
+foreach(dir core bag eval frontend backend sim session pipeline tools regression)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND (dir IN_LIST SLAM2D_MODULES OR dir STREQUAL "regression"))
     add_subdirectory(${dir})
   endif()
