@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `slam2d localize SESSION LOG -o OUTDIR`: localisation in a saved session's fixed map.
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -84,7 +85,7 @@ nlohmann::json PoseJson(const Pose2& p) { return {{"x", p.x()}, {"y", p.y()}, {"
 
 /// report.json: counts, events, the stretches of scans not localised, time.
 nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const Fed& fed,
-                      double wall_s) {
+                      double wall_s, double cpu_s) {
   std::size_t counts[3] = {0, 0, 0};
   nlohmann::json stretches = nlohmann::json::array();
   const std::vector<LocalizedScan>& scans = localizer.scans();
@@ -117,6 +118,9 @@ nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const F
   j["log_duration_s"] = duration;
   j["time_s"] = wall_s;
   j["real_time_factor"] = wall_s > 0 ? duration / wall_s : 0.0;
+  // On a shared machine the wall time includes waiting for a core; the CPU time does not.
+  j["cpu_s"] = cpu_s;
+  j["real_time_factor_cpu"] = cpu_s > 0 ? duration / cpu_s : 0.0;
   return j;
 }
 
@@ -133,7 +137,8 @@ void Localize(const LocalizeArgs& a) {
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json report = Report(a, localizer, fed, wall_s);
+  const double cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  const nlohmann::json report = Report(a, localizer, fed, wall_s, cpu_s);
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
   WriteTum((out / "trajectory.tum").string(), trajectory);
@@ -144,7 +149,8 @@ void Localize(const LocalizeArgs& a) {
             << " %), " << report["poor_matches"] << " poor, " << report["not_localised"]
             << " not localised, " << localizer.events().size() << " events, " << std::setprecision(2)
             << wall_s << " s (" << std::setprecision(0) << report["real_time_factor"].get<double>()
-            << "x real time)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
+            << "x real time; CPU " << std::setprecision(2) << cpu_s << " s, " << std::setprecision(0)
+            << report["real_time_factor_cpu"].get<double>() << "x)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
   if (trajectory.empty()) {
     std::cerr << "slam2d: error: no scan of " << a.log << " was localised in " << a.session
               << " (does the log overlap the map?)\n";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,11 +22,15 @@ struct Shipped {
   const char* world;
   std::uint64_t seed;
   double rate_hz;
+  std::size_t start_index = 0;  ///< --start-index
+  double start_time = 0.0;      ///< --start-time (0 = the default)
+  std::size_t max_scans = 0;    ///< --max-scans
 };
 constexpr Shipped kShipped[] = {
     {"office", "office", 1, 10.0},
     {"corridor", "corridor", 2, 10.0},
     {"building", "building", 3, 5.0},
+    {"office_b", "office", 4, 10.0, 18, 200000000.0, 1500},
 };
 
 std::string Bytes(const std::filesystem::path& p) {
@@ -53,14 +58,23 @@ TEST_P(ShippedData, RegeneratesByteForByte) {
   SimulationOptions o;
   o.seed = d.seed;
   o.motion.rate_hz = d.rate_hz;
+  o.max_scans = d.max_scans;
+  if (d.start_time > 0.0) o.start_time = d.start_time;
   const LidarOptions flaser = FlaserLidar(o.lidar.beams, o.lidar.max_range);
   o.lidar.angle_min = flaser.angle_min;
   o.lidar.angle_increment = flaser.angle_increment;
-  const World world = BuiltinWorld(d.world);
+  const World world = TourFrom(BuiltinWorld(d.world), d.start_index);
   const std::filesystem::path out = std::filesystem::temp_directory_path() /
                                     ("slam2d_shipped_" + std::to_string(::getpid()) + "_" + d.dir);
   OutputOptions output;
   output.header_comment = DescribeSimulation(world.name, o);
+  // What the command appends for a tour started elsewhere.
+  if (d.start_index != 0) output.header_comment += " start_index=" + std::to_string(d.start_index);
+  if (d.start_time > 0.0) {
+    char t[64];
+    std::snprintf(t, sizeof t, " start_time=%.6f", d.start_time);
+    output.header_comment += t;
+  }
   WriteSimulation(out.string(), world, Simulate(world, o), o, output);
   for (const char* f : {"groundtruth.tum", "relations", "groundtruth_map.pgm",
                         "groundtruth_map.yaml", "world.txt"}) {
