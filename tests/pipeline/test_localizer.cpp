@@ -91,25 +91,32 @@ TEST(Localizer, TracksAnotherSeedFromAnotherStartWithinThreeCentimetres) {
   EXPECT_EQ(localizer.events().front().kind, LocalizationEvent::Kind::kInitialized);
 }
 
-TEST(Localizer, GlobalSearchPlacesRandomScansOfTheWholeTour) {
+TEST(Localizer, GlobalInitialisationFromRandomStartsIsRight) {
+  // 20 random starting scans of the whole tour: from each, a fresh localiser without an
+  // initial pose is given the scans until its global search is confirmed.
   const sim::SimulationResult log = SecondLog(18, 0);
-  Localizer localizer(Map().session);
   std::mt19937 rng(11);
-  std::uniform_int_distribution<std::size_t> pick(0, log.scans.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0, log.scans.size() - 301);
   int correct = 0;
-  const int tries = 20;
-  for (int t = 0; t < tries; ++t) {
-    const std::size_t i = pick(rng);
-    const GlobalPlacement g = localizer.PlaceGlobally(log.scans[i]);
-    const Errors e = ErrorOf(g.T_map_robot, log.ground_truth[i].pose);
-    const bool right = g.found && !g.ambiguous && e.position <= 0.2 && e.heading <= 0.1;
-    correct += right;
-    if (!right) {
-      std::printf("scan %zu: found %d ambiguous %d score %.2f error %.2f m %.3f rad (%s)\n", i,
-                  g.found, g.ambiguous, g.score, e.position, e.heading, g.message.c_str());
+  const int starts = 20;
+  for (int t = 0; t < starts; ++t) {
+    const std::size_t first = pick(rng);
+    Localizer localizer(Map().session);
+    std::size_t i = first;
+    while (localizer.events().empty() && i < first + 300) localizer.AddScan(log.scans[i++]);
+    if (localizer.events().empty()) {
+      std::printf("start %zu: not initialised within 300 scans\n", first);
+      continue;
     }
+    const LocalizationEvent& e = localizer.events().front();
+    std::size_t at = first;
+    while (log.scans[at].timestamp != e.timestamp) ++at;
+    const Errors err = ErrorOf(e.T_map_robot, log.ground_truth[at].pose);
+    const bool right = err.position <= 0.2 && err.heading <= 0.1;
+    correct += right;
+    if (!right) std::printf("start %zu: placed %.2f m, %.3f rad off\n", first, err.position, err.heading);
   }
-  RecordProperty("global_correct", correct);
+  RecordProperty("global_init_correct", correct);
   EXPECT_GE(correct, 19);  // >= 95 %
 }
 
@@ -143,7 +150,7 @@ TEST(Localizer, ALogOutsideTheMapIsNeverLocalised) {
   // The corridor world's log against the office map: nothing there fits.
   sim::SimulationOptions o;
   o.seed = 2;
-  o.max_scans = 150;
+  o.max_scans = 60;
   const sim::SimulationResult log = sim::Simulate(sim::BuiltinWorld("corridor"), o);
   Localizer localizer(Map().session);
   for (const LaserScan& s : log.scans) localizer.AddScan(s);

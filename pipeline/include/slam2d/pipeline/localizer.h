@@ -32,9 +32,11 @@ struct LocalizerOptions {
   /// and searched for globally again (kidnapped, or the map does not cover where it is).
   int lost_after = 10;
   /// Global search: the correlative matcher over the whole map at every heading.
-  LikelihoodGridOptions global_grid{.resolution = 0.1, .sigma = 0.15, .levels = 7,
+  LikelihoodGridOptions global_grid{.resolution = 0.1, .sigma = 0.1, .levels = 6,
                                     .max_extent = 400.0};
-  double global_angular_step = 0.5 * std::numbers::pi / 180.0;  ///< rad
+  /// rad; ICP refines the placement found, so a coarse step serves (40 ms per search on the
+  /// office, against 80 ms at 0.5 deg, with the same placements)
+  double global_angular_step = 1.0 * std::numbers::pi / 180.0;
   double global_min_score = 0.45;  ///< a best placement scoring less is no placement
   /// A placement with another beyond this distance (m) scoring ambiguity_ratio of it is
   /// ambiguous (a row of identical rooms): the search waits for a later scan.
@@ -42,8 +44,9 @@ struct LocalizerOptions {
   double ambiguity_ratio = 0.92;
   /// Good matches in a row, from a global placement on, that confirm it.
   int confirm_scans = 3;
-  /// While lost, the global search runs on every this-many-th scan (bounds its cost).
-  int search_every = 1;
+  /// While searching, the global search runs on every this-many-th scan (bounds its cost on
+  /// a log that leaves the map; a corridor's scans stay ambiguous for a while anyway).
+  int search_every = 5;
 };
 
 /// What happened to one scan.
