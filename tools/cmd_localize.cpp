@@ -42,7 +42,14 @@ Pose2 ParsePose(const std::string& text) {
 struct Fed {
   std::size_t scans = 0;
   double first = 0.0, last = 0.0;
+  double localize_cpu_s = 0.0;  ///< CPU time in the localiser alone (no log reading)
 };
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /// Gives the log's scans to the localiser; the first scan's laser must match the session's.
 Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localizer) {
@@ -67,7 +74,9 @@ Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localize
       fed.first = scan->timestamp;
     }
     fed.last = scan->timestamp;
+    const double cpu0 = ThreadCpuSeconds();
     localizer.AddScan(*scan);
+    fed.localize_cpu_s += ThreadCpuSeconds() - cpu0;
     ++fed.scans;
     bar.Update(fed.scans, "searches " + std::to_string(localizer.global_searches()));
     const auto now = std::chrono::steady_clock::now();
@@ -121,6 +130,8 @@ nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const F
   // On a shared machine the wall time includes waiting for a core; the CPU time does not.
   j["cpu_s"] = cpu_s;
   j["real_time_factor_cpu"] = cpu_s > 0 ? duration / cpu_s : 0.0;
+  j["localizer_cpu_s"] = fed.localize_cpu_s;
+  j["real_time_factor_localizer"] = fed.localize_cpu_s > 0 ? duration / fed.localize_cpu_s : 0.0;
   return j;
 }
 
@@ -150,7 +161,8 @@ void Localize(const LocalizeArgs& a) {
             << " not localised, " << localizer.events().size() << " events, " << std::setprecision(2)
             << wall_s << " s (" << std::setprecision(0) << report["real_time_factor"].get<double>()
             << "x real time; CPU " << std::setprecision(2) << cpu_s << " s, " << std::setprecision(0)
-            << report["real_time_factor_cpu"].get<double>() << "x)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
+            << report["real_time_factor_cpu"].get<double>() << "x, of which the localiser "
+            << std::setprecision(2) << fed.localize_cpu_s << " s)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
   if (trajectory.empty()) {
     std::cerr << "slam2d: error: no scan of " << a.log << " was localised in " << a.session
               << " (does the log overlap the map?)\n";

@@ -36,7 +36,7 @@ struct OfficeMap {
       k.scan_index = i;
       k.timestamp = run.scans[i].timestamp;
       k.pose = T_map_robot;
-      k.points = Preprocess(run.scans[i], LocalizerOptions{}.preprocess);
+      k.points = Preprocess(run.scans[i], PipelineConfig{}.preprocess);  // as slam2d run's
       session.keyframes.push_back(std::move(k));
       last = T_map_robot;
     }

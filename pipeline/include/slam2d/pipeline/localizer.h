@@ -19,11 +19,21 @@
 
 namespace slam2d {
 
-/// The localiser's parameters. Preprocessing and scan matching default to the mapping
-/// pipeline's (PipelineConfig), so a scan is filtered as the map's scans were.
+/// Tracking's ICP (PipelineConfig::tracking_icp) with a narrower first gate and fewer
+/// iterations: against a fixed map the prediction is rarely more than a few cm off.
+inline IcpOptions LocalizationIcp() {
+  IcpOptions o = PipelineConfig{}.tracking_icp;
+  o.max_correspondence_distance = 0.3;
+  o.max_iterations = 15;
+  o.point_to_line_iterations = 5;
+  return o;
+}
+
+/// The localiser's parameters. Preprocessing and scan matching derive from the mapping
+/// pipeline's (PipelineConfig).
 struct LocalizerOptions {
   PreprocessOptions preprocess = PipelineConfig{}.preprocess;
-  IcpOptions icp = PipelineConfig{}.tracking_icp;
+  IcpOptions icp = LocalizationIcp();
   double map_voxel_size = 0.05;  ///< m; the keyframes' points are merged on this grid
   /// A match is good when its inliers reach this fraction of the scan's points...
   double min_inlier_ratio = 0.6;
