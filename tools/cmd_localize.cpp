@@ -58,7 +58,7 @@ Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localize
   o.carmen.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
   o.bag = a.bag;
   LogReader reader(a.log, o);
-  ProgressBar bar("slam2d localize", reader.carmen() ? 0 : reader.scanMessages());
+  ProgressBar bar("slam2d localize", !Output().quiet, reader.carmen() ? 0 : reader.scanMessages());
   Fed fed;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
@@ -68,8 +68,8 @@ Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localize
     if (fed.scans == 0) {
       const std::string differs = GeometryMismatch(session.laser, GeometryOf(*scan));
       if (!differs.empty()) {
-        throw Error(a.log + ": its laser differs from the one " + a.session + " was mapped with: " +
-                    differs);
+        throw Error(a.log + ": its laser differs from the one " + a.session +
+                    " was mapped with: " + differs);
       }
       fed.first = scan->timestamp;
     }
@@ -80,7 +80,8 @@ Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localize
     ++fed.scans;
     bar.Update(fed.scans, "searches " + std::to_string(localizer.global_searches()));
     const auto now = std::chrono::steady_clock::now();
-    if (!bar.tty() && now - last_print > std::chrono::seconds(5)) {  // long logs, no terminal
+    if (!bar.tty() && !Output().quiet &&
+        now - last_print > std::chrono::seconds(5)) {  // long logs, no terminal
       std::cerr << "slam2d localize: " << fed.scans << " scans\n";
       last_print = now;
     }
@@ -90,7 +91,9 @@ Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localize
   return fed;
 }
 
-nlohmann::json PoseJson(const Pose2& p) { return {{"x", p.x()}, {"y", p.y()}, {"theta", p.theta()}}; }
+nlohmann::json PoseJson(const Pose2& p) {
+  return {{"x", p.x()}, {"y", p.y()}, {"theta", p.theta()}};
+}
 
 /// report.json: counts, events, the stretches of scans not localised, time.
 nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const Fed& fed,
@@ -109,7 +112,8 @@ nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const F
   }
   nlohmann::json events = nlohmann::json::array();
   for (const LocalizationEvent& e : localizer.events()) {
-    events.push_back({{"event", ToString(e.kind)}, {"stamp", e.timestamp}, {"pose", PoseJson(e.T_map_robot)}});
+    events.push_back(
+        {{"event", ToString(e.kind)}, {"stamp", e.timestamp}, {"pose", PoseJson(e.T_map_robot)}});
   }
   const double duration = fed.last - fed.first;
   nlohmann::json j;
@@ -119,8 +123,9 @@ nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const F
   j["localised"] = counts[static_cast<int>(LocalizationState::kLocalized)];
   j["poor_matches"] = counts[static_cast<int>(LocalizationState::kPoor)];
   j["not_localised"] = counts[static_cast<int>(LocalizationState::kNotLocalized)];
-  j["localised_fraction"] = scans.empty() ? 0.0 : static_cast<double>(j["localised"].get<std::size_t>()) /
-                                                     static_cast<double>(scans.size());
+  j["localised_fraction"] = scans.empty() ? 0.0
+                                          : static_cast<double>(j["localised"].get<std::size_t>()) /
+                                                static_cast<double>(scans.size());
   j["global_searches"] = localizer.global_searches();
   j["events"] = events;
   j["not_localised_stretches"] = stretches;
@@ -135,6 +140,20 @@ nlohmann::json Report(const LocalizeArgs& a, const Localizer& localizer, const F
   return j;
 }
 
+void PrintSummary(const LocalizeArgs& a, const Localizer& localizer, const Fed& fed,
+                  const nlohmann::json& report, double wall_s, double cpu_s) {
+  std::cout << "slam2d localize: " << fed.scans << " scans, " << report["localised"]
+            << " localised (" << std::fixed << std::setprecision(1)
+            << 100.0 * report["localised_fraction"].get<double>() << " %), "
+            << report["poor_matches"] << " poor, " << report["not_localised"] << " not localised, "
+            << localizer.events().size() << " events, " << std::setprecision(2) << wall_s << " s ("
+            << std::setprecision(0) << report["real_time_factor"].get<double>()
+            << "x real time; CPU " << std::setprecision(2) << cpu_s << " s, "
+            << std::setprecision(0) << report["real_time_factor_cpu"].get<double>()
+            << "x, of which the localiser " << std::setprecision(2) << fed.localize_cpu_s
+            << " s)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
+}
+
 void Localize(const LocalizeArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const Session session = ReadSession(a.session);
@@ -144,7 +163,8 @@ void Localize(const LocalizeArgs& a) {
 
   Trajectory trajectory;  // the localised scans only, map frame
   for (const LocalizedScan& s : localizer.scans()) {
-    if (s.state == LocalizationState::kLocalized) trajectory.push_back({s.timestamp, s.T_map_robot});
+    if (s.state == LocalizationState::kLocalized)
+      trajectory.push_back({s.timestamp, s.T_map_robot});
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -155,14 +175,7 @@ void Localize(const LocalizeArgs& a) {
   WriteTum((out / "trajectory.tum").string(), trajectory);
   WriteFileAtomically((out / "report.json").string(),
                       [&](std::ostream& os) { os << report.dump(2) << "\n"; });
-  std::cout << "slam2d localize: " << fed.scans << " scans, " << report["localised"] << " localised ("
-            << std::fixed << std::setprecision(1) << 100.0 * report["localised_fraction"].get<double>()
-            << " %), " << report["poor_matches"] << " poor, " << report["not_localised"]
-            << " not localised, " << localizer.events().size() << " events, " << std::setprecision(2)
-            << wall_s << " s (" << std::setprecision(0) << report["real_time_factor"].get<double>()
-            << "x real time; CPU " << std::setprecision(2) << cpu_s << " s, " << std::setprecision(0)
-            << report["real_time_factor_cpu"].get<double>() << "x, of which the localiser "
-            << std::setprecision(2) << fed.localize_cpu_s << " s)\n  outputs in " << a.out << ": trajectory.tum report.json\n";
+  if (!Output().quiet) PrintSummary(a, localizer, fed, report, wall_s, cpu_s);
   if (trajectory.empty()) {
     std::cerr << "slam2d: error: no scan of " << a.log << " was localised in " << a.session
               << " (does the log overlap the map?)\n";
@@ -183,12 +196,13 @@ void RegisterLocalizeCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", a->out, "Output directory (created if needed)")->required();
-  cmd->add_option("--initial-pose", a->initial_pose,
-                  "x,y,theta (m, m, rad) of the first scan in the map frame (default: global search)");
-  cmd->add_option("--max-range", a->max_range, "The log's 'no return' range, m (default: inferred)")
+  cmd->add_option(
+      "--initial-pose", a->initial_pose,
+      "x,y,theta (m, m, rad) of the first scan in the map frame (default: global search)");
+  cmd->add_option("--max-range", a->max_range, "The log's 'no return' range, m (0: inferred)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--flaser-increment-deg", a->flaser_increment_deg,
-                  "FLASER/RLASER bearing step, deg (default: 180-degree scanner from -90)")
+                  "FLASER/RLASER bearing step, deg (0: a 180-degree scanner from -90)")
       ->check(CLI::NonNegativeNumber);
   AddBagOptions(*cmd, a->bag);
   cmd->callback([a] { Localize(*a); });

@@ -25,18 +25,24 @@ PointCloud2 MapPoints(const Session& session, double voxel_size) {
 
 const char* ToString(LocalizationState state) {
   switch (state) {
-    case LocalizationState::kLocalized: return "localised";
-    case LocalizationState::kPoor: return "poor match";
-    case LocalizationState::kNotLocalized: return "not localised";
+    case LocalizationState::kLocalized:
+      return "localised";
+    case LocalizationState::kPoor:
+      return "poor match";
+    case LocalizationState::kNotLocalized:
+      return "not localised";
   }
   return "?";
 }
 
 const char* ToString(LocalizationEvent::Kind kind) {
   switch (kind) {
-    case LocalizationEvent::Kind::kInitialized: return "initialised";
-    case LocalizationEvent::Kind::kLost: return "lost";
-    case LocalizationEvent::Kind::kRelocalized: return "relocalised";
+    case LocalizationEvent::Kind::kInitialized:
+      return "initialised";
+    case LocalizationEvent::Kind::kLost:
+      return "lost";
+    case LocalizationEvent::Kind::kRelocalized:
+      return "relocalised";
   }
   return "?";
 }
@@ -73,7 +79,7 @@ struct Localizer::Impl {
   std::size_t searches = 0, since_search = 0;
   int poor_run = 0;
   bool ever_localized = false;
-  Pose2 T_last;  ///< the last placed scan's T_map_robot
+  Pose2 T_last;                            ///< the last placed scan's T_map_robot
   std::optional<std::size_t> last_placed;  ///< its index
   bool have_motion = false;
   Pose2 last_motion;  ///< between the last two placed scans

@@ -24,8 +24,8 @@ std::string GeometryMismatch(const LaserGeometry& session, const LaserGeometry& 
        << log.angle_increment * kDeg << " deg";
   } else if (session.max_range > 0.0 && log.max_range > 0.0 &&
              std::abs(session.max_range - log.max_range) > 0.01) {
-    os << "the session's laser reaches " << session.max_range << " m, the log's "
-       << log.max_range << " m";
+    os << "the session's laser reaches " << session.max_range << " m, the log's " << log.max_range
+       << " m";
   }
   return os.str();
 }

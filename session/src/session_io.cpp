@@ -235,7 +235,8 @@ std::string SerializeSession(const Session& session) {
 
 Session ParseSession(const std::string& bytes, const std::string& file) {
   Reader header(file, bytes.data(), std::min(bytes.size(), kHeaderSize), 0, "header");
-  if (bytes.size() < kMagic.size() || std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
+  if (bytes.size() < kMagic.size() ||
+      std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
     header.Fail("not a slam2d session file (its first bytes are not \"SLAM2DSN\")");
   }
   if (bytes.size() < kHeaderSize) header.Fail("the file ends inside its header (truncated)");
@@ -247,8 +248,9 @@ Session ParseSession(const std::string& bytes, const std::string& file) {
   std::memcpy(&crc, bytes.data() + 16, 4);
   if (crc != Crc32(bytes.data(), 16)) header.Fail("header checksum mismatch (damaged file)");
   if (s.version == 0 || s.version > kSessionFormatVersion) {
-    header.Fail("format version " + std::to_string(s.version) + " (this slam2d reads versions 1 to " +
-                std::to_string(kSessionFormatVersion) + ": written by a newer slam2d?)");
+    header.Fail("format version " + std::to_string(s.version) +
+                " (this slam2d reads versions 1 to " + std::to_string(kSessionFormatVersion) +
+                ": written by a newer slam2d?)");
   }
   std::set<std::string> seen;
   std::size_t pos = kHeaderSize;
@@ -261,7 +263,8 @@ Session ParseSession(const std::string& bytes, const std::string& file) {
     std::uint64_t length = 0;
     std::memcpy(&length, bytes.data() + pos + 4, 8);
     Reader named(file, bytes.data() + pos, bytes.size() - pos, pos, tag);
-    if (std::find(std::begin(kSectionTags), std::end(kSectionTags), tag) == std::end(kSectionTags)) {
+    if (std::find(std::begin(kSectionTags), std::end(kSectionTags), tag) ==
+        std::end(kSectionTags)) {
       named.Fail("unknown section tag (damaged file)");
     }
     if (!seen.insert(tag).second) named.Fail("the section appears twice");
@@ -285,7 +288,8 @@ Session ParseSession(const std::string& bytes, const std::string& file) {
     }
   }
   if (pos != bytes.size()) {
-    Reader(file, bytes.data(), bytes.size(), pos, "end").Fail("trailing bytes after the last section");
+    Reader(file, bytes.data(), bytes.size(), pos, "end")
+        .Fail("trailing bytes after the last section");
   }
   return s;
 }

@@ -114,7 +114,8 @@ TEST(Localizer, GlobalInitialisationFromRandomStartsIsRight) {
     const Errors err = ErrorOf(e.T_map_robot, log.ground_truth[at].pose);
     const bool right = err.position <= 0.2 && err.heading <= 0.1;
     correct += right;
-    if (!right) std::printf("start %zu: placed %.2f m, %.3f rad off\n", first, err.position, err.heading);
+    if (!right)
+      std::printf("start %zu: placed %.2f m, %.3f rad off\n", first, err.position, err.heading);
   }
   RecordProperty("global_init_correct", correct);
   EXPECT_GE(correct, 19);  // >= 95 %

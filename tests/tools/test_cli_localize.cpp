@@ -37,7 +37,7 @@ class LocalizeCli : public ::testing::Test {
     dir_ = new fs::path(fs::temp_directory_path() /
                         ("slam2d_cli_localize_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
-    const RunResult sim = RunSlam2d("simulate --world office --seed 9 --max-scans 300 --out " +
+    const RunResult sim = RunSlam2d("simulate --world office --seed 9 --max-scans 300 -o " +
                                     (*dir_ / "office").string());
     ASSERT_EQ(sim.code, 0) << sim.output;
     const RunResult run = RunSlam2d("run " + Log("office").string() + " -o " +
@@ -79,8 +79,9 @@ TEST_F(LocalizeCli, TheMappedLogLocalisesInItsOwnSession) {
 }
 
 TEST_F(LocalizeCli, ALogOfAnotherLaserIsRefused) {
-  const RunResult sim = RunSlam2d("simulate --world office --seed 9 --max-scans 5 --beams 361 --out " +
-                                  (*dir_ / "fine").string());
+  const RunResult sim =
+      RunSlam2d("simulate --world office --seed 9 --max-scans 5 --beams 361 -o " +
+                (*dir_ / "fine").string());
   ASSERT_EQ(sim.code, 0) << sim.output;
   const RunResult r = Localize(SessionFile(), Log("fine"), "fine_out");
   EXPECT_EQ(r.code, 1);
@@ -90,7 +91,7 @@ TEST_F(LocalizeCli, ALogOfAnotherLaserIsRefused) {
 }
 
 TEST_F(LocalizeCli, ALogThatNeverOverlapsTheMapExitsNonZero) {
-  const RunResult sim = RunSlam2d("simulate --world corridor --seed 2 --max-scans 40 --out " +
+  const RunResult sim = RunSlam2d("simulate --world corridor --seed 2 --max-scans 40 -o " +
                                   (*dir_ / "corridor").string());
   ASSERT_EQ(sim.code, 0) << sim.output;
   const RunResult r = Localize(SessionFile(), Log("corridor"), "corridor_out");
@@ -108,8 +109,8 @@ TEST_F(LocalizeCli, ANewerOrDamagedSessionIsAClearError) {
   std::string newer = bytes;
   const std::uint32_t version = 2;
   std::memcpy(newer.data() + 8, &version, 4);
-  const auto crc = static_cast<std::uint32_t>(
-      crc32(0L, reinterpret_cast<const Bytef*>(newer.data()), 16));
+  const auto crc =
+      static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(newer.data()), 16));
   std::memcpy(newer.data() + 16, &crc, 4);
   WriteBytes(*dir_ / "newer.slam2d", newer);
   RunResult r = Localize(*dir_ / "newer.slam2d", Log("office"), "newer_out");

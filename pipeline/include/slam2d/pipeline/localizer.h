@@ -42,8 +42,8 @@ struct LocalizerOptions {
   /// and searched for globally again (kidnapped, or the map does not cover where it is).
   int lost_after = 10;
   /// Global search: the correlative matcher over the whole map at every heading.
-  LikelihoodGridOptions global_grid{.resolution = 0.1, .sigma = 0.1, .levels = 6,
-                                    .max_extent = 400.0};
+  LikelihoodGridOptions global_grid{
+      .resolution = 0.1, .sigma = 0.1, .levels = 6, .max_extent = 400.0};
   /// rad; ICP refines the placement found, so a coarse step serves (40 ms per search on the
   /// office, against 80 ms at 0.5 deg, with the same placements)
   double global_angular_step = 1.0 * std::numbers::pi / 180.0;
