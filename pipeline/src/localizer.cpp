@@ -250,6 +250,18 @@ void Localizer::Impl::Track(std::size_t index, const PointCloud2& points, const 
 Localizer::Localizer(const Session& session, LocalizerOptions options)
     : impl_(std::make_unique<Impl>(session, std::move(options))) {}
 Localizer::~Localizer() = default;
+void Localizer::Restart() {
+  Impl& m = *impl_;
+  m.mode = Impl::Mode::kSearching;
+  m.initial.reset();
+  m.scans.clear();
+  m.events.clear();
+  m.pending.clear();
+  m.searches = m.since_search = 0;
+  m.poor_run = 0;
+  m.ever_localized = m.have_motion = m.last_has_odometry = false;
+  m.last_placed.reset();
+}
 void Localizer::SetInitialPose(const Pose2& T_map_robot) { impl_->initial = T_map_robot; }
 void Localizer::AddScan(const LaserScan& scan) { impl_->AddScan(scan); }
 const std::vector<LocalizedScan>& Localizer::scans() const { return impl_->scans; }

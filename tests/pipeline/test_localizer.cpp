@@ -99,9 +99,10 @@ TEST(Localizer, GlobalInitialisationFromRandomStartsIsRight) {
   std::uniform_int_distribution<std::size_t> pick(0, log.scans.size() - 301);
   int correct = 0;
   const int starts = 20;
+  Localizer localizer(Map().session);
   for (int t = 0; t < starts; ++t) {
     const std::size_t first = pick(rng);
-    Localizer localizer(Map().session);
+    localizer.Restart();
     std::size_t i = first;
     while (localizer.events().empty() && i < first + 300) localizer.AddScan(log.scans[i++]);
     if (localizer.events().empty()) {

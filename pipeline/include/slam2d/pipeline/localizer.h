@@ -108,6 +108,9 @@ class Localizer {
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;
 
+  /// Forgets every scan given: the next one starts a new log (the map, its KD-tree and grid
+  /// are kept).
+  void Restart();
   /// Starts tracking at T_map_robot with the next scan (no global search).
   void SetInitialPose(const Pose2& T_map_robot);
   /// Places the next scan of the log.
