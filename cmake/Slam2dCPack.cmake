@@ -27,6 +27,8 @@ set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME slam2d)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+# The plots' font (`slam2d eval --plot`): fontconfig falls back to another without it.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "fonts-dejavu-core")
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
   "Graph-based 2-D lidar SLAM: the slam2d command and shared libraries\n\
 slam2d tracks laser scans by ICP, closes loops with a correlative matcher, optimises the\n\
