@@ -7,6 +7,7 @@ find_package(yaml-cpp REQUIRED)
 slam2d_add_library(core
   src/atomic_file.cpp
   src/carmen.cpp
+  src/compact_scans.cpp
   src/error.cpp
   src/graph_io.cpp
   src/laser_scan.cpp
@@ -15,11 +16,13 @@ slam2d_add_library(core
   src/map_png.cpp
   src/map_yaml_reader.cpp
   src/occupancy_grid.cpp
+  src/png_rows.cpp
   src/pose2.cpp
   src/pose_graph.cpp
   src/pose_lookup.cpp
   src/process_memory.cpp
   src/relations.cpp
+  src/tiled_occupancy_grid.cpp
   src/rgb_image.cpp
   src/trajectory.cpp
 )

@@ -76,10 +76,11 @@ Trajectory KeyframeTrajectory(const PoseGraph& graph) {
   return keyframes;
 }
 
-/// Gives the log's scans to the pipeline, to the log's end or a signal, and keeps them for the
-/// map (unless --no-map); bad lines are skipped (unless --strict) and counted in `report`.
+/// Gives the log's scans to the pipeline, to the log's end or a signal, and keeps what the map
+/// needs of them (unless --no-map); bad lines are skipped (unless --strict) and counted in
+/// `report`.
 void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pipeline,
-               std::vector<LaserScan>& scans, RunReport& report) {
+               CompactScans& scans, RunReport& report) {
   LogReadOptions read_options;
   read_options.carmen.flaser_max_range = a.max_range;
   read_options.carmen.flaser_angle_increment =
@@ -135,7 +136,7 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
     clock.Add(scan->timestamp);
     if (!report.laser) report.laser = GeometryOf(*scan);
     pipeline.AddScan(*scan);
-    if (!a.no_map) scans.push_back(std::move(*scan));
+    if (!a.no_map) scans.Add(*scan);
     bar.Update(pipeline.stats().scans, "loops " + std::to_string(pipeline.stats().loop_closures));
   }
   bar.Finish();
@@ -158,7 +159,7 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
 /// trajectory.tum, graph.g2o, keyframes.tum and (unless --no-map) the maps; returns the
 /// seconds the maps took.
 double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
-                      const SlamPipeline& pipeline, const std::vector<LaserScan>& scans) {
+                      const SlamPipeline& pipeline, const CompactScans& scans) {
   const Trajectory trajectory = pipeline.trajectory();
   const std::filesystem::path out(a.out);
   WriteTum((out / "trajectory.tum").string(), trajectory);
@@ -230,7 +231,7 @@ void Run(const RunArgs& a) {
   SlamPipeline pipeline(config);
   VerboseObserver verbose(stderr);
   if (Output().verbose) pipeline.SetObserver(&verbose);
-  std::vector<LaserScan> scans;  // kept for the map
+  CompactScans scans;  // what the map needs of every scan
   RunReport report;
   report.input = a.log;
   report.config = a.config.empty() ? "defaults" : a.config;

@@ -64,26 +64,26 @@ std::vector<std::string> MapConsistencyWarnings(const MapConsistency& check) {
   return out;
 }
 
-void WriteMapConsistencyPng(const std::string& path, const MapImage& map,
+void WriteMapConsistencyPng(const std::string& path, const MapRows& map,
                             const MapConsistency& check) {
   MapPngOptions options;
   options.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
-  RgbImage canvas = DrawMap(map, options);
   const int s = options.scale;
   const Rgb kLoose{255, 150, 0}, kRegion{230, 0, 0};
+  std::vector<PixelLine> lines;
   for (const ContradictedPoint& c : check.points) {
     const Eigen::Vector2d p = MapPixel(map, s, c.p);
-    canvas.DrawLine(p.x(), p.y(), p.x(), p.y(), c.region < 0 ? kLoose : kRegion, s + 1);
+    lines.push_back({p.x(), p.y(), p.x(), p.y(), c.region < 0 ? kLoose : kRegion, s + 1});
   }
   for (const InconsistentRegion& r : check.regions) {
     const Eigen::Vector2d a = MapPixel(map, s, r.min - Eigen::Vector2d(0.2, 0.2));
     const Eigen::Vector2d b = MapPixel(map, s, r.max + Eigen::Vector2d(0.2, 0.2));
-    canvas.DrawLine(a.x(), a.y(), b.x(), a.y(), kRegion, 2);
-    canvas.DrawLine(b.x(), a.y(), b.x(), b.y(), kRegion, 2);
-    canvas.DrawLine(b.x(), b.y(), a.x(), b.y(), kRegion, 2);
-    canvas.DrawLine(a.x(), b.y(), a.x(), a.y(), kRegion, 2);
+    lines.push_back({a.x(), a.y(), b.x(), a.y(), kRegion, 2});
+    lines.push_back({b.x(), a.y(), b.x(), b.y(), kRegion, 2});
+    lines.push_back({b.x(), b.y(), a.x(), b.y(), kRegion, 2});
+    lines.push_back({a.x(), b.y(), a.x(), a.y(), kRegion, 2});
   }
-  WritePng(path, canvas);
+  WriteMapPictureRows(path, map, lines, options);
 }
 
 namespace {
@@ -168,7 +168,8 @@ void CheckRunMap(const MapCheckInput& input, nlohmann::json& out, std::ostream& 
     std::cerr << "slam2d eval: warning: " << w << "\n";
   }
   if (!input.png.empty()) {
-    WriteMapConsistencyPng(input.png, ReadMapYaml((dir / "map.yaml").string()), check);
+    const MapImage map = ReadMapYaml((dir / "map.yaml").string());
+    WriteMapConsistencyPng(input.png, RowsOf(map), check);
   }
   nlohmann::json& doc = out["map_consistency"];
   doc = MapConsistencyJson(check, stamps);

@@ -26,8 +26,8 @@ nlohmann::json MapConsistencyJson(const MapConsistency& check, const std::vector
 std::vector<std::string> MapConsistencyWarnings(const MapConsistency& check);
 
 /// The map with every contradicted endpoint drawn over it (orange; red within a region) and
-/// each region's bounding box (red), written to `path` atomically.
-void WriteMapConsistencyPng(const std::string& path, const MapImage& map,
+/// each region's bounding box (red), written to `path` atomically, a row at a time.
+void WriteMapConsistencyPng(const std::string& path, const MapRows& map,
                             const MapConsistency& check);
 
 /// Runs the check on an existing run: the keyframes of OUTDIR/keyframes.tum (poses and

@@ -12,6 +12,7 @@
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/map_png.h"
 #include "slam2d/core/occupancy_grid.h"
+#include "slam2d/core/tiled_occupancy_grid.h"
 
 namespace slam2d::tools {
 namespace {
@@ -31,22 +32,33 @@ double Percentile(std::vector<double> v, double q) {
 }  // namespace
 
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
-                  const std::vector<LaserScan>& scans, const Trajectory& trajectory,
+                  const CompactScans& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options) {
-  std::vector<PosedScan> posed;
+  std::vector<std::size_t> mapped;  // the scans drawn, in order
   if (options.keyframes_only) {
     for (std::size_t n = 0; n < pipeline.graph().numNodes(); ++n) {
-      const std::size_t i = pipeline.keyframe_scan_index(n);
-      posed.push_back({trajectory[i].pose, scans[i]});
+      mapped.push_back(pipeline.keyframe_scan_index(n));
     }
   } else {
-    posed.reserve(scans.size());
-    for (std::size_t i = 0; i < scans.size(); ++i) posed.push_back({trajectory[i].pose, scans[i]});
+    for (std::size_t i = 0; i < scans.size(); ++i) mapped.push_back(i);
   }
   OccupancyGridOptions grid_options;
   grid_options.resolution = options.resolution;
   grid_options.max_range = options.max_range;
-  const MapImage map = BuildOccupancyGrid(posed, grid_options).ToMapImage();
+  // Two passes over the kept scans: the bounds (the cells' layout), then the ray casting.
+  LaserScan scan;
+  ScanBoundsBuilder bounds(grid_options);
+  for (const std::size_t i : mapped) {
+    scans.Get(i, &scan);
+    bounds.Add(trajectory[i].pose, scan);
+  }
+  TiledOccupancyGrid grid = bounds.empty() ? TiledOccupancyGrid(grid_options)
+                                           : TiledOccupancyGrid(grid_options, bounds.bounds());
+  for (const std::size_t i : mapped) {
+    scans.Get(i, &scan);
+    grid.InsertScan(trajectory[i].pose, scan);
+  }
+  const MapRows map = grid.Rows();
   const std::filesystem::path out(outdir);
   WriteMapPgmYaml((out / "map").string(), map);
 

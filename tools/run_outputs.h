@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "slam2d/core/bag_read_options.h"
+#include "slam2d/core/compact_scans.h"
 #include "slam2d/core/laser_scan.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/map_consistency.h"
@@ -25,11 +26,12 @@ struct MapOutputOptions {
   bool map_consistency_png = false;  ///< also map_consistency.png (the pipeline's map check)
 };
 
-/// Builds the occupancy grid from `scans` at the poses of `trajectory` (same order) and writes
-/// OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red), and
-/// map_consistency.png when asked.
+/// Builds the tiled occupancy grid from `scans` at the poses of `trajectory` (same order; laid
+/// out over the bounds of what they touch, so cell for cell as BuildOccupancyGrid's) and
+/// writes OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red), and
+/// map_consistency.png when asked, each a row at a time from the tiles.
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
-                  const std::vector<LaserScan>& scans, const Trajectory& trajectory,
+                  const CompactScans& scans, const Trajectory& trajectory,
                   const MapOutputOptions& options);
 
 /// The log's duration for the real-time factor: the time the scan stamps advance by steps of

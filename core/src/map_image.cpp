@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "slam2d/core/atomic_file.h"
 #include "slam2d/core/error.h"
@@ -36,13 +38,39 @@ std::string FormatDouble(double v) {
 
 }  // namespace
 
-void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
-                     const MapYamlOptions& options) {
+MapRows RowsOf(const MapImage& map) {
   if (map.width <= 0 || map.height <= 0 ||
       map.cells.size() != static_cast<std::size_t>(map.width) * map.height) {
+    throw Error("map size " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+                " does not match its " + std::to_string(map.cells.size()) + " cells");
+  }
+  MapRows rows;
+  rows.resolution = map.resolution;
+  rows.origin = map.origin;
+  rows.width = map.width;
+  rows.height = map.height;
+  rows.fill = [&map](int row, std::int8_t* out) {
+    std::copy_n(map.cells.data() + static_cast<std::size_t>(row) * map.width, map.width, out);
+  };
+  return rows;
+}
+
+void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
+                     const MapYamlOptions& options) {
+  MapRows rows;
+  try {
+    rows = RowsOf(map);
+  } catch (const Error& e) {
+    throw Error(std::string("WriteMapPgmYaml: ") + e.what());
+  }
+  WriteMapPgmYaml(prefix, rows, options);
+}
+
+void WriteMapPgmYaml(const std::string& prefix, const MapRows& map,
+                     const MapYamlOptions& options) {
+  if (map.width <= 0 || map.height <= 0 || !map.fill) {
     throw Error("WriteMapPgmYaml: map size " + std::to_string(map.width) + " x " +
-                std::to_string(map.height) + " does not match its " +
-                std::to_string(map.cells.size()) + " cells");
+                std::to_string(map.height) + " has no cells");
   }
   if (!(map.resolution > 0.0) || !std::isfinite(map.resolution)) {
     throw Error("WriteMapPgmYaml: resolution must be positive");
@@ -54,29 +82,30 @@ void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
   // Same classification as nav2's map_saver: value <= free -> free, >= occupied -> occupied.
   const int free_int = static_cast<int>(std::lround(options.free_thresh * 100.0));
   const int occ_int = static_cast<int>(std::lround(options.occupied_thresh * 100.0));
-  std::string pgm = "P5\n# slam2d occupancy map, resolution " + FormatDouble(map.resolution) +
-                    " m/cell\n" + std::to_string(map.width) + " " + std::to_string(map.height) +
-                    "\n255\n";
-  const std::size_t header = pgm.size();
-  pgm.resize(header + map.cells.size());
-  for (int row = 0; row < map.height; ++row) {
-    // PGM rows run top (largest y) to bottom.
-    char* out = pgm.data() + header + static_cast<std::size_t>(map.height - 1 - row) * map.width;
-    for (int col = 0; col < map.width; ++col) {
-      const int v = map.at(col, row);
-      unsigned char px = kPgmUnknown;
-      if (v >= 0 && v <= 100) {
-        if (v <= free_int) {
-          px = kPgmFree;
-        } else if (v >= occ_int) {
-          px = kPgmOccupied;
-        }
-      }
-      out[col] = static_cast<char>(px);
-    }
-  }
   const std::filesystem::path pgm_path = prefix + ".pgm";
-  WriteBytesAtomically(pgm_path.string(), pgm);
+  WriteFileAtomically(pgm_path.string(), [&](std::ostream& os) {
+    os << "P5\n# slam2d occupancy map, resolution " << FormatDouble(map.resolution)
+       << " m/cell\n" << map.width << " " << map.height << "\n255\n";
+    std::vector<std::int8_t> cells(static_cast<std::size_t>(map.width));
+    std::string line(static_cast<std::size_t>(map.width), '\0');
+    // PGM rows run top (largest y) to bottom.
+    for (int row = map.height - 1; row >= 0; --row) {
+      map.fill(row, cells.data());
+      for (int col = 0; col < map.width; ++col) {
+        const int v = cells[col];
+        unsigned char px = kPgmUnknown;
+        if (v >= 0 && v <= 100) {
+          if (v <= free_int) {
+            px = kPgmFree;
+          } else if (v >= occ_int) {
+            px = kPgmOccupied;
+          }
+        }
+        line[col] = static_cast<char>(px);
+      }
+      os.write(line.data(), static_cast<std::streamsize>(line.size()));
+    }
+  });
   WriteFileAtomically(prefix + ".yaml", [&](std::ostream& os) {
     os << "image: " << pgm_path.filename().string() << "\n"
        << "mode: trinary\n"

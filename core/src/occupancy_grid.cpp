@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/core/occupancy_grid.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -10,46 +8,16 @@
 #include <string>
 #include <utility>
 
+#include "occupancy_rays.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d {
 namespace {
 
-enum class Beam { kSkip, kHit, kNoReturn };
-
-Beam Classify(const LaserScan& scan, const OccupancyGridOptions& o, double r) {
-  if (std::isnan(r) || r <= 0.0) return Beam::kSkip;
-  if (std::isinf(r)) return Beam::kNoReturn;  // ROS convention for "no return"
-  if (scan.max_range > 0.0 && r >= scan.max_range - 0.01) return Beam::kNoReturn;
-  if (o.max_range > 0.0 && r >= o.max_range) return Beam::kNoReturn;
-  if (r < o.min_range) return Beam::kSkip;
-  return Beam::kHit;
-}
-
-/// Length of the beam to trace, or a negative value when nothing is traced.
-double TraceLength(const LaserScan& scan, const OccupancyGridOptions& o, double r, Beam* kind) {
-  *kind = Classify(scan, o, r);
-  if (*kind == Beam::kHit) return r;
-  if (*kind == Beam::kNoReturn && o.no_return_free_range > 0.0) return o.no_return_free_range;
-  return -1.0;
-}
-
-std::size_t MemoryLimit(const OccupancyGridOptions& o) {
-  if (o.max_bytes != 0) return o.max_bytes;
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return std::size_t{4} << 30;
-  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page_size) / 2;
-}
-
-void CheckOptions(const OccupancyGridOptions& o) {
-  if (!(o.resolution > 0.0) || !std::isfinite(o.resolution)) {
-    throw Error("occupancy grid: resolution must be positive, got " + std::to_string(o.resolution));
-  }
-  if (!(o.clamp_min < 0.0 && o.clamp_max > 0.0 && o.log_odds_hit > 0.0 && o.log_odds_miss < 0.0)) {
-    throw Error("occupancy grid: need clamp_min < 0 < clamp_max, log_odds_hit > 0 > log_odds_miss");
-  }
-}
+using occupancy_rays::Beam;
+using occupancy_rays::CheckOptions;
+using occupancy_rays::MemoryLimit;
+using occupancy_rays::TraceLength;
 
 /// World bounds of a scan: the sensor and the end of every traced beam.
 std::pair<Eigen::Vector2d, Eigen::Vector2d> ScanBounds(const LaserScan& scan,
@@ -339,31 +307,29 @@ MapImage OccupancyGrid::ToMapImage(int padding_cells) const {
   return map;
 }
 
-Bounds2d ScanBounds(std::span<const PosedScan> scans, const OccupancyGridOptions& options) {
-  Bounds2d b;
-  bool first = true;
-  BeamDirections beams;
-  for (const PosedScan& ps : scans) {
-    const LaserScan& scan = ps.scan;
-    const Pose2 T = ps.T_world_robot * scan.sensor_offset;
-    if (!T.vector().allFinite()) throw Error("occupancy grid: non-finite scan pose");
-    const Eigen::Vector2d o = T.translation();
-    if (first) b.min = b.max = o, first = false;
-    b.min = b.min.cwiseMin(o);
-    b.max = b.max.cwiseMax(o);
-    const std::size_t n = scan.ranges.size();
-    beams.Update(scan);
-    const double c = std::cos(T.theta()), s = std::sin(T.theta());
-    for (std::size_t i = 0; i < n; ++i) {
-      Beam kind;
-      const double len = TraceLength(scan, options, scan.ranges[i], &kind);
-      if (len < 0.0) continue;
-      const Eigen::Vector2d e = o + len * beams.Turned(i, c, s);
-      b.min = b.min.cwiseMin(e);
-      b.max = b.max.cwiseMax(e);
-    }
+void ScanBoundsBuilder::Add(const Pose2& T_world_robot, const LaserScan& scan) {
+  const Pose2 T = T_world_robot * scan.sensor_offset;
+  if (!T.vector().allFinite()) throw Error("occupancy grid: non-finite scan pose");
+  const Eigen::Vector2d o = T.translation();
+  if (empty_) bounds_.min = bounds_.max = o, empty_ = false;
+  bounds_.min = bounds_.min.cwiseMin(o);
+  bounds_.max = bounds_.max.cwiseMax(o);
+  beams_.Update(scan);
+  const double c = std::cos(T.theta()), s = std::sin(T.theta());
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    Beam kind;
+    const double len = TraceLength(scan, options_, scan.ranges[i], &kind);
+    if (len < 0.0) continue;
+    const Eigen::Vector2d e = o + len * beams_.Turned(i, c, s);
+    bounds_.min = bounds_.min.cwiseMin(e);
+    bounds_.max = bounds_.max.cwiseMax(e);
   }
-  return b;
+}
+
+Bounds2d ScanBounds(std::span<const PosedScan> scans, const OccupancyGridOptions& options) {
+  ScanBoundsBuilder builder(options);
+  for (const PosedScan& ps : scans) builder.Add(ps.T_world_robot, ps.scan);
+  return builder.bounds();
 }
 
 OccupancyGrid BuildOccupancyGrid(std::span<const PosedScan> scans,

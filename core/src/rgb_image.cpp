@@ -34,25 +34,7 @@ Rgb RgbImage::at(int x, int y) const {
 }
 
 void RgbImage::DrawLine(double x0, double y0, double x1, double y1, const Rgb& c, int thickness) {
-  if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
-  // Clamp far-away ends so the integer walk stays bounded.
-  const double lim = 4.0 * std::max(width_, height_) + 16.0;
-  auto cell = [lim](double v) { return static_cast<int>(std::floor(std::clamp(v, -lim, lim))); };
-  int ax = cell(x0), ay = cell(y0);
-  const int bx = cell(x1), by = cell(y1);
-  const int dx = std::abs(bx - ax), dy = -std::abs(by - ay);
-  const int sx = ax < bx ? 1 : -1, sy = ay < by ? 1 : -1;
-  const int lo = -(thickness - 1) / 2, hi = thickness / 2;
-  int err = dx + dy;
-  for (;;) {
-    for (int oy = lo; oy <= hi; ++oy) {
-      for (int ox = lo; ox <= hi; ++ox) Set(ax + ox, ay + oy, c);
-    }
-    if (ax == bx && ay == by) break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) err += dy, ax += sx;
-    if (e2 <= dx) err += dx, ay += sy;
-  }
+  ForEachLinePixel(width_, height_, x0, y0, x1, y1, thickness, [&](int x, int y) { Set(x, y, c); });
 }
 
 std::string EncodePng(const RgbImage& rgb) {

@@ -8,5 +8,10 @@ slam2d_add_tests(slam2d_core_tests
   test_shared_datasets.cpp
   test_map_grid.cpp
   test_map_image.cpp
+  test_map_rows.cpp
+  test_tiled_grid.cpp
 )
 target_link_libraries(slam2d_core_tests PRIVATE slam2d_core)
+# test_map_rows.cpp decodes the PNGs it writes with libpng.
+find_package(PNG REQUIRED)
+target_link_libraries(slam2d_core_tests PRIVATE PNG::PNG)

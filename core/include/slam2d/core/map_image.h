@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,21 @@ struct MapImage {
   }
 };
 
+/// A map handed over one row at a time, in MapImage's convention (row 0 at the smallest y,
+/// -1 unknown, 0 free ... 100 occupied), so that its writers need not hold all its cells.
+struct MapRows {
+  double resolution = 0.05;  ///< m per cell
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< lower-left corner of cell (0, 0), m
+  int width = 0;
+  int height = 0;
+  /// Writes row `row`'s `width` values to `out`.
+  std::function<void(int row, std::int8_t* out)> fill;
+};
+
+/// The rows of `map`, which must outlive them. Throws slam2d::Error when its size does not
+/// match its cells.
+MapRows RowsOf(const MapImage& map);
+
 /// Thresholds and mode written to the YAML (ROS map_server / nav2 defaults).
 struct MapYamlOptions {
   double occupied_thresh = 0.65;
@@ -34,6 +50,10 @@ struct MapYamlOptions {
 /// `prefix`.yaml (image, resolution, origin, negate, occupied_thresh, free_thresh, mode:
 /// trinary), each atomically.
 void WriteMapPgmYaml(const std::string& prefix, const MapImage& map,
+                     const MapYamlOptions& options = {});
+/// The same files from a map handed over row by row: the PGM is streamed to disk a row at a
+/// time, top row first.
+void WriteMapPgmYaml(const std::string& prefix, const MapRows& map,
                      const MapYamlOptions& options = {});
 
 /// Reads a map_server YAML (any YAML: flow or block lists, quotes, comments; keys other than

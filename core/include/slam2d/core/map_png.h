@@ -31,11 +31,31 @@ void WriteMapPng(const std::string& path, const MapImage& map,
                  const std::vector<Segment2d>& loop_closures = {},
                  const MapPngOptions& options = {});
 
+/// The same picture from a map handed over row by row, written a row at a time (libpng's row
+/// API): neither the map's cells nor the picture's pixels are held whole.
+void WriteMapPng(const std::string& path, const MapRows& map,
+                 const std::vector<Eigen::Vector2d>& trajectory,
+                 const std::vector<Segment2d>& loop_closures = {},
+                 const MapPngOptions& options = {});
+
+/// A segment drawn over a map picture, in its pixels (RgbImage::DrawLine's arguments).
+struct PixelLine {
+  double x0, y0, x1, y1;
+  Rgb color;
+  int thickness = 1;
+};
+
+/// Writes the picture DrawMap draws of `map` with `lines` drawn over it in order, a row at a
+/// time. Throws slam2d::Error on a bad scale, an image beyond 2e9 bytes or a PNG failure.
+void WriteMapPictureRows(const std::string& path, const MapRows& map,
+                         const std::vector<PixelLine>& lines, const MapPngOptions& options = {});
+
 /// The map alone as WriteMapPng draws it, `options.scale` pixels per cell (same checks).
 RgbImage DrawMap(const MapImage& map, const MapPngOptions& options = {});
 /// Where world point `p` (m) falls in DrawMap's image of `map` at `scale` (pixels, x right,
 /// y down, continuous as RgbImage's).
 Eigen::Vector2d MapPixel(const MapImage& map, int scale, const Eigen::Vector2d& p);
+Eigen::Vector2d MapPixel(const MapRows& map, int scale, const Eigen::Vector2d& p);
 
 /// 8-bit grey image, top row first.
 struct PngGray {

@@ -109,6 +109,24 @@ class OccupancyGrid {
   std::size_t scans_ = 0;
 };
 
+/// The bounding rectangle of everything the scans added to it would touch (sensor origins,
+/// endpoints, and "no return" clearing up to no_return_free_range), one scan at a time.
+class ScanBoundsBuilder {
+ public:
+  explicit ScanBoundsBuilder(const OccupancyGridOptions& options = {}) : options_(options) {}
+  /// Throws slam2d::Error on a non-finite pose.
+  void Add(const Pose2& T_world_robot, const LaserScan& scan);
+  bool empty() const { return empty_; }
+  /// Zero when empty.
+  const Bounds2d& bounds() const { return bounds_; }
+
+ private:
+  OccupancyGridOptions options_;
+  Bounds2d bounds_;
+  bool empty_ = true;
+  BeamDirections beams_;
+};
+
 /// The bounding rectangle of everything `scans` would touch under `options` (sensor origins,
 /// endpoints, and "no return" clearing up to no_return_free_range).
 Bounds2d ScanBounds(std::span<const PosedScan> scans, const OccupancyGridOptions& options = {});
