@@ -97,10 +97,10 @@ TEST(TiledOccupancyGrid, WithoutBoundsGrowsToNegativeCellsAndMapsTheSame) {
 
 TEST(TiledOccupancyGrid, EqualsTheDenseGridOnTheShippedOfficeLog) {
   CarmenReader reader(std::string(SLAM2D_SOURCE_DIR) + "/data/office/log.clf.gz");
-  std::vector<PosedScan> scans;
-  while (auto record = reader.Next()) {
+  std::vector<PosedScan> scans;  // every other scan, to keep the test quick
+  for (std::size_t n = 0; auto record = reader.Next();) {
     auto* scan = std::get_if<LaserScan>(&*record);
-    if (scan != nullptr && reader.lineNumber() % 2 == 0) scans.push_back({scan->pose, *scan});
+    if (scan != nullptr && n++ % 2 == 0) scans.push_back({scan->pose, *scan});
   }
   ASSERT_GT(scans.size(), 100u);
   OccupancyGridOptions o;
