@@ -22,6 +22,7 @@
 #include "slam2d/core/map_png.h"
 #include "slam2d/core/occupancy_grid.h"
 #include "slam2d/core/pose_lookup.h"
+#include "slam2d/core/tiled_occupancy_grid.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/eval/alignment.h"
 #include "slam2d/eval/trajectory_errors.h"
@@ -163,8 +164,8 @@ void RunMap(const MapCommandOptions& o) {
   Matched m = MatchScans(o);
   const auto t1 = Clock::now();
   const std::clock_t cpu1 = std::clock();
-  const OccupancyGrid grid = BuildOccupancyGrid(m.scans, o.grid);
-  const MapImage map = grid.ToMapImage();
+  const TiledOccupancyGrid grid = BuildTiledOccupancyGrid(m.scans, o.grid);
+  const MapRows map = grid.Rows();
   const double cpu_grid_ms = 1000.0 * static_cast<double>(std::clock() - cpu1) / CLOCKS_PER_SEC;
   const auto t2 = Clock::now();
   WriteMapPgmYaml(o.prefix, map);
