@@ -27,12 +27,15 @@ struct TiledOccupancyGrid::Tile {
   std::array<std::uint64_t, kCells / 64> updated{};  // bit per cell: updated by scan `scan`
   std::uint32_t scan = 0;
 
-  /// True the first time cell k is touched by scan `cur`.
-  bool FirstTouch(int k, std::uint32_t cur) {
+  /// Clears the once-per-scan bits when scan `cur` first touches the tile.
+  void StartScan(std::uint32_t cur) {
     if (scan != cur) {
       updated.fill(0);
       scan = cur;
     }
+  }
+  /// True the first time cell k is touched since StartScan.
+  bool FirstTouch(int k) {
     const std::uint64_t bit = std::uint64_t{1} << (k & 63);
     if (updated[k >> 6] & bit) return false;
     updated[k >> 6] |= bit;
@@ -156,10 +159,12 @@ const TiledOccupancyGrid::Tile* TiledOccupancyGrid::FindTile(int x, int y) const
 void TiledOccupancyGrid::Hit(int x, int y) {
   Tile& t = TileAt(x, y);
   const int k = ((y & kMask) << kTileBits) | (x & kMask);
-  if (t.FirstTouch(k, static_cast<std::uint32_t>(scans_))) t.cells[k] = table_.AfterHit(t.cells[k]);
+  t.StartScan(static_cast<std::uint32_t>(scans_));
+  if (t.FirstTouch(k)) t.cells[k] = table_.AfterHit(t.cells[k]);
 }
 
-/// OccupancyGrid's TraceFree on tiles: the same Bresenham walk, cell for cell.
+/// OccupancyGrid's TraceFree on tiles: the same Bresenham walk, cell for cell. The tile (and its
+/// once-per-scan bits) is looked up only when the walk enters another tile.
 void TiledOccupancyGrid::TraceFree(int sx, int sy, int ex, int ey, bool no_return) {
   int dx = ex - sx, dy = ey - sy;
   const int step_x = dx >= 0 ? 1 : -1, step_y = dy >= 0 ? 1 : -1;
@@ -167,19 +172,29 @@ void TiledOccupancyGrid::TraceFree(int sx, int sy, int ex, int ey, bool no_retur
   dy = std::abs(dy);
   const bool x_major = dx >= dy;
   const int major = x_major ? dx : dy, minor = x_major ? dy : dx;
+  // A step along the major axis, and the minor-axis step `err` calls for.
+  const int major_x = x_major ? step_x : 0, major_y = x_major ? 0 : step_y;
+  const int minor_x = x_major ? 0 : step_x, minor_y = x_major ? step_y : 0;
   int err = major / 2;
   const int steps = no_return ? major + 1 : major;
   const auto cur = static_cast<std::uint32_t>(scans_);
   int x = sx, y = sy;
+  Tile* tile = nullptr;
+  int tx = 0, ty = 0;
   for (int t = 0; t < steps; ++t) {
-    Tile& tile = TileAt(x, y);
+    if (tile == nullptr || (x >> kTileBits) != tx || (y >> kTileBits) != ty) {
+      tile = &TileAt(x, y);
+      tx = x >> kTileBits, ty = y >> kTileBits;
+      tile->StartScan(cur);
+    }
     const int k = ((y & kMask) << kTileBits) | (x & kMask);
-    if (no_return && table_.value(tile.cells[k]) > 0.0f) break;
-    if (tile.FirstTouch(k, cur)) tile.cells[k] = table_.AfterMiss(tile.cells[k]);
-    (x_major ? x : y) += x_major ? step_x : step_y;
+    std::uint16_t& cell = tile->cells[k];
+    if (no_return && table_.value(cell) > 0.0f) break;
+    if (tile->FirstTouch(k)) cell = table_.AfterMiss(cell);
+    x += major_x, y += major_y;
     err -= minor;
     if (err < 0) {
-      (x_major ? y : x) += x_major ? step_y : step_x;
+      x += minor_x, y += minor_y;
       err += major;
     }
   }
