@@ -20,7 +20,9 @@ namespace slam2d {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "slam2d_config_tests";
+  // One folder per test: ctest runs the tests in parallel, and several write "bad.yaml".
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto dir = std::filesystem::temp_directory_path() / ("slam2d_config_tests_" + test);
   std::filesystem::create_directories(dir);
   const auto path = (dir / name).string();
   std::ofstream(path) << text;
