@@ -5,7 +5,9 @@
 #   tools/sanitize.sh [build-dir]          (default: build-sanitize next to the sources)
 #
 # Environment: SANITIZE_MODULES (default: every module, as the root CMakeLists.txt lists them;
-# the tools' CLI tests then run the sanitized slam2d binary), SANITIZE_OPT_FLAGS
+# the tools' CLI tests then run the sanitized slam2d binary), SANITIZE_CXX and SANITIZE_CC
+# (default clang++-14 and clang-14: they compile the suite in about two thirds of GCC's time),
+# SANITIZE_OPT_FLAGS
 # (default "-O1 -g1": what AddressSanitizer recommends, line tables for the stack traces,
 # assertions on; it compiles in less than half the time of -O2 -g), JOBS (default nproc),
 # CTEST_ARGS (extra ctest arguments, e.g. "-R Limits"), SANITIZE_CMAKE_ARGS (extra configure
@@ -21,6 +23,7 @@ jobs="${JOBS:-$(nproc)}"
 start=$(date +%s)
 # shellcheck disable=SC2086
 cmake -S "${src}" -B "${build}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER="${SANITIZE_CXX:-clang++-14}" -DCMAKE_C_COMPILER="${SANITIZE_CC:-clang-14}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="${opt_flags}" -DCMAKE_C_FLAGS_RELWITHDEBINFO="${opt_flags}" \
   -DSLAM2D_SANITIZE=ON -DSLAM2D_BUILD_BENCH=OFF "${modules[@]}" ${SANITIZE_CMAKE_ARGS:-} >/dev/null
 cmake --build "${build}" -j"${jobs}"

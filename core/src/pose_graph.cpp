@@ -36,6 +36,11 @@ std::size_t PoseGraph::AddNode(NodeId id, const Pose2& pose, double timestamp) {
 }
 
 std::size_t PoseGraph::IndexOf(NodeId id) const {
+  // Most graphs number their nodes 0, 1, 2, ... in the order added: no lookup then.
+  if (id.value >= 0 && static_cast<std::size_t>(id.value) < nodes_.size() &&
+      nodes_[static_cast<std::size_t>(id.value)].id == id) {
+    return static_cast<std::size_t>(id.value);
+  }
   const auto it = index_.find(id);
   if (it == index_.end()) {
     std::ostringstream msg;

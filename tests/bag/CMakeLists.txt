@@ -15,17 +15,18 @@ slam2d_add_tests(slam2d_bag_tests
   test_float_angle.cpp
   test_mcap.cpp
   test_ros1_bag.cpp
-  test_bag_cli.cpp
-  test_convert.cpp
-  test_convert_errors.cpp
   test_convert_units.cpp
 )
+# The command-line tests run the slam2d command (tools/), when it is built.
+if(TARGET slam2d)
+  target_sources(slam2d_bag_tests PRIVATE test_bag_cli.cpp test_convert.cpp test_convert_errors.cpp)
+  target_compile_definitions(slam2d_bag_tests PRIVATE SLAM2D_EXE="$<TARGET_FILE:slam2d>")
+  add_dependencies(slam2d_bag_tests slam2d)
+endif()
 target_include_directories(slam2d_bag_tests PRIVATE ${PROJECT_SOURCE_DIR}/bag/src)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(slam2d_bag_tests PRIVATE slam2d_bag slam2d_bag_core nlohmann_json::nlohmann_json)
 target_compile_definitions(slam2d_bag_tests PRIVATE
-  SLAM2D_EXE="$<TARGET_FILE:slam2d>"
   SLAM2D_DEBIAN_PYTHON="${SLAM2D_DEBIAN_PYTHON}"
   SLAM2D_BAG_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}"
   SLAM2D_MCAP_FIXTURE_DIR="${SLAM2D_MCAP_FIXTURE_DIR}")
-add_dependencies(slam2d_bag_tests slam2d)

@@ -3,6 +3,7 @@ slam2d_add_tests(slam2d_core_tests
   test_bad_input.cpp
   test_io_roundtrip.cpp
   test_pose2.cpp
+  test_pose_graph.cpp
   test_process_memory.cpp
   test_rgb_image.cpp
   test_shared_datasets.cpp

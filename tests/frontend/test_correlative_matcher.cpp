@@ -173,7 +173,10 @@ CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid
     double score;
   };
   const double res = grid.resolution;
-  const auto [scans, headings] = Discretise(source, grid, guess, o);
+  // Not a structured binding: clang 14 cannot capture one in the lambdas below.
+  const Discretised discretised = Discretise(source, grid, guess, o);
+  const auto& scans = discretised.scans;
+  const auto& headings = discretised.headings;
   const int window = static_cast<int>(std::ceil(o.linear_window / res));
   std::size_t evaluated = 0;
   const auto score = [&](int h, const Cand& c) {

@@ -134,7 +134,7 @@ TEST(Limits, NodeIdsOfTwoToTheSixtyThreeAndBeyondAreRejected) {
   for (const auto& [format, text] : cases) {
     SCOPED_TRACE(text);
     const std::string path = WriteTemp("id.graph", text);
-    const std::size_t line = ExpectParseError([&] { ReadGraph(path, format); }, "id");
+    const std::size_t line = ExpectParseError([&, f = format] { ReadGraph(path, f); }, "id");
     EXPECT_EQ(line, static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
   }
 }
