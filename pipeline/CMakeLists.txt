@@ -11,6 +11,7 @@ slam2d_add_library(pipeline
   src/map_consistency.cpp
   src/motion_model.cpp
   src/refiner.cpp
+  src/session_merge.cpp
   src/slam_pipeline.cpp
   src/tracker.cpp
 )

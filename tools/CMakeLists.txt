@@ -7,7 +7,7 @@ endif()
 find_package(nlohmann_json REQUIRED)
 
 # The slam2d command: main.cpp dispatches to one cmd_<name>.cpp per subcommand.
-set(SLAM2D_COMMANDS info optimize simulate eval map run localize)
+set(SLAM2D_COMMANDS info optimize simulate eval map run localize merge)
 add_executable(slam2d main.cpp cmd_convert.cpp)
 foreach(cmd ${SLAM2D_COMMANDS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)

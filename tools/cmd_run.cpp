@@ -23,6 +23,7 @@
 #include "slam2d/core/graph_io.h"
 #include "slam2d/core/line_reader.h"
 #include "slam2d/core/trajectory.h"
+#include "slam2d/pipeline/localizer.h"
 #include "slam2d/pipeline/slam_pipeline.h"
 #include "slam2d/session/session_io.h"
 #include "verbose_observer.h"
@@ -47,6 +48,61 @@ struct RunArgs {
   double flaser_increment_deg = 0.0;
   std::string sensor;  ///< laser record type to use (empty: every laser record)
   BagReadOptions bag;
+  std::string resume;  ///< session.slam2d to continue
+};
+
+/// --resume: the log's first scans are held and localised in the session's map; the pipeline
+/// starts at the first scan placed there, and is given the held scans from it on.
+class ResumeStart {
+ public:
+  ResumeStart(const RunArgs& a, const Session& session)
+      : args_(a), session_(session), localizer_(session) {}
+
+  bool started() const { return started_; }
+  /// Holds `scan` and gives it to the localiser; once a scan is placed, starts the pipeline.
+  void Hold(const LaserScan& scan, SlamPipeline& pipeline, CompactScans* scans) {
+    if (localizer_.scans().empty()) {
+      const std::string differs = GeometryMismatch(session_.laser, GeometryOf(scan));
+      if (!differs.empty()) {
+        throw Error(args_.log + ": its laser differs from the one " + args_.resume +
+                    " was mapped with: " + differs);
+      }
+    }
+    localizer_.AddScan(scan);
+    held_.push_back(scan);
+    if (localizer_.events().empty()) return;  // not placed yet
+    const std::vector<LocalizedScan>& placed = localizer_.scans();
+    std::size_t first = 0;
+    while (first < placed.size() && placed[first].state != LocalizationState::kLocalized) ++first;
+    if (first == placed.size()) return;
+    started_ = true;
+    info_.session = args_.resume;
+    info_.keyframes = session_.keyframes.size();
+    info_.start_scan = first;
+    info_.T_map_start = placed[first].T_map_robot;
+    pipeline.Resume(session_, info_.T_map_start);
+    for (std::size_t i = first; i < held_.size(); ++i) {
+      pipeline.AddScan(held_[i]);
+      if (scans != nullptr) scans->Add(held_[i]);
+    }
+    held_ = {};
+  }
+  /// What report.json says of the resumed start.
+  RunReport::Resume Info(const SlamPipeline& pipeline) const {
+    RunReport::Resume r = info_;
+    for (const LoopClosure& c : pipeline.loop_closures()) {
+      r.closures_to_session += static_cast<std::size_t>(c.from.value) < r.keyframes;
+    }
+    return r;
+  }
+
+ private:
+  const RunArgs& args_;
+  const Session& session_;
+  Localizer localizer_;
+  std::vector<LaserScan> held_;
+  bool started_ = false;
+  RunReport::Resume info_;
 };
 
 std::size_t CountScans(const std::string& path) {
@@ -80,7 +136,7 @@ Trajectory KeyframeTrajectory(const PoseGraph& graph) {
 /// needs of them (unless --no-map); bad lines are skipped (unless --strict) and counted in
 /// `report`.
 void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pipeline,
-               CompactScans& scans, RunReport& report) {
+               CompactScans& scans, RunReport& report, ResumeStart* resume) {
   LogReadOptions read_options;
   read_options.carmen.flaser_max_range = a.max_range;
   read_options.carmen.flaser_angle_increment =
@@ -135,6 +191,10 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
     }
     clock.Add(scan->timestamp);
     if (!report.laser) report.laser = GeometryOf(*scan);
+    if (resume != nullptr && !resume->started()) {
+      resume->Hold(*scan, pipeline, a.no_map ? nullptr : &scans);
+      continue;
+    }
     pipeline.AddScan(*scan);
     if (!a.no_map) scans.Add(*scan);
     bar.Update(pipeline.stats().scans, "loops " + std::to_string(pipeline.stats().loop_closures));
@@ -159,7 +219,8 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
 /// trajectory.tum, graph.g2o, keyframes.tum and (unless --no-map) the maps; returns the
 /// seconds the maps took.
 double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
-                      const SlamPipeline& pipeline, const CompactScans& scans) {
+                      const SlamPipeline& pipeline, const CompactScans& scans,
+                      const Session* resumed) {
   const Trajectory trajectory = pipeline.trajectory();
   const std::filesystem::path out(a.out);
   WriteTum((out / "trajectory.tum").string(), trajectory);
@@ -172,7 +233,7 @@ double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
   mo.keyframes_only = a.map_keyframes_only;
   mo.max_range = config.preprocess.max_range;
   mo.map_consistency_png = config.map_consistency.enabled;
-  WriteRunMaps(out.string(), pipeline, scans, trajectory, mo);
+  WriteRunMaps(out.string(), pipeline, scans, trajectory, mo, resumed);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -207,6 +268,11 @@ void PrintSummary(const RunArgs& a, const PipelineStats& s, const RunReport& r) 
             << (r.partial ? ", PARTIAL (interrupted)" : "") << "\n"
             << "  outputs in " << a.out << ": trajectory.tum graph.g2o keyframes.tum session.slam2d"
             << (a.no_map ? "" : " map.pgm map.yaml map.png") << " report.json\n";
+  if (r.resume) {
+    std::cout << "  resumed " << r.resume->session << " (" << r.resume->keyframes
+              << " keyframes): localised from scan " << r.resume->start_scan << ", "
+              << r.resume->closures_to_session << " loop closures to its keyframes\n";
+  }
   for (const auto& w : RunWarnings(s, r)) std::cout << "  warning: " << w << "\n";
 }
 
@@ -222,7 +288,8 @@ void Run(const RunArgs& a) {
     return;
   }
   if (a.log.empty() || a.out.empty()) throw Error("run needs a LOG and -o OUTDIR (see --help)");
-  std::filesystem::create_directories(a.out);
+  std::optional<Session> resumed;
+  if (!a.resume.empty()) resumed = ReadSession(a.resume);
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -235,8 +302,14 @@ void Run(const RunArgs& a) {
   RunReport report;
   report.input = a.log;
   report.config = a.config.empty() ? "defaults" : a.config;
-  FeedScans(a, config, pipeline, scans, report);
+  std::optional<ResumeStart> resume;
+  if (resumed) resume.emplace(a, *resumed);
+  FeedScans(a, config, pipeline, scans, report, resume ? &*resume : nullptr);
   report.partial = g_interrupted.load();
+  if (resume && !resume->started()) {
+    throw Error("no scan of " + a.log + " was localised in " + a.resume +
+                "'s map (does the log overlap it?); nothing written");
+  }
   if (pipeline.stats().scans == 0) {
     throw Error(a.log +
                 (DetectLogFormat(a.log) == LogFormat::kCarmen
@@ -244,8 +317,10 @@ void Run(const RunArgs& a) {
                      : ": no scan of the bag could be placed (see the warnings)"));
   }
   pipeline.Finish();
+  if (resume) report.resume = resume->Info(pipeline);  // with the refinement's closures
 
-  report.map_s = WriteEstimates(a, config, pipeline, scans);
+  std::filesystem::create_directories(a.out);
+  report.map_s = WriteEstimates(a, config, pipeline, scans, resumed ? &*resumed : nullptr);
   WriteSessionFile(a, config, pipeline, report);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.peak_memory_mb = PeakMemoryMb();
@@ -289,6 +364,10 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("--sensor", a->sensor,
                   "Laser record type to use, e.g. FLASER or RLASER (default: every laser record)");
   AddBagOptions(*cmd, a->bag);
+  cmd->add_option("--resume", a->resume,
+                  "session.slam2d to continue: the log is localised in its map, then mapping "
+                  "goes on in its frame, closing loops to its keyframes (one graph, one map)")
+      ->check(CLI::ExistingFile);
   cmd->callback([a] { Run(*a); });
 }
 

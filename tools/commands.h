@@ -16,6 +16,7 @@ void RegisterMapCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterConvertCommand(CLI::App& app);
 void RegisterLocalizeCommand(CLI::App& app);
+void RegisterMergeCommand(CLI::App& app);
 
 /// The options that pick a ROS bag's topics and frames (each empty = the config's, else
 /// automatic).

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
 #ifdef SLAM2D_HAVE_CMD_LOCALIZE
   RegisterLocalizeCommand(app);
 #endif
+#ifdef SLAM2D_HAVE_CMD_MERGE
+  RegisterMergeCommand(app);
+#endif
 #ifdef SLAM2D_HAVE_CMD_OPTIMIZE
   RegisterOptimizeCommand(app);
 #endif

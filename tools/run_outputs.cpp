@@ -31,37 +31,61 @@ double Percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
+void WriteMaps(const std::string& outdir, std::size_t count,
+               const std::function<void(std::size_t, LaserScan&, Pose2&)>& get,
+               const std::vector<Eigen::Vector2d>& path, const std::vector<Segment2d>& loops,
+               const MapOutputOptions& options, const MapConsistency* consistency) {
+  OccupancyGridOptions grid_options;
+  grid_options.resolution = options.resolution;
+  grid_options.max_range = options.max_range;
+  // Two passes over the scans: the bounds (the cells' layout), then the ray casting.
+  LaserScan scan;
+  Pose2 pose;
+  ScanBoundsBuilder bounds(grid_options);
+  for (std::size_t i = 0; i < count; ++i) {
+    get(i, scan, pose);
+    bounds.Add(pose, scan);
+  }
+  TiledOccupancyGrid grid = bounds.empty() ? TiledOccupancyGrid(grid_options)
+                                           : TiledOccupancyGrid(grid_options, bounds.bounds());
+  for (std::size_t i = 0; i < count; ++i) {
+    get(i, scan, pose);
+    grid.InsertScan(pose, scan);
+  }
+  const MapRows map = grid.Rows();
+  const std::filesystem::path out(outdir);
+  WriteMapPgmYaml((out / "map").string(), map);
+  MapPngOptions png;
+  png.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
+  WriteMapPng((out / "map.png").string(), map, path, loops, png);
+  if (consistency != nullptr) {
+    WriteMapConsistencyPng((out / "map_consistency.png").string(), map, *consistency);
+  }
+}
+
+LaserScan ScanOfKeyframe(const SessionKeyframe& keyframe, double max_range) {
+  LaserScan scan;
+  scan.timestamp = keyframe.timestamp;
+  scan.angle_min = keyframe.view.angle_min;
+  scan.angle_increment = keyframe.view.angle_increment;
+  scan.max_range = max_range;
+  scan.ranges = keyframe.view.ranges;
+  scan.sensor_offset = keyframe.view.T_robot_sensor;
+  return scan;
+}
+
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const CompactScans& scans, const Trajectory& trajectory,
-                  const MapOutputOptions& options) {
+                  const MapOutputOptions& options, const Session* resumed) {
+  const std::size_t earlier = resumed != nullptr ? resumed->keyframes.size() : 0;
   std::vector<std::size_t> mapped;  // the scans drawn, in order
   if (options.keyframes_only) {
-    for (std::size_t n = 0; n < pipeline.graph().numNodes(); ++n) {
+    for (std::size_t n = earlier; n < pipeline.graph().numNodes(); ++n) {
       mapped.push_back(pipeline.keyframe_scan_index(n));
     }
   } else {
     for (std::size_t i = 0; i < scans.size(); ++i) mapped.push_back(i);
   }
-  OccupancyGridOptions grid_options;
-  grid_options.resolution = options.resolution;
-  grid_options.max_range = options.max_range;
-  // Two passes over the kept scans: the bounds (the cells' layout), then the ray casting.
-  LaserScan scan;
-  ScanBoundsBuilder bounds(grid_options);
-  for (const std::size_t i : mapped) {
-    scans.Get(i, &scan);
-    bounds.Add(trajectory[i].pose, scan);
-  }
-  TiledOccupancyGrid grid = bounds.empty() ? TiledOccupancyGrid(grid_options)
-                                           : TiledOccupancyGrid(grid_options, bounds.bounds());
-  for (const std::size_t i : mapped) {
-    scans.Get(i, &scan);
-    grid.InsertScan(trajectory[i].pose, scan);
-  }
-  const MapRows map = grid.Rows();
-  const std::filesystem::path out(outdir);
-  WriteMapPgmYaml((out / "map").string(), map);
-
   std::vector<Eigen::Vector2d> path;
   path.reserve(trajectory.size());
   for (const StampedPose& p : trajectory) path.push_back(p.pose.translation());
@@ -70,12 +94,19 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
   for (const LoopClosure& c : pipeline.loop_closures()) {
     loops.emplace_back(g.node(c.from).pose.translation(), g.node(c.to).pose.translation());
   }
-  MapPngOptions png;
-  png.scale = map.width * map.height < 1000 * 1000 ? 2 : 1;
-  WriteMapPng((out / "map.png").string(), map, path, loops, png);
-  if (options.map_consistency_png) {
-    WriteMapConsistencyPng((out / "map_consistency.png").string(), map, pipeline.map_consistency());
-  }
+  WriteMaps(
+      outdir, earlier + mapped.size(),
+      [&](std::size_t i, LaserScan& scan, Pose2& pose) {
+        if (i < earlier) {
+          const SessionKeyframe& k = resumed->keyframes[i];
+          scan = ScanOfKeyframe(k, resumed->laser.max_range);
+          pose = g.node(k.id).pose;
+          return;
+        }
+        scans.Get(mapped[i - earlier], &scan);
+        pose = trajectory[mapped[i - earlier]].pose;
+      },
+      path, loops, options, options.map_consistency_png ? &pipeline.map_consistency() : nullptr);
 }
 
 std::vector<std::string> RunWarnings(const PipelineStats& stats, const RunReport& run) {
@@ -113,6 +144,15 @@ void WriteRunReport(const std::string& path, const PipelineStats& s, const RunRe
                          {"base_frame", t.base_frame}};
   }
   j["config"] = run.config;
+  if (run.resume) {
+    const RunReport::Resume& r = *run.resume;
+    j["resume"] = {{"session", r.session},
+                   {"session_keyframes", r.keyframes},
+                   {"start_scan", r.start_scan},
+                   {"start_pose", {{"x", r.T_map_start.x()}, {"y", r.T_map_start.y()},
+                                   {"theta", r.T_map_start.theta()}}},
+                   {"closures_to_session", r.closures_to_session}};
+  }
   j["partial"] = run.partial;
   if (run.partial) {
     j["partial_reason"] = "interrupted by a signal: the result covers the scans read so far";

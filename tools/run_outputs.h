@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "slam2d/core/bag_read_options.h"
 #include "slam2d/core/compact_scans.h"
 #include "slam2d/core/laser_scan.h"
+#include "slam2d/core/map_png.h"
 #include "slam2d/core/trajectory.h"
 #include "slam2d/pipeline/map_consistency.h"
 #include "slam2d/pipeline/slam_pipeline.h"
@@ -30,9 +32,22 @@ struct MapOutputOptions {
 /// out over the bounds of what they touch, so cell for cell as BuildOccupancyGrid's) and
 /// writes OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red), and
 /// map_consistency.png when asked, each a row at a time from the tiles.
+/// With `resumed` (the session the run continued), its keyframes' scans are drawn too, at the
+/// graph's poses.
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const CompactScans& scans, const Trajectory& trajectory,
-                  const MapOutputOptions& options);
+                  const MapOutputOptions& options, const Session* resumed = nullptr);
+
+/// A session keyframe's scan as the map draws it, from its range view (`max_range`: the
+/// session laser's; readings without a real return, NaN in the view, trace nothing).
+LaserScan ScanOfKeyframe(const SessionKeyframe& keyframe, double max_range);
+
+/// The same for any `count` scans: get(i, scan, pose) gives the i-th scan and its pose (called
+/// twice per scan: bounds, then ray casting). The PNG draws `path` in blue and `loops` in red.
+void WriteMaps(const std::string& outdir, std::size_t count,
+               const std::function<void(std::size_t, LaserScan&, Pose2&)>& get,
+               const std::vector<Eigen::Vector2d>& path, const std::vector<Segment2d>& loops,
+               const MapOutputOptions& options, const MapConsistency* consistency = nullptr);
 
 /// The log's duration for the real-time factor: the time the scan stamps advance by steps of
 /// at most `max_step` (the input check's time gap, s). A step back of at most max_step (stamps
@@ -81,6 +96,16 @@ struct RunReport {
   const MapConsistency* map_consistency = nullptr;
   std::vector<double> keyframe_stamps;
   std::optional<LaserGeometry> laser;  ///< the first scan's, for the session file
+  /// With --resume: the session continued, its keyframes, the first scan placed in its map
+  /// (the scans before it are not mapped) and where, and the closures to its keyframes.
+  struct Resume {
+    std::string session;
+    std::size_t keyframes = 0;
+    std::size_t start_scan = 0;
+    Pose2 T_map_start;
+    std::size_t closures_to_session = 0;
+  };
+  std::optional<Resume> resume;
 };
 
 /// The pipeline's warnings, the command's and the map check's.

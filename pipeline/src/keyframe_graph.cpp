@@ -2,8 +2,10 @@
 #include "keyframe_graph.h"
 
 #include <cmath>
+#include <limits>
 
 #include "motion_model.h"
+#include "slam2d/core/error.h"
 #include "slam2d/frontend/preprocess.h"
 
 namespace slam2d::pipeline {
@@ -24,9 +26,12 @@ void KeyframeGraph::Add(KeyframeInput input) {
   kf.timestamp = input.timestamp;
   kf.points = std::move(input.points);
   kf.path_distance = input.path_distance;
+  kf.path_distance += path_offset_;
   optimizer_.AddNode(kf.id, input.T_world, input.timestamp);
   if (keyframes_.empty()) {
     optimizer_.SetFixed(kf.id);
+  } else if (keyframes_.size() == first_of_run_) {
+    TieToSession(kf, input.T_world);
   } else {
     const Keyframe& prev = keyframes_.back();
     const Pose2 T_prev = optimizer_.pose(prev.id);
@@ -50,6 +55,57 @@ void KeyframeGraph::Add(KeyframeInput input) {
                                       kf.edge_cov + DriftCovariance(e.measurement, loop_));
   }
   keyframes_.push_back(std::move(kf));
+}
+
+void KeyframeGraph::Resume(const Session& session, const Eigen::Matrix3d& start_cov) {
+  if (!keyframes_.empty()) throw Error("KeyframeGraph::Resume after keyframes were added");
+  if (session.keyframes.empty()) throw Error("resume: the session has no keyframes");
+  for (const SessionKeyframe& s : session.keyframes) {
+    if (s.id.value != static_cast<std::int64_t>(keyframes_.size())) {
+      throw Error("resume: the session's keyframe ids are not 0, 1, 2, ... in order");
+    }
+    Keyframe kf;
+    kf.id = s.id;
+    kf.scan_index = s.scan_index;
+    kf.timestamp = s.timestamp;
+    kf.points = s.points;
+    kf.moved_points = s.moved_points;
+    kf.view = s.view;
+    kf.path_distance = s.path_distance;
+    kf.edge_cov = s.edge_cov;
+    optimizer_.AddNode(kf.id, s.pose, s.timestamp);
+    keyframes_.push_back(std::move(kf));
+  }
+  for (const Edge& e : session.edges) optimizer_.AddEdge(e);
+  for (const NodeId id : session.fixed) optimizer_.SetFixed(id);
+  first_of_run_ = keyframes_.size();
+  path_offset_ = keyframes_.back().path_distance + loop_.min_path_distance;
+  start_cov_ = start_cov;
+}
+
+void KeyframeGraph::TieToSession(const Keyframe& kf, const Pose2& T_world) {
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < first_of_run_; ++k) {
+    const double d = (pose(k).translation() - T_world.translation()).squaredNorm();
+    if (d < best) {
+      best = d;
+      nearest = k;
+    }
+  }
+  Edge e;
+  e.from = keyframes_[nearest].id;
+  e.to = kf.id;
+  e.measurement = pose(nearest).between(T_world);
+  e.information = SafeInverse(start_cov_);
+  e.information = 0.5 * (e.information + e.information.transpose());
+  e.kind = EdgeKind::kLoopClosure;
+  optimizer_.AddEdge(e);
+  // The search starts from the localisation's uncertainty, in the world frame.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R.topLeftCorner<2, 2>() = T_world.rotation();
+  newest_cov_ = R * start_cov_ * R.transpose();
+  search_cov_ = loop_.uncertainty_scale * newest_cov_;
 }
 
 void KeyframeGraph::AddLoopClosure(const Edge& edge, const LoopClosure& closure) {

@@ -57,6 +57,14 @@ class KeyframeGraph {
   /// (MatchCovariance, with its noise floor) plus odometry's over the same motion, or odometry's
   /// alone (a kOdometry edge) without a match. The first keyframe is held fixed.
   void Add(KeyframeInput input);
+  /// Continues a saved session (before any keyframe of this run): its keyframes, edges and
+  /// fixed nodes become the graph's first ones. The run's first keyframe is then tied to the
+  /// session's nearest keyframe by an edge of the localisation's covariance `start_cov` (its
+  /// frame) instead of a chain edge, and its path distance continues the session's, at least
+  /// min_path_distance on, so that loop closure may close to any of the session's keyframes.
+  void Resume(const Session& session, const Eigen::Matrix3d& start_cov);
+  /// The first keyframe of this run: 0, or the resumed session's keyframe count.
+  std::size_t first_of_run() const { return first_of_run_; }
   /// Adds an accepted loop closure's edge (kind kLoopClosure) and records it.
   void AddLoopClosure(const Edge& edge, const LoopClosure& closure);
 
@@ -89,6 +97,10 @@ class KeyframeGraph {
                     double voxel_size, bool with_moved = false) const;
 
  private:
+  /// The resumed run's first keyframe `kf` (at T_world): the edge from the session's nearest
+  /// keyframe, and the search region from the localisation's covariance.
+  void TieToSession(const Keyframe& kf, const Pose2& T_world);
+
   OdometryNoise odometry_noise_;
   OdometryNoise constant_velocity_noise_;
   MatchNoiseFloor match_noise_;
@@ -98,6 +110,9 @@ class KeyframeGraph {
   Eigen::Matrix3d newest_cov_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d search_cov_ = Eigen::Matrix3d::Zero();
   std::vector<LoopClosure> closures_;
+  std::size_t first_of_run_ = 0;
+  double path_offset_ = 0.0;  ///< m, added to this run's path distances
+  Eigen::Matrix3d start_cov_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace slam2d::pipeline

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "local_map.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace slam2d::pipeline {
@@ -15,7 +16,8 @@ LocalMap::LocalMap(const PipelineConfig& config)
 void LocalMap::Rebuild(const KeyframeGraph& graph) {
   const std::size_t n = graph.size();
   const std::size_t window = static_cast<std::size_t>(options_.keyframes);
-  const std::size_t first = n > window ? n - window : 0;
+  // This run's keyframes only: a resumed session's last ones lie wherever it ended.
+  const std::size_t first = std::max(n > window ? n - window : 0, std::min(graph.first_of_run(), n - 1));
   normals_.reset();  // refers to the tree replaced next
   grid_.reset();
   tree_.emplace(graph.Merge(first, n - 1, Pose2(), std::numeric_limits<double>::infinity(),

@@ -271,4 +271,8 @@ GlobalPlacement Localizer::PlaceGlobally(const LaserScan& scan) const {
   return impl_->Place(Preprocess(scan, impl_->options.preprocess));
 }
 
+GlobalPlacement Localizer::PlacePointsGlobally(const PointCloud2& points) const {
+  return impl_->Place(points);
+}
+
 }  // namespace slam2d

@@ -247,13 +247,16 @@ bool LoopCloser::ContextAgrees(const KeyframeGraph& graph, std::size_t c, const 
   const std::size_t cur = graph.newest();
   // The recent keyframes: the last context_path metres of path.
   const double recent_from = graph[cur].path_distance - lc.context_path;
+  // Neither reaches across the start of this run (a resumed session's keyframes lie elsewhere).
+  const std::size_t run = graph.first_of_run();
   std::size_t first = cur;
-  while (first > 0 && graph[first - 1].path_distance >= recent_from) --first;
+  while (first > run && graph[first - 1].path_distance >= recent_from) --first;
   // The candidate's surroundings, short of the recent keyframes.
   const double around = graph[c].path_distance;
+  const std::size_t c_first = c >= run ? run : 0, c_end = c >= run ? first : std::min(first, run);
   std::size_t lo = c, hi = c;
-  while (lo > 0 && graph[lo - 1].path_distance >= around - lc.context_path) --lo;
-  while (hi + 1 < first && graph[hi + 1].path_distance <= around + lc.context_path) ++hi;
+  while (lo > c_first && graph[lo - 1].path_distance >= around - lc.context_path) --lo;
+  while (hi + 1 < c_end && graph[hi + 1].path_distance <= around + lc.context_path) ++hi;
   const PointCloud2 query =
       graph.Merge(first, cur, graph.pose(cur).inverse(), lc.context_radius, 2.0 * voxel_size_);
   const PointCloud2 target = graph.Merge(lo, hi, graph.pose(c).inverse(),

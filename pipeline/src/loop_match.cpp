@@ -10,11 +10,16 @@
 namespace slam2d::pipeline {
 namespace {
 
-/// The keyframes of `center`'s submap: it and submap_half_width neighbours on each side.
+/// The keyframes of `center`'s submap: it and submap_half_width neighbours on each side, of
+/// the same run (a resumed session's keyframes and this run's are not neighbours).
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
                                                 const LoopClosureOptions& options) {
   const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
-  return {center > w ? center - w : 0, std::min(graph.size() - 1, center + w)};
+  std::size_t lo = center > w ? center - w : 0, hi = std::min(graph.size() - 1, center + w);
+  const std::size_t run = graph.first_of_run();
+  if (run > 0 && center >= run) lo = std::max(lo, run);
+  if (run > 0 && center < run) hi = std::min(hi, run - 1);
+  return {lo, hi};
 }
 
 }  // namespace

@@ -28,7 +28,9 @@ Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& 
   }
   const std::size_t gap = TraversalGap(lc);
   Refinement found;
-  for (std::size_t cur = 1; cur < graph.size(); cur += static_cast<std::size_t>(lc.refine_stride)) {
+  // This run's keyframes (a resumed session's were refined when it was mapped), against all.
+  for (std::size_t cur = std::max<std::size_t>(1, graph.first_of_run()); cur < graph.size();
+       cur += static_cast<std::size_t>(lc.refine_stride)) {
     const Pose2 T_cur = graph.pose(cur);
     int tried = 0;
     for (const auto& [d, c] : NearestPerTraversal(graph, cur, lc.refine_radius, lc)) {

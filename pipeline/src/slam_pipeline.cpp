@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "input_monitor.h"
@@ -72,6 +74,7 @@ struct SlamPipeline::Impl {
   std::vector<ScanPlacement> scans;               ///< one per scan given
   std::vector<std::size_t> pending_before_start;  ///< scans before the first usable one
   bool started = false;
+  std::optional<Pose2> resume_pose;  ///< where the first usable scan starts (Resume)
   bool chain_by_odometry = true;  ///< every scan since the newest keyframe predicted by odometry
   StageTimes times;
   std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
@@ -132,14 +135,21 @@ void SlamPipeline::Impl::Start(std::size_t index, const LaserScan& scan, PointCl
     return;
   }
   started = true;
-  tracker.Start(scan);
+  if (resume_pose) {
+    tracker.Start(scan, *resume_pose);
+  } else {
+    tracker.Start(scan);
+  }
   pipeline::TrackedScan first;
   first.T_world = tracker.pose();
   first.points = std::move(points);
   AddKeyframe(index, scan, std::move(first));
   local_map.Rebuild(graph);
-  for (std::size_t i : pending_before_start) scans[i].keyframe = 0;
-  scans.push_back({scan.timestamp, 0, Pose2()});
+  // Placed at the first keyframe (this run's: a resumed session's come before it).
+  const std::size_t kf = graph.newest();
+  for (std::size_t i : pending_before_start) scans[i].keyframe = kf;
+  scans.push_back({scan.timestamp, kf, Pose2()});
+  if (resume_pose) SearchLoopClosures();  // the session's keyframes around the start
 }
 
 void SlamPipeline::Impl::AddKeyframe(std::size_t index, const LaserScan& scan,
@@ -300,6 +310,21 @@ std::size_t SlamPipeline::keyframe_scan_index(std::size_t node_index) const {
   if (node_index >= impl_->graph.size()) throw std::out_of_range("keyframe_scan_index");
   return impl_->graph[node_index].scan_index;
 }
+
+void SlamPipeline::Resume(const Session& session, const Pose2& T_map_robot,
+                          const Eigen::Matrix3d& start_cov) {
+  Impl& m = *impl_;
+  if (!m.scans.empty()) throw Error("SlamPipeline::Resume after the first scan");
+  m.graph.Resume(session, start_cov);
+  m.resume_pose = T_map_robot;
+}
+
+Eigen::Matrix3d SlamPipeline::DefaultResumeCovariance() {
+  const double sxy = 0.05, sth = 1.0 * std::numbers::pi / 180.0;
+  return Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
+}
+
+std::size_t SlamPipeline::resumed_keyframes() const { return impl_->graph.first_of_run(); }
 
 Session SlamPipeline::MakeSession() const {
   const pipeline::KeyframeGraph& g = impl_->graph;

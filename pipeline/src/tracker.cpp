@@ -39,9 +39,11 @@ Tracker::Tracker(const PipelineConfig& config)
       odometry_noise_(config.odometry_noise),
       motion_prior_(config.motion_prior) {}
 
-void Tracker::Start(const LaserScan& scan) {
+void Tracker::Start(const LaserScan& scan) { Start(scan, scan.odometry); }
+
+void Tracker::Start(const LaserScan& scan, const Pose2& T_world) {
   KeepOdometry(scan);
-  T_world_last_ = scan.odometry;
+  T_world_last_ = T_world;
 }
 
 void Tracker::KeepOdometry(const LaserScan& scan) {

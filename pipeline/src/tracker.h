@@ -44,8 +44,9 @@ class Tracker {
  public:
   explicit Tracker(const PipelineConfig& config);
 
-  /// The first tracked scan: its pose is its odometry.
+  /// The first tracked scan: its pose is its odometry, or `T_world` (a resumed map's frame).
   void Start(const LaserScan& scan);
+  void Start(const LaserScan& scan, const Pose2& T_world);
   /// Waits for a first scan with enough points: keeps odometry's reading.
   void SkipBeforeStart(const LaserScan& scan) { KeepOdometry(scan); }
   /// Places `scan` (its preprocessed `points`; `enough`: at least tracking_icp.min_points)

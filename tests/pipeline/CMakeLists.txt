@@ -11,6 +11,8 @@ slam2d_add_tests(slam2d_pipeline_tests
   test_map_consistency.cpp
   test_pipeline_without_odometry.cpp
   test_localizer.cpp
+  test_session_merge.cpp
+  test_session_resume.cpp
 )
 target_include_directories(slam2d_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src
                                                          ${PROJECT_SOURCE_DIR}/tests/frontend)

@@ -4,6 +4,7 @@ slam2d_add_tests(slam2d_tools_tests
   test_cli_options.cpp
   test_cli_plot.cpp
   test_cli_localize.cpp
+  test_cli_reuse.cpp
   test_config_yaml.cpp
   test_parameter_table.cpp
 )

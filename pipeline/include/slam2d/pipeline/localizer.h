@@ -123,6 +123,8 @@ class Localizer {
 
   /// The global search alone, on one scan (does not change the localiser's state).
   GlobalPlacement PlaceGlobally(const LaserScan& scan) const;
+  /// The same for points already preprocessed (robot frame), e.g. another session's keyframe.
+  GlobalPlacement PlacePointsGlobally(const PointCloud2& points) const;
 
  private:
   struct Impl;

@@ -41,6 +41,18 @@ class SlamPipeline {
   /// Installs an observer of the pipeline's decisions (not owned; nullptr removes it). It must
   /// outlive the calls to AddScan and Finish.
   void SetObserver(PipelineObserver* observer);
+  /// Continues mapping a saved session (call before the first scan): its keyframes and graph
+  /// come first, and the first usable scan given starts at `T_map_robot` in its map frame (a
+  /// localisation of that scan, e.g. by Localizer), tied to the nearest keyframe with
+  /// covariance `start_cov` ([x, y, theta] in the scan's frame). Loop closure then closes to
+  /// the session's keyframes as to this run's; the graph, the trajectory (this run's scans)
+  /// and MakeSession() are in the session's map frame. Throws slam2d::Error after a scan.
+  void Resume(const Session& session, const Pose2& T_map_robot,
+              const Eigen::Matrix3d& start_cov = DefaultResumeCovariance());
+  /// 5 cm and 1 degree: a localisation's match against a map.
+  static Eigen::Matrix3d DefaultResumeCovariance();
+  /// The resumed session's keyframes (nodes 0 .. resumed_keyframes() - 1); 0 without Resume.
+  std::size_t resumed_keyframes() const;
   /// Processes the next scan of the log.
   void AddScan(const LaserScan& scan);
   /// Runs the final optimisation. Call once after the last scan.
