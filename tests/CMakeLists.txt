@@ -38,8 +38,10 @@ if(SLAM2D_INSTALL AND TARGET slam2d_pipeline_shared AND TARGET slam2d)
     add_test(NAME DebianPackages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/deb_test.sh
                                          ${PROJECT_BINARY_DIR})
   endif()
-  set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  # Both install the build tree (cmake --install writes its manifest there): one at a time,
+  # beside the other tests (install and cpack never build: CMAKE_SKIP_INSTALL_ALL_DEPENDENCY).
+  set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 600 RESOURCE_LOCK slam2d_build_tree_install)
   if(SLAM2D_DPKG_DEB)
-    set_tests_properties(DebianPackages PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+    set_tests_properties(DebianPackages PROPERTIES TIMEOUT 600 RESOURCE_LOCK slam2d_build_tree_install)
   endif()
 endif()
