@@ -16,7 +16,7 @@ sim_args=(--seed 4 --rate 5 --speed 1.0 --accel 1.0 --odom-rot-scale 0.985 --alp
 if [ ! -f "$out/building450/sim/log.clf.gz" ]; then
   mkdir -p "$out/building450"
   "$here/make_large_world.py" world 1 --width 450 --height 300 > "$out/building450/world.txt"
-  "$slam2d" simulate --world "$out/building450/world.txt" --out "$out/building450/sim" \
+  "$slam2d" simulate --world "$out/building450/world.txt" -o "$out/building450/sim" \
     "${sim_args[@]}" > "$out/building450/simulate.txt"
 fi
 printf '%-14s %8s %8s %9s %8s %8s %8s\n' log scans peak_MB maxrss_MB wall_s map_s rt_factor

@@ -30,14 +30,48 @@ std::uint32_t Crc32(const char* data, std::size_t size) {
       crc32(0L, reinterpret_cast<const Bytef*>(data), static_cast<uInt>(size)));
 }
 
-/// Appends little-endian values.
+/// Where a Writer's bytes go: a string, a count (the sections' lengths before they are
+/// written), or a stream through a buffer that keeps the CRC-32 of what passed.
+struct StringSink {
+  std::string bytes;
+  void Append(const char* data, std::size_t size) { bytes.append(data, size); }
+};
+struct CountSink {
+  std::uint64_t bytes = 0;
+  void Append(const char* /*data*/, std::size_t size) { bytes += size; }
+};
+class StreamSink {
+ public:
+  explicit StreamSink(std::ostream& os) : os_(os) {}
+  void Append(const char* data, std::size_t size) {
+    if (buffer_.size() + size > kBuffer) Flush();
+    buffer_.append(data, size);
+  }
+  /// Writes what is buffered; returns the CRC-32 of everything appended so far.
+  std::uint32_t Flush() {
+    crc_ = crc32(crc_, reinterpret_cast<const Bytef*>(buffer_.data()), static_cast<uInt>(buffer_.size()));
+    os_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+    return static_cast<std::uint32_t>(crc_);
+  }
+
+ private:
+  static constexpr std::size_t kBuffer = 1 << 16;
+  std::ostream& os_;
+  std::string buffer_;
+  uLong crc_ = crc32(0L, Z_NULL, 0);
+};
+
+/// Appends little-endian values to its sink.
+template <typename Sink>
 class Writer {
  public:
+  explicit Writer(Sink& sink) : sink_(sink) {}
   template <typename T>
   void Put(T v) {
     char b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));
-    out_.append(b, sizeof(T));
+    sink_.Append(b, sizeof(T));
   }
   void PutPose(const Pose2& p) {
     Put(p.x());
@@ -55,11 +89,10 @@ class Writer {
       Put(p.y());
     }
   }
-  void PutBytes(const std::string& s) { out_ += s; }
-  std::string& str() { return out_; }
+  void PutBytes(const std::string& s) { sink_.Append(s.data(), s.size()); }
 
  private:
-  std::string out_;
+  Sink& sink_;
 };
 
 /// Reads one section's payload; errors name the file, the byte offset and the section.
@@ -122,9 +155,10 @@ class Reader {
   std::string tag_;
 };
 
-void PutKeyframe(Writer& w, const SessionKeyframe& k) {
-  w.Put<std::int64_t>(k.id.value);
-  w.Put<std::uint64_t>(k.scan_index);
+template <typename Sink>
+void PutKeyframe(Writer<Sink>& w, const SessionKeyframe& k) {
+  w.template Put<std::int64_t>(k.id.value);
+  w.template Put<std::uint64_t>(k.scan_index);
   w.Put(k.timestamp);
   w.PutPose(k.pose);
   w.Put(k.path_distance);
@@ -134,7 +168,7 @@ void PutKeyframe(Writer& w, const SessionKeyframe& k) {
   w.PutPose(k.view.T_robot_sensor);
   w.Put(k.view.angle_min);
   w.Put(k.view.angle_increment);
-  w.Put<std::uint64_t>(k.view.ranges.size());
+  w.template Put<std::uint64_t>(k.view.ranges.size());
   for (float r : k.view.ranges) w.Put(r);
 }
 
@@ -156,8 +190,10 @@ SessionKeyframe GetKeyframe(Reader& r) {
   return k;
 }
 
-std::string SectionPayload(const Session& s, const std::string& tag) {
-  Writer w;
+/// Appends section `tag`'s payload to `sink`.
+template <typename Sink>
+void PutSection(Sink& sink, const Session& s, const std::string& tag) {
+  Writer<Sink> w(sink);
   if (tag == "LASR") {
     w.Put(s.laser.beams);
     w.Put(s.laser.angle_min);
@@ -166,22 +202,41 @@ std::string SectionPayload(const Session& s, const std::string& tag) {
   } else if (tag == "CONF") {
     w.PutBytes(s.config_yaml);
   } else if (tag == "KEYF") {
-    w.Put<std::uint64_t>(s.keyframes.size());
+    w.template Put<std::uint64_t>(s.keyframes.size());
     for (const SessionKeyframe& k : s.keyframes) PutKeyframe(w, k);
   } else if (tag == "EDGE") {
-    w.Put<std::uint64_t>(s.edges.size());
+    w.template Put<std::uint64_t>(s.edges.size());
     for (const Edge& e : s.edges) {
-      w.Put<std::int64_t>(e.from.value);
-      w.Put<std::int64_t>(e.to.value);
+      w.template Put<std::int64_t>(e.from.value);
+      w.template Put<std::int64_t>(e.to.value);
       w.PutPose(e.measurement);
       w.PutMatrix(e.information);
-      w.Put<std::uint8_t>(static_cast<std::uint8_t>(e.kind));
+      w.template Put<std::uint8_t>(static_cast<std::uint8_t>(e.kind));
     }
   } else {  // FIXD
-    w.Put<std::uint64_t>(s.fixed.size());
-    for (NodeId id : s.fixed) w.Put<std::int64_t>(id.value);
+    w.template Put<std::uint64_t>(s.fixed.size());
+    for (NodeId id : s.fixed) w.template Put<std::int64_t>(id.value);
   }
-  return std::move(w.str());
+}
+
+/// The header: magic, version, section count, and their CRC-32.
+std::string Header(const Session& session) {
+  StringSink h;
+  Writer<StringSink> w(h);
+  w.PutBytes(std::string(kMagic.begin(), kMagic.end()));
+  w.template Put<std::uint32_t>(session.version);
+  w.template Put<std::uint32_t>(std::size(kSectionTags));
+  w.template Put<std::uint32_t>(Crc32(h.bytes.data(), h.bytes.size()));
+  return std::move(h.bytes);
+}
+
+/// The section's tag and length, for its payload to follow.
+std::string SectionHead(const std::string& tag, std::uint64_t length) {
+  StringSink h;
+  Writer<StringSink> w(h);
+  w.PutBytes(tag);
+  w.template Put<std::uint64_t>(length);
+  return std::move(h.bytes);
 }
 
 void ParseSection(Reader& r, const std::string& tag, Session& s) {
@@ -218,19 +273,15 @@ void ParseSection(Reader& r, const std::string& tag, Session& s) {
 }  // namespace
 
 std::string SerializeSession(const Session& session) {
-  Writer w;
-  w.PutBytes(std::string(kMagic.begin(), kMagic.end()));
-  w.Put<std::uint32_t>(session.version);
-  w.Put<std::uint32_t>(std::size(kSectionTags));
-  w.Put<std::uint32_t>(Crc32(w.str().data(), w.str().size()));
+  std::string out = Header(session);
   for (const char* tag : kSectionTags) {
-    const std::string payload = SectionPayload(session, tag);
-    w.PutBytes(tag);
-    w.Put<std::uint64_t>(payload.size());
-    w.PutBytes(payload);
-    w.Put<std::uint32_t>(Crc32(payload.data(), payload.size()));
+    StringSink payload;
+    PutSection(payload, session, tag);
+    StringSink tail;
+    Writer<StringSink>(tail).Put<std::uint32_t>(Crc32(payload.bytes.data(), payload.bytes.size()));
+    out += SectionHead(tag, payload.bytes.size()) + payload.bytes + tail.bytes;
   }
-  return std::move(w.str());
+  return out;
 }
 
 Session ParseSession(const std::string& bytes, const std::string& file) {
@@ -295,7 +346,23 @@ Session ParseSession(const std::string& bytes, const std::string& file) {
 }
 
 void WriteSession(const std::string& path, const Session& session) {
-  WriteBytesAtomically(path, SerializeSession(session));
+  // Streamed: each section measured first, then written through a small buffer that keeps
+  // its checksum (the file is never whole in memory).
+  WriteFileAtomically(path, [&](std::ostream& os) {
+    const std::string header = Header(session);
+    os.write(header.data(), static_cast<std::streamsize>(header.size()));
+    for (const char* tag : kSectionTags) {
+      CountSink length;
+      PutSection(length, session, tag);
+      const std::string head = SectionHead(tag, length.bytes);
+      os.write(head.data(), static_cast<std::streamsize>(head.size()));
+      StreamSink payload(os);
+      PutSection(payload, session, tag);
+      StringSink crc;
+      Writer<StringSink>(crc).Put<std::uint32_t>(payload.Flush());
+      os.write(crc.bytes.data(), static_cast<std::streamsize>(crc.bytes.size()));
+    }
+  });
 }
 
 Session ReadSession(const std::string& path) {

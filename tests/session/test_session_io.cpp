@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 
@@ -108,6 +110,25 @@ TEST(SessionIo, RoundTripKeepsEveryFieldExactly) {
   WriteSession(path.string(), s);
   ExpectSame(s, ReadSession(path.string()));
   std::filesystem::remove(path);
+}
+
+TEST(SessionIo, TheStreamedFileIsTheSerialisedBytes) {
+  // WriteSession measures each section, then streams it with its checksum; SerializeSession
+  // builds the file in memory. Sessions large enough to cross the stream's buffer many times.
+  for (std::uint32_t seed : {2u, 3u}) {
+    Session s = RandomSession(seed);
+    for (int copy = 0; copy < 60; ++copy) {
+      s.keyframes.insert(s.keyframes.end(), s.keyframes.begin(), s.keyframes.begin() + 5);
+    }
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("slam2d_session_stream_" + std::to_string(seed) + ".slam2d");
+    WriteSession(path.string(), s);
+    std::ifstream in(path, std::ios::binary);
+    const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_GT(written.size(), 3u * (1u << 16));
+    EXPECT_TRUE(written == SerializeSession(s)) << seed;
+    std::filesystem::remove(path);
+  }
 }
 
 TEST(SessionIo, EveryTruncationIsAnErrorNamingItsOffset) {
