@@ -30,16 +30,13 @@ PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
   return graph.Merge(lo, hi, graph.pose(center).inverse(), options.submap_radius, voxel_size);
 }
 
-std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
-                                                                std::size_t cur, double radius,
-                                                                const LoopClosureOptions& options) {
-  const std::size_t gap = TraversalGap(options);
-  const Pose2 T_cur = graph.pose(cur);
+std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
+    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
+    double radius) {
   std::vector<std::pair<double, std::size_t>> runs;
   std::size_t last = SIZE_MAX;
-  for (std::size_t k = 0; k < cur; ++k) {
-    if (graph[cur].path_distance - graph[k].path_distance < options.min_path_distance) break;
-    const double d = (graph.pose(k).translation() - T_cur.translation()).norm();
+  for (std::size_t k = 0; k < count; ++k) {
+    const double d = distance(k);
     if (d > radius) continue;
     if (last == SIZE_MAX || k - last > gap) {
       runs.emplace_back(d, k);
@@ -50,6 +47,21 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGr
   }
   std::sort(runs.begin(), runs.end());
   return runs;
+}
+
+std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
+                                                                std::size_t cur, double radius,
+                                                                const LoopClosureOptions& options) {
+  // The keyframes at least min_path_distance back along the path: those before `end`.
+  std::size_t end = 0;
+  while (end < cur &&
+         graph[cur].path_distance - graph[end].path_distance >= options.min_path_distance) {
+    ++end;
+  }
+  const Eigen::Vector2d t_cur = graph.pose(cur).translation();
+  return NearestOfEachRun(
+      end, TraversalGap(options),
+      [&](std::size_t k) { return (graph.pose(k).translation() - t_cur).norm(); }, radius);
 }
 
 namespace {

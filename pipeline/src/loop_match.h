@@ -3,6 +3,7 @@
 // the edge an accepted match becomes.
 #pragma once
 
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,12 @@ PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
 inline std::size_t TraversalGap(const LoopClosureOptions& options) {
   return 2 * static_cast<std::size_t>(options.submap_half_width) + 1;
 }
+
+/// Of places 0 .. count - 1 (keyframes in the order made) within `radius` by `distance`, the
+/// nearest of each run of them no more than `gap` apart, as (distance, index), nearest first.
+std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
+    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
+    double radius);
 
 /// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur` and at least
 /// min_path_distance back along the path, as (distance, keyframe), nearest first (a traversal:

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "loop_match.h"
 #include "motion_model.h"
 #include "slam2d/core/error.h"
 #include "slam2d/frontend/kd_tree.h"
@@ -78,21 +79,13 @@ PointCloud2 Submap(const Session& a, std::size_t center, const SessionMergeOptio
 std::vector<std::size_t> NearestOfA(const Session& a, const Eigen::Vector2d& where,
                                     const SessionMergeOptions& o) {
   const std::size_t gap = 2 * static_cast<std::size_t>(std::max(0, o.submap_half_width)) + 1;
-  std::vector<std::pair<double, std::size_t>> runs;
-  std::size_t last = SIZE_MAX;
-  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
-    const double d = (a.keyframes[k].pose.translation() - where).norm();
-    if (d > o.closure_radius) continue;
-    if (last == SIZE_MAX || k - last > gap) {
-      runs.emplace_back(d, k);
-    } else if (d < runs.back().first) {
-      runs.back() = {d, k};
-    }
-    last = k;
-  }
-  std::sort(runs.begin(), runs.end());
   std::vector<std::size_t> nearest;
-  for (const auto& run : runs) nearest.push_back(run.second);
+  for (const auto& run : pipeline::NearestOfEachRun(
+           a.keyframes.size(), gap,
+           [&](std::size_t k) { return (a.keyframes[k].pose.translation() - where).norm(); },
+           o.closure_radius)) {
+    nearest.push_back(run.second);
+  }
   return nearest;
 }
 
