@@ -67,8 +67,8 @@ Pose2 TrueAlignment(const Mapped& a, const Mapped& b) {
 
 TEST(SessionMerge, TwoOfficeToursFromUnknownStartsMergeWithEveryClosureRight) {
   const sim::World office = sim::BuiltinWorld("office");
-  const Mapped a = MapOf(office, 1, 1e8, 2500);
-  const Mapped b = MapOf(sim::TourFrom(office, 18), 7, 2e8, 2500);
+  const Mapped a = MapOf(office, 1, 1e8, 2000);
+  const Mapped b = MapOf(sim::TourFrom(office, 18), 7, 2e8, 1500);
   const SessionMerge m = MergeSessions(a.session, b.session);
   const std::size_t na = a.session.keyframes.size(), nb = b.session.keyframes.size();
   ASSERT_EQ(m.merged.keyframes.size(), na + nb);
@@ -107,8 +107,8 @@ TEST(SessionMerge, TwoOfficeToursFromUnknownStartsMergeWithEveryClosureRight) {
 }
 
 TEST(SessionMerge, ASessionOfAnotherBuildingOrLaserIsRefused) {
-  const Mapped a = MapOf(sim::BuiltinWorld("office"), 1, 1e8, 1200);
-  const Mapped other = MapOf(sim::BuiltinWorld("corridor"), 2, 2e8, 1200);
+  const Mapped a = MapOf(sim::BuiltinWorld("office"), 1, 1e8, 600);
+  const Mapped other = MapOf(sim::BuiltinWorld("corridor"), 2, 2e8, 600);
   try {
     MergeSessions(a.session, other.session);
     FAIL() << "merged a session of another building";

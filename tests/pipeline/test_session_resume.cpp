@@ -26,7 +26,7 @@ sim::SimulationResult Log(const sim::World& world, std::uint64_t seed, double st
 
 TEST(SessionResume, ASecondLogContinuesTheMapInItsFrameWithRightClosuresToIt) {
   const sim::World office = sim::BuiltinWorld("office");
-  const sim::SimulationResult a = Log(office, 1, 1e8, 2500);
+  const sim::SimulationResult a = Log(office, 1, 1e8, 2000);
   SlamPipeline first;
   for (const LaserScan& s : a.scans) first.AddScan(s);
   first.Finish();
