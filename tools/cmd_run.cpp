@@ -56,22 +56,22 @@ struct RunArgs {
 class ResumeStart {
  public:
   ResumeStart(const RunArgs& a, const Session& session)
-      : args_(a), session_(session), localizer_(session) {}
+      : args_(a), session_(session), localizer_(std::in_place, session) {}
 
   bool started() const { return started_; }
   /// Holds `scan` and gives it to the localiser; once a scan is placed, starts the pipeline.
   void Hold(const LaserScan& scan, SlamPipeline& pipeline, CompactScans* scans) {
-    if (localizer_.scans().empty()) {
+    if (localizer_->scans().empty()) {
       const std::string differs = GeometryMismatch(session_.laser, GeometryOf(scan));
       if (!differs.empty()) {
         throw Error(args_.log + ": its laser differs from the one " + args_.resume +
                     " was mapped with: " + differs);
       }
     }
-    localizer_.AddScan(scan);
+    localizer_->AddScan(scan);
     held_.push_back(scan);
-    if (localizer_.events().empty()) return;  // not placed yet
-    const std::vector<LocalizedScan>& placed = localizer_.scans();
+    if (localizer_->events().empty()) return;  // not placed yet
+    const std::vector<LocalizedScan>& placed = localizer_->scans();
     std::size_t first = 0;
     while (first < placed.size() && placed[first].state != LocalizationState::kLocalized) ++first;
     if (first == placed.size()) return;
@@ -86,6 +86,7 @@ class ResumeStart {
       if (scans != nullptr) scans->Add(held_[i]);
     }
     held_ = {};
+    localizer_.reset();  // its map's tree and grids are not needed any more
   }
   /// What report.json says of the resumed start.
   RunReport::Resume Info(const SlamPipeline& pipeline) const {
@@ -99,7 +100,7 @@ class ResumeStart {
  private:
   const RunArgs& args_;
   const Session& session_;
-  Localizer localizer_;
+  std::optional<Localizer> localizer_;
   std::vector<LaserScan> held_;
   bool started_ = false;
   RunReport::Resume info_;

@@ -25,8 +25,7 @@ void KeyframeGraph::Add(KeyframeInput input) {
   kf.scan_index = input.scan_index;
   kf.timestamp = input.timestamp;
   kf.points = std::move(input.points);
-  kf.path_distance = input.path_distance;
-  kf.path_distance += path_offset_;
+  kf.path_distance = input.path_distance + path_offset_;
   optimizer_.AddNode(kf.id, input.T_world, input.timestamp);
   if (keyframes_.empty()) {
     optimizer_.SetFixed(kf.id);
