@@ -72,7 +72,7 @@ void WriteKeyframeMap(const std::string& out, const Session& s, const SessionMer
   WriteMaps(
       out, s.keyframes.size(),
       [&](std::size_t i, LaserScan& scan, Pose2& pose) {
-        scan = ScanOfKeyframe(s.keyframes[i], s.laser.max_range);
+        scan = ScanOfView(s.keyframes[i].view);
         pose = s.keyframes[i].pose;
       },
       path, links, o);
@@ -87,11 +87,7 @@ void Merge(const MergeArgs& a) {
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
   WriteSession((out / "session.slam2d").string(), s);
-  PoseGraph graph;
-  for (const SessionKeyframe& k : s.keyframes) graph.AddNode(k.id, k.pose, k.timestamp);
-  for (const Edge& e : s.edges) graph.AddEdge(e);
-  for (const NodeId id : s.fixed) graph.SetFixed(id);
-  WriteG2o((out / "graph.g2o").string(), graph);
+  WriteG2o((out / "graph.g2o").string(), m.graph);
   WriteTum((out / "keyframes_a.tum").string(), KeyframesOf(s, 0, sa.keyframes.size()));
   WriteTum((out / "keyframes_b.tum").string(),
            KeyframesOf(s, sa.keyframes.size(), s.keyframes.size()));

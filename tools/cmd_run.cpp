@@ -55,14 +55,17 @@ struct RunArgs {
 /// starts at the first scan placed there, and is given the held scans from it on.
 class ResumeStart {
  public:
-  ResumeStart(const RunArgs& a, const Session& session)
-      : args_(a), session_(session), localizer_(std::in_place, session) {}
+  ResumeStart(const RunArgs& a, Session session)
+      : args_(a), session_(std::move(session)), localizer_(std::in_place, *session_) {
+    info_.session = a.resume;
+    info_.keyframes = session_->keyframes.size();
+  }
 
   bool started() const { return started_; }
   /// Holds `scan` and gives it to the localiser; once a scan is placed, starts the pipeline.
   void Hold(const LaserScan& scan, SlamPipeline& pipeline, CompactScans* scans) {
     if (localizer_->scans().empty()) {
-      const std::string differs = GeometryMismatch(session_.laser, GeometryOf(scan));
+      const std::string differs = GeometryMismatch(session_->laser, GeometryOf(scan));
       if (!differs.empty()) {
         throw Error(args_.log + ": its laser differs from the one " + args_.resume +
                     " was mapped with: " + differs);
@@ -76,17 +79,16 @@ class ResumeStart {
     while (first < placed.size() && placed[first].state != LocalizationState::kLocalized) ++first;
     if (first == placed.size()) return;
     started_ = true;
-    info_.session = args_.resume;
-    info_.keyframes = session_.keyframes.size();
     info_.start_scan = first;
     info_.T_map_start = placed[first].T_map_robot;
-    pipeline.Resume(session_, info_.T_map_start);
+    localizer_.reset();  // its map's tree and grids are not needed any more
+    pipeline.Resume(std::move(*session_), info_.T_map_start);  // the pipeline keeps it
+    session_.reset();
     for (std::size_t i = first; i < held_.size(); ++i) {
       pipeline.AddScan(held_[i]);
       if (scans != nullptr) scans->Add(held_[i]);
     }
     held_ = {};
-    localizer_.reset();  // its map's tree and grids are not needed any more
   }
   /// What report.json says of the resumed start.
   RunReport::Resume Info(const SlamPipeline& pipeline) const {
@@ -99,7 +101,7 @@ class ResumeStart {
 
  private:
   const RunArgs& args_;
-  const Session& session_;
+  std::optional<Session> session_;  ///< until the pipeline takes it
   std::optional<Localizer> localizer_;
   std::vector<LaserScan> held_;
   bool started_ = false;
@@ -220,8 +222,7 @@ void FeedScans(const RunArgs& a, const PipelineConfig& config, SlamPipeline& pip
 /// trajectory.tum, graph.g2o, keyframes.tum and (unless --no-map) the maps; returns the
 /// seconds the maps took.
 double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
-                      const SlamPipeline& pipeline, const CompactScans& scans,
-                      const Session* resumed) {
+                      const SlamPipeline& pipeline, const CompactScans& scans) {
   const Trajectory trajectory = pipeline.trajectory();
   const std::filesystem::path out(a.out);
   WriteTum((out / "trajectory.tum").string(), trajectory);
@@ -234,7 +235,7 @@ double WriteEstimates(const RunArgs& a, const PipelineConfig& config,
   mo.keyframes_only = a.map_keyframes_only;
   mo.max_range = config.preprocess.max_range;
   mo.map_consistency_png = config.map_consistency.enabled;
-  WriteRunMaps(out.string(), pipeline, scans, trajectory, mo, resumed);
+  WriteRunMaps(out.string(), pipeline, scans, trajectory, mo);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -289,8 +290,8 @@ void Run(const RunArgs& a) {
     return;
   }
   if (a.log.empty() || a.out.empty()) throw Error("run needs a LOG and -o OUTDIR (see --help)");
-  std::optional<Session> resumed;
-  if (!a.resume.empty()) resumed = ReadSession(a.resume);
+  std::optional<ResumeStart> resume;  // with --resume: holds the session until it is placed
+  if (!a.resume.empty()) resume.emplace(a, ReadSession(a.resume));
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -303,8 +304,6 @@ void Run(const RunArgs& a) {
   RunReport report;
   report.input = a.log;
   report.config = a.config.empty() ? "defaults" : a.config;
-  std::optional<ResumeStart> resume;
-  if (resumed) resume.emplace(a, *resumed);
   FeedScans(a, config, pipeline, scans, report, resume ? &*resume : nullptr);
   report.partial = g_interrupted.load();
   if (resume && !resume->started()) {
@@ -321,7 +320,7 @@ void Run(const RunArgs& a) {
   if (resume) report.resume = resume->Info(pipeline);  // with the refinement's closures
 
   std::filesystem::create_directories(a.out);
-  report.map_s = WriteEstimates(a, config, pipeline, scans, resumed ? &*resumed : nullptr);
+  report.map_s = WriteEstimates(a, config, pipeline, scans);
   WriteSessionFile(a, config, pipeline, report);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.peak_memory_mb = PeakMemoryMb();

@@ -63,21 +63,19 @@ void WriteMaps(const std::string& outdir, std::size_t count,
   }
 }
 
-LaserScan ScanOfKeyframe(const SessionKeyframe& keyframe, double max_range) {
+LaserScan ScanOfView(const RangeView& view) {
   LaserScan scan;
-  scan.timestamp = keyframe.timestamp;
-  scan.angle_min = keyframe.view.angle_min;
-  scan.angle_increment = keyframe.view.angle_increment;
-  scan.max_range = max_range;
-  scan.ranges = keyframe.view.ranges;
-  scan.sensor_offset = keyframe.view.T_robot_sensor;
+  scan.angle_min = view.angle_min;
+  scan.angle_increment = view.angle_increment;
+  scan.ranges = view.ranges;
+  scan.sensor_offset = view.T_robot_sensor;
   return scan;
 }
 
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const CompactScans& scans, const Trajectory& trajectory,
-                  const MapOutputOptions& options, const Session* resumed) {
-  const std::size_t earlier = resumed != nullptr ? resumed->keyframes.size() : 0;
+                  const MapOutputOptions& options) {
+  const std::size_t earlier = pipeline.resumed_keyframes();
   std::vector<std::size_t> mapped;  // the scans drawn, in order
   if (options.keyframes_only) {
     for (std::size_t n = earlier; n < pipeline.graph().numNodes(); ++n) {
@@ -97,10 +95,9 @@ void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
   WriteMaps(
       outdir, earlier + mapped.size(),
       [&](std::size_t i, LaserScan& scan, Pose2& pose) {
-        if (i < earlier) {
-          const SessionKeyframe& k = resumed->keyframes[i];
-          scan = ScanOfKeyframe(k, resumed->laser.max_range);
-          pose = g.node(k.id).pose;
+        if (i < earlier) {  // node i is keyframe i
+          scan = ScanOfView(pipeline.keyframe_view(i));
+          pose = g.nodes()[i].pose;
           return;
         }
         scans.Get(mapped[i - earlier], &scan);

@@ -32,15 +32,15 @@ struct MapOutputOptions {
 /// out over the bounds of what they touch, so cell for cell as BuildOccupancyGrid's) and
 /// writes OUTDIR/map.pgm, map.yaml and map.png (trajectory in blue, loop closures in red), and
 /// map_consistency.png when asked, each a row at a time from the tiles.
-/// With `resumed` (the session the run continued), its keyframes' scans are drawn too, at the
-/// graph's poses.
+/// A resumed session's keyframes (SlamPipeline::resumed_keyframes) are drawn too, from their
+/// range views at the graph's poses.
 void WriteRunMaps(const std::string& outdir, const SlamPipeline& pipeline,
                   const CompactScans& scans, const Trajectory& trajectory,
-                  const MapOutputOptions& options, const Session* resumed = nullptr);
+                  const MapOutputOptions& options);
 
-/// A session keyframe's scan as the map draws it, from its range view (`max_range`: the
-/// session laser's; readings without a real return, NaN in the view, trace nothing).
-LaserScan ScanOfKeyframe(const SessionKeyframe& keyframe, double max_range);
+/// A keyframe's beams as a scan the map draws: its real returns (readings without one are NaN
+/// in the view and trace nothing).
+LaserScan ScanOfView(const RangeView& view);
 
 /// The same for any `count` scans: get(i, scan, pose) gives the i-th scan and its pose (called
 /// twice per scan: bounds, then ray casting). The PNG draws `path` in blue and `loops` in red.

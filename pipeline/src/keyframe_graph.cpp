@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "motion_model.h"
 #include "slam2d/core/error.h"
@@ -56,10 +57,10 @@ void KeyframeGraph::Add(KeyframeInput input) {
   keyframes_.push_back(std::move(kf));
 }
 
-void KeyframeGraph::Resume(const Session& session, const Eigen::Matrix3d& start_cov) {
+void KeyframeGraph::Resume(Session session, const Eigen::Matrix3d& start_cov) {
   if (!keyframes_.empty()) throw Error("KeyframeGraph::Resume after keyframes were added");
   if (session.keyframes.empty()) throw Error("resume: the session has no keyframes");
-  for (const SessionKeyframe& s : session.keyframes) {
+  for (SessionKeyframe& s : session.keyframes) {
     if (s.id.value != static_cast<std::int64_t>(keyframes_.size())) {
       throw Error("resume: the session's keyframe ids are not 0, 1, 2, ... in order");
     }
@@ -67,9 +68,9 @@ void KeyframeGraph::Resume(const Session& session, const Eigen::Matrix3d& start_
     kf.id = s.id;
     kf.scan_index = s.scan_index;
     kf.timestamp = s.timestamp;
-    kf.points = s.points;
-    kf.moved_points = s.moved_points;
-    kf.view = s.view;
+    kf.points = std::move(s.points);
+    kf.moved_points = std::move(s.moved_points);
+    kf.view = std::move(s.view);
     kf.path_distance = s.path_distance;
     kf.edge_cov = s.edge_cov;
     optimizer_.AddNode(kf.id, s.pose, s.timestamp);

@@ -62,7 +62,7 @@ class KeyframeGraph {
   /// session's nearest keyframe by an edge of the localisation's covariance `start_cov` (its
   /// frame) instead of a chain edge, and its path distance continues the session's, at least
   /// min_path_distance on, so that loop closure may close to any of the session's keyframes.
-  void Resume(const Session& session, const Eigen::Matrix3d& start_cov);
+  void Resume(Session session, const Eigen::Matrix3d& start_cov);
   /// The first keyframe of this run: 0, or the resumed session's keyframe count.
   std::size_t first_of_run() const { return first_of_run_; }
   /// Adds an accepted loop closure's edge (kind kLoopClosure) and records it.

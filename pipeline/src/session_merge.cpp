@@ -149,7 +149,7 @@ SessionMerge MergeSessions(const Session& a, const Session& b, const SessionMerg
   std::int64_t max_a = 0;
   for (const SessionKeyframe& k : a.keyframes) max_a = std::max(max_a, k.id.value);
   m.b_id_offset = max_a + 1;
-  PoseGraph graph;
+  PoseGraph& graph = m.graph;
   for (const SessionKeyframe& k : a.keyframes) graph.AddNode(k.id, k.pose, k.timestamp);
   for (const SessionKeyframe& k : b.keyframes) {
     graph.AddNode(NodeId(k.id.value + m.b_id_offset), m.T_a_b * k.pose, k.timestamp);

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "input_monitor.h"
 #include "keyframe_graph.h"
@@ -311,11 +312,11 @@ std::size_t SlamPipeline::keyframe_scan_index(std::size_t node_index) const {
   return impl_->graph[node_index].scan_index;
 }
 
-void SlamPipeline::Resume(const Session& session, const Pose2& T_map_robot,
+void SlamPipeline::Resume(Session session, const Pose2& T_map_robot,
                           const Eigen::Matrix3d& start_cov) {
   Impl& m = *impl_;
   if (!m.scans.empty()) throw Error("SlamPipeline::Resume after the first scan");
-  m.graph.Resume(session, start_cov);
+  m.graph.Resume(std::move(session), start_cov);
   m.resume_pose = T_map_robot;
 }
 
@@ -325,6 +326,11 @@ Eigen::Matrix3d SlamPipeline::DefaultResumeCovariance() {
 }
 
 std::size_t SlamPipeline::resumed_keyframes() const { return impl_->graph.first_of_run(); }
+
+const RangeView& SlamPipeline::keyframe_view(std::size_t node_index) const {
+  if (node_index >= impl_->graph.size()) throw std::out_of_range("keyframe_view");
+  return impl_->graph[node_index].view;
+}
 
 Session SlamPipeline::MakeSession() const {
   const pipeline::KeyframeGraph& g = impl_->graph;

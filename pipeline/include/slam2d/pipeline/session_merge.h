@@ -58,6 +58,7 @@ struct SessionMerge {
   /// A's keyframes then B's, B's ids shifted by b_id_offset, every pose optimised in A's map
   /// frame; A's, B's and the inter-session edges; A's fixed nodes; A's laser and configuration.
   Session merged;
+  PoseGraph graph;  ///< the merged session's graph, optimised (graph.g2o)
   std::int64_t b_id_offset = 0;
   Pose2 T_a_b;  ///< B's map frame in A's: the agreeing placements' alignment
   std::size_t global_searches = 0, placements = 0, agreeing = 0;

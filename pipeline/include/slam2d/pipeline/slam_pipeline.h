@@ -47,7 +47,7 @@ class SlamPipeline {
   /// covariance `start_cov` ([x, y, theta] in the scan's frame). Loop closure then closes to
   /// the session's keyframes as to this run's; the graph, the trajectory (this run's scans)
   /// and MakeSession() are in the session's map frame. Throws slam2d::Error after a scan.
-  void Resume(const Session& session, const Pose2& T_map_robot,
+  void Resume(Session session, const Pose2& T_map_robot,
               const Eigen::Matrix3d& start_cov = DefaultResumeCovariance());
   /// 5 cm and 1 degree: a localisation's match against a map.
   static Eigen::Matrix3d DefaultResumeCovariance();
@@ -69,6 +69,8 @@ class SlamPipeline {
   const MapConsistency& map_consistency() const;
   /// Keyframe scans' points in their robot frame, by node index (for maps of keyframes only).
   std::size_t keyframe_scan_index(std::size_t node_index) const;
+  /// The beams of keyframe `node_index` (a resumed session's too): what the map draws of it.
+  const RangeView& keyframe_view(std::size_t node_index) const;
   /// The keyframes (optimised poses, points, views) and the graph's edges as a Session; the
   /// caller adds the laser geometry and the configuration's text.
   Session MakeSession() const;
