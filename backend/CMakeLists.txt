@@ -14,6 +14,7 @@ slam2d_add_library(backend
   src/optimizer_core.cpp
   src/optimizer_marginals.cpp
   src/pcg.cpp
+  src/fill_ordering.cpp
   src/permuted_pattern.cpp
   src/robust_kernel.cpp
   src/spanning_tree.cpp

@@ -24,6 +24,7 @@ struct OptimizeArgs {
   std::string robust_loops;
   std::string init = "auto";
   std::string factor = "auto";
+  std::string ordering{ToString(OptimizerOptions{}.ordering)};
   double tolerance = 1e-10;
   double reuse_factor_below = OptimizerOptions{}.reuse_factor_below_step;
   bool anchor_components = false;
@@ -67,6 +68,11 @@ void Run(const OptimizeArgs& a) {
   } catch (const Error& e) {
     throw Error(std::string("--factor: ") + e.what());
   }
+  try {
+    opt.ordering = ParseFillOrdering(a.ordering);
+  } catch (const Error& e) {
+    throw Error(std::string("--ordering: ") + e.what());
+  }
   opt.anchor_components = a.anchor_components;
   if (!(a.reuse_factor_below >= 0.0)) throw Error("--reuse-factor-below must be >= 0");
   opt.reuse_factor_below_step = a.reuse_factor_below;
@@ -102,11 +108,11 @@ void Run(const OptimizeArgs& a) {
       "final chi2 %.6f (initial %.6f), robust cost %.6f, %d iterations (%d factorisations), %s, "
       "%s; total %.3f ms "
       "(analysis %.3f, linearise %.3f, assemble %.3f, factor %.3f, solve %.3f); %d unknowns, "
-      "nnz(L) %ld, %s\n",
+      "nnz(L) %ld, %s, %s ordering\n",
       s.final_chi2, s.initial_chi2, s.final_cost, s.iterations, s.factorizations,
       s.converged ? "converged" : "not converged", ToString(s.stop_reason), s.total_s * 1e3,
       s.analysis_s * 1e3, s.linearize_s * 1e3, s.assemble_s * 1e3, s.factor_s * 1e3,
-      s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.factorization);
+      s.solve_s * 1e3, s.dimension, s.factor_nonzeros, s.factorization, ToString(s.ordering));
 }
 
 }  // namespace
@@ -134,8 +140,14 @@ void RegisterOptimizeCommand(CLI::App& app) {
                   "the spanning tree's without vertices, unless LAGO's has a lower chi2 or "
                   "an edge's heading residual exceeds pi/2)")
       ->capture_default_str();
-  cmd->add_option("--factor", args->factor, "factorisation: auto (block for pose graphs), block (slam2d's 3x3-block Cholesky), "
-                  "simplicial or supernodal (CHOLMOD's)")
+  cmd->add_option("--factor", args->factor,
+                  "factorisation: auto (block for pose graphs, supernodal for large dense "
+                  "factors), block (slam2d's 3x3-block Cholesky), simplicial or supernodal "
+                  "(CHOLMOD's)")
+      ->capture_default_str();
+  cmd->add_option("--ordering", args->ordering,
+                  "fill-reducing ordering: amd, metis (nested dissection) or auto (AMD, or "
+                  "METIS when it needs fewer flops on a large graph)")
       ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop on a relative chi2 decrease below this")
       ->capture_default_str();

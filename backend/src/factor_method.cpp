@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The factorisation names, apart from sparse_cholesky.cpp so that readers of configs (the
+// The factorisation and ordering names, apart from sparse_cholesky.cpp so that readers of configs (the
 // YAML config and its fuzzer) need no CHOLMOD.
 #include <string>
 
@@ -28,6 +28,29 @@ FactorMethod ParseFactorMethod(std::string_view text) {
     if (text == ToString(m)) return m;
   }
   throw Error("'" + std::string(text) + "' is not auto, block, simplicial or supernodal");
+}
+
+}  // namespace slam2d
+
+namespace slam2d {
+
+const char* ToString(FillOrdering ordering) {
+  switch (ordering) {
+    case FillOrdering::kAmd:
+      return "amd";
+    case FillOrdering::kNestedDissection:
+      return "metis";
+    case FillOrdering::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+FillOrdering ParseFillOrdering(std::string_view text) {
+  for (FillOrdering o : {FillOrdering::kAuto, FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
+    if (text == ToString(o)) return o;
+  }
+  throw Error("'" + std::string(text) + "' is not auto, amd or metis");
 }
 
 }  // namespace slam2d

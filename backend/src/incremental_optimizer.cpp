@@ -44,7 +44,7 @@ void IncrementalOptimizer::SetPose(NodeId id, const Pose2& pose) {
 }
 
 void IncrementalOptimizer::set_options(const OptimizerOptions& options) {
-  if (options.factor_method != options_.factor_method ||
+  if (options.factor_method != options_.factor_method || options.ordering != options_.ordering ||
       options.anchor_components != options_.anchor_components) {
     structure_changed_ = true;
   }
@@ -62,7 +62,7 @@ void IncrementalOptimizer::EnsureCore() {
 OptimizationSummary IncrementalOptimizer::Optimize() { return Optimize(options_); }
 
 OptimizationSummary IncrementalOptimizer::Optimize(const OptimizerOptions& options) {
-  if (options.factor_method != options_.factor_method ||
+  if (options.factor_method != options_.factor_method || options.ordering != options_.ordering ||
       options.anchor_components != options_.anchor_components) {
     options_ = options;
     structure_changed_ = true;

@@ -80,29 +80,22 @@ struct Problem {
   std::vector<int> unknown;  // per node index: its unknown, or -1 for a root (held)
   int free_nodes = 0;
   std::vector<int> from, to;  // per edge: node indices of its ends
-  std::vector<double> theta;  // per node index: heading (unwrapped)
+  std::vector<double> theta;  // per node index: heading (unwrapped); the roots' are held
 };
 
-/// The unknowns, the edges' ends and the headings summed along the forest without wrapping.
+/// The unknowns (every node but the forest's roots) and the edges' ends; the roots' headings.
 Problem ForestProblem(const PoseGraph& graph) {
   const std::size_t n = graph.numNodes();
   const detail::SpanningForest forest = detail::BreadthFirstForest(graph);
   Problem p;
   p.unknown.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (forest.parent_edge[i] >= 0) p.unknown[i] = p.free_nodes++;
-  }
   p.theta.assign(n, 0.0);
-  for (std::size_t i : forest.order) {
-    const long e = forest.parent_edge[i];
-    if (e < 0) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (forest.parent_edge[i] >= 0) {
+      p.unknown[i] = p.free_nodes++;
+    } else {
       p.theta[i] = graph.nodes()[i].pose.theta();
-      continue;
     }
-    const Edge& edge = graph.edges()[static_cast<std::size_t>(e)];
-    const double dth = edge.measurement.theta();
-    p.theta[i] = graph.IndexOf(edge.to) == i ? p.theta[graph.IndexOf(edge.from)] + dth
-                                             : p.theta[graph.IndexOf(edge.to)] - dth;
   }
   p.from.resize(graph.numEdges());
   p.to.resize(graph.numEdges());
@@ -113,21 +106,77 @@ Problem ForestProblem(const PoseGraph& graph) {
   return p;
 }
 
+/// Each edge's heading weight: the inverse of its heading variance, 1 / (Omega^-1)_33.
+std::vector<double> HeadingWeights(const PoseGraph& graph) {
+  std::vector<double> w(graph.numEdges());
+  for (std::size_t e = 0; e < w.size(); ++e) {
+    w[e] = 1.0 / graph.edges()[e].information.inverse()(2, 2);
+  }
+  return w;
+}
+
+/// Step 0: headings that need no wraps, from the chordal relaxation of the rotations (as
+/// Carlone et al., "Initialization techniques for 3D SLAM", ICRA 2015, do in 3-D): each node's
+/// rotation is relaxed to a free vector z_i = (cos th_i, sin th_i) and
+///   min sum_ij w_ij |z_j - R(dtheta_ij) z_i|^2
+/// is linear, with the roots' z held; th_i = atan2(z_i). Every loop's measurements weigh in,
+/// so these headings do not carry a forest path's summed noise; overwrites p.theta of the free
+/// nodes.
+void ChordalHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w) {
+  const std::size_t m = graph.numEdges();
+  Triplets upper;
+  upper.reserve(10 * m);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * p.free_nodes);
+  const auto held = [&](int i) { return Eigen::Vector2d(std::cos(p.theta[i]), std::sin(p.theta[i])); };
+  for (std::size_t e = 0; e < m; ++e) {
+    const int i = p.from[e], j = p.to[e], ui = p.unknown[i], uj = p.unknown[j];
+    // r = z_j - R z_i: d r / d z_j = I, d r / d z_i = -R.
+    const Eigen::Matrix2d r = Pose2(0.0, 0.0, graph.edges()[e].measurement.theta()).rotation();
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();  // r = J_free z_free - c
+    if (ui < 0) c += r * held(i);
+    if (uj < 0) c -= held(j);
+    const auto diagonal = [&](int u) {
+      for (int k = 0; k < 2; ++k) upper.emplace_back(2 * u + k, 2 * u + k, w[e]);
+    };
+    if (uj >= 0) {
+      diagonal(uj);
+      rhs.segment<2>(2 * uj) += w[e] * c;
+    }
+    if (ui >= 0) {
+      diagonal(ui);  // R^T R = I
+      rhs.segment<2>(2 * ui) -= w[e] * r.transpose() * c;
+    }
+    if (ui >= 0 && uj >= 0) {
+      // H(i, j) = (-R)^T I = -R^T; its transpose -R sits at (j, i).
+      const Eigen::Matrix2d hij = -w[e] * r.transpose();
+      const bool i_first = ui < uj;
+      const int a = std::min(ui, uj), b = std::max(ui, uj);
+      for (int rr = 0; rr < 2; ++rr)
+        for (int k = 0; k < 2; ++k)
+          upper.emplace_back(2 * a + rr, 2 * b + k, i_first ? hij(rr, k) : hij(k, rr));
+    }
+  }
+  SparseCholesky chol = FactorSpd(2 * p.free_nodes, 2, upper, "chordal rotation");
+  const Eigen::VectorXd z = Solve(chol, rhs);
+  for (std::size_t i = 0; i < p.unknown.size(); ++i) {
+    const int u = p.unknown[i];
+    if (u >= 0) p.theta[i] = std::atan2(z[2 * u + 1], z[2 * u]);
+  }
+}
+
 /// Step 1: the wrap-resolved heading least squares; overwrites p.theta of the free nodes.
-/// The wraps come from the forest's headings first, then again from each solution's, until
-/// they no longer change (at most kWrapRounds solves): the least-squares headings average
-/// over every loop, the forest's sum the noise of a path. The matrix does not depend on the
-/// wraps: one factorisation, one solve per round.
-int SolveHeadings(const PoseGraph& graph, Problem& p, int& rounds) {
+/// The wraps come from step 0's headings first, then again from each solution's, until they
+/// no longer change (at most kWrapRounds solves). The matrix does not depend on the wraps:
+/// one factorisation, one solve per round.
+int SolveHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w, int& rounds) {
   constexpr int kWrapRounds = 10;
   const std::size_t m = graph.numEdges();
   using V1 = Eigen::Matrix<double, 1, 1>;
   Triplets upper;
   upper.reserve(3 * m);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p.free_nodes);
-  std::vector<double> w(m), k(m, std::nan(""));
+  std::vector<double> k(m, std::nan(""));
   for (std::size_t e = 0; e < m; ++e) {
-    w[e] = 1.0 / graph.edges()[e].information.inverse()(2, 2);
     AddDifference<1>(p.unknown[p.from[e]], p.unknown[p.to[e]], V1(w[e]), V1(0.0), V1(0.0), V1(0.0),
                      upper, rhs);
   }
@@ -226,7 +275,9 @@ LagoSummary InitializeLago(PoseGraph& graph) {
   Problem p = ForestProblem(graph);
   if (p.free_nodes == 0) return sum;
   auto t = std::chrono::steady_clock::now();
-  sum.wrapped_edges = SolveHeadings(graph, p, sum.wrap_rounds);
+  const std::vector<double> w = HeadingWeights(graph);
+  ChordalHeadings(graph, p, w);
+  sum.wrapped_edges = SolveHeadings(graph, p, w, sum.wrap_rounds);
   sum.heading_s = Since(t);
   t = std::chrono::steady_clock::now();
   SolvePositions(graph, p);

@@ -100,7 +100,7 @@ void RejectIndefiniteSystem(RunState& s, IterationStats& st) {
 
 OptimizerCore::OptimizerCore(const PoseGraph& graph, const OptimizerOptions& options)
     : eq_(graph, ChooseFixedNodes(graph, options.anchor_components)),
-      chol_(options.factor_method),
+      chol_(options.factor_method, options.ordering),
       method_(options.factor_method) {
   chol_.SetPattern(eq_.dimension(), eq_.col_ptr(), eq_.row_idx(), 3);
   dx_ = Eigen::VectorXd::Zero(eq_.dimension());
@@ -229,6 +229,7 @@ OptimizationSummary OptimizerCore::Run(PoseGraph& graph, const OptimizerOptions&
   sum.factor_flops = chol_.factor_flops();
   sum.supernodal = chol_.supernodal();
   sum.factorization = chol_.method_name();
+  sum.ordering = chol_.ordering();
   sum.total_s = Since(t_start);
   return sum;
 }
@@ -263,7 +264,8 @@ bool OptimizerCore::SolveStep(const OptimizerOptions& options, RunState& s, Iter
   st.cg_iterations = 0;
   // A reused factor is only a preconditioner: PCG solves the current system to tolerance.
   bool solved = false;
-  if (factor_valid_ && s.last_accepted_step < options.reuse_factor_below_step) {
+  if (factor_valid_ && s.last_accepted_step < options.reuse_factor_below_step &&
+      chol_.factor_flops() >= options.reuse_factor_min_flops) {
     solved = SolveWithReusedFactor(lambda, options.pcg, st.cg_iterations);
     st.solve_s = Since(t);
     sum.solve_s += st.solve_s;

@@ -1,13 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "permuted_pattern.h"
 
-#include <amd.h>
-
 #include <algorithm>
 #include <cstddef>
 #include <utility>
-
-#include "slam2d/core/error.h"
 
 namespace slam2d::detail {
 namespace {
@@ -44,17 +40,6 @@ BlockPattern BlockPatternOf(int n, std::span<const int> col_ptr, std::span<const
     bp.col_ptr[cb + 1] = static_cast<int>(bp.row_idx.size());
   }
   return bp;
-}
-
-std::vector<int> BlockAmd(const BlockPattern& bp) {
-  const int nb = static_cast<int>(bp.col_ptr.size()) - 1;
-  std::vector<int> bperm(static_cast<std::size_t>(nb));
-  double control[AMD_CONTROL], info[AMD_INFO];
-  amd_defaults(control);
-  if (amd_order(nb, bp.col_ptr.data(), bp.row_idx.data(), bperm.data(), control, info) < AMD_OK) {
-    throw Error("AMD ordering failed");
-  }
-  return bperm;
 }
 
 std::vector<int> ExpandBlockPermutation(const std::vector<int>& block_perm, int block) {

@@ -18,10 +18,6 @@ struct BlockPattern {
 BlockPattern BlockPatternOf(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
                             int block);
 
-/// AMD on the block graph: permuted block k is original block result[k]. Throws Error when
-/// AMD fails.
-std::vector<int> BlockAmd(const BlockPattern& bp);
-
 /// The scalar permutation of a block permutation: permuted unknown k is original unknown
 /// result[k], each block's unknowns kept together and in order.
 std::vector<int> ExpandBlockPermutation(const std::vector<int>& block_perm, int block);

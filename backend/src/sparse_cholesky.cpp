@@ -12,13 +12,51 @@
 #include <vector>
 
 #include "block_cholesky.h"
+#include "fill_ordering.h"
 #include "permuted_pattern.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d {
 
+// slam2d's 3x3-block factorisation of the permuted matrix: the block pattern, where each of
+// the caller's values goes, and the factor.
+struct BlockFactor {
+  detail::BlockCholesky3 chol;
+  std::vector<int> col_ptr, row_idx;  // block pattern of P H P^T (upper)
+  std::vector<int> target;            // values[k] goes to blocks[target[k]]
+  std::vector<double> blocks;         // 9 per block of the pattern
+  bool analysed = false;
+
+  explicit BlockFactor(detail::PermutedPattern permuted)
+      : col_ptr(std::move(permuted.col_ptr)),
+        row_idx(std::move(permuted.row_idx)),
+        target(std::move(permuted.target)),
+        blocks(9 * row_idx.size(), 0.0) {}
+  // Analyses on the first call (returns true then), scatters `values` and factorises.
+  bool Analyze(int nb) {
+    if (analysed) return false;
+    chol.Analyze(nb, col_ptr, row_idx);
+    analysed = true;
+    return true;
+  }
+  bool Factorize(const std::vector<double>& values) {
+    for (std::size_t k = 0; k < values.size(); ++k) blocks[target[k]] = values[k];
+    return chol.Factorize(blocks);
+  }
+};
+
+// What a supernodal factorisation needs to build a BlockFactor of the same matrix for
+// InverseDiagonalBlocks: the caller's pattern and the block ordering.
+struct BlockSource {
+  detail::BlockPattern bp;
+  std::vector<int> bperm;
+  std::vector<int> col_ptr, row_idx;
+};
+
 struct SparseCholesky::Impl {
   FactorMethod method;
+  FillOrdering requested_ordering;
+  FillOrdering ordering = FillOrdering::kAmd;  // the one taken
   cholmod_common c{};
   cholmod_sparse* A = nullptr;
   cholmod_factor* L = nullptr;
@@ -33,17 +71,14 @@ struct SparseCholesky::Impl {
   int analyses = 0;
   double analysis_s = 0.0;
   bool factor_ok = false;
-  // The 3x3-block factorisation (FactorMethod::kBlock) on the same permuted matrix.
-  bool use_block = false;
-  detail::BlockCholesky3 block;
-  std::vector<int> block_col_ptr, block_row_idx;  // block pattern of A
-  std::vector<int> block_target;                  // values[k] goes to blocks[block_target[k]]
-  std::vector<double> blocks;                     // 9 per block of the pattern
-  bool block_analysed = false;
+  bool supernodal = false;              // CHOLMOD's factorisation is the supernodal one
+  std::unique_ptr<BlockFactor> block;   // the factorisation, with FactorMethod::kBlock
+  std::unique_ptr<BlockSource> block_source;  // supernodal: for InverseDiagonalBlocks
+  std::unique_ptr<BlockFactor> marginals;     // built from block_source on demand
   std::vector<double> work;  // a right-hand side in the permuted order
   bool patterned = false;    // SetPattern was called
 
-  explicit Impl(FactorMethod m) : method(m) {
+  Impl(FactorMethod m, FillOrdering o) : method(m), requested_ordering(o) {
     cholmod_start(&c);
     c.print = 0;
     c.error_handler = nullptr;
@@ -60,25 +95,16 @@ struct SparseCholesky::Impl {
     if (Y) cholmod_free_dense(&Y, &c);
     if (E) cholmod_free_dense(&E, &c);
     factor_ok = false;
-    block_analysed = false;
-  }
-  bool UseSupernodal() const {
-    switch (method) {
-      case FactorMethod::kSimplicial:
-      case FactorMethod::kBlock:
-        return false;
-      case FactorMethod::kSupernodal:
-        return true;
-      case FactorMethod::kAuto:
-        break;
-    }
-    return n >= kSupernodalMinDimension;
+    block.reset();
+    block_source.reset();
+    marginals.reset();
   }
   // The permuted matrix CHOLMOD factorises in its natural order.
   void SetCholmodPattern(const detail::PermutedPattern& permuted);
 };
 
-SparseCholesky::SparseCholesky(FactorMethod method) : impl_(std::make_unique<Impl>(method)) {}
+SparseCholesky::SparseCholesky(FactorMethod method, FillOrdering ordering)
+    : impl_(std::make_unique<Impl>(method, ordering)) {}
 SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
@@ -95,28 +121,30 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<c
       row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
     throw Error("SparseCholesky::SetPattern: inconsistent pattern");
   }
-  const bool use_block =
-      m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3);
-  if (use_block && block != 3) {
+  if (m.method == FactorMethod::kBlock && block != 3) {
     throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
   }
   m.FreeAll();
   m.patterned = false;
   m.n = n;
   m.values.assign(static_cast<std::size_t>(col_ptr[n]), 0.0);
-  const detail::BlockPattern bp = detail::BlockPatternOf(n, col_ptr, row_idx, block);
-  const std::vector<int> bperm = n > 0 ? detail::BlockAmd(bp) : std::vector<int>{};
-  m.perm = detail::ExpandBlockPermutation(bperm, block);
-  m.use_block = use_block;
-  if (m.use_block) {
-    detail::PermutedPattern blocks = detail::PermuteBlocks3(bp, bperm, col_ptr, row_idx);
-    m.block_col_ptr = std::move(blocks.col_ptr);
-    m.block_row_idx = std::move(blocks.row_idx);
-    m.block_target = std::move(blocks.target);
-    m.blocks.assign(9 * m.block_row_idx.size(), 0.0);
+  detail::BlockPattern bp = detail::BlockPatternOf(n, col_ptr, row_idx, block);
+  detail::ChosenOrdering chosen = detail::ChooseBlockOrdering(bp, m.requested_ordering, block);
+  m.ordering = chosen.ordering;
+  m.perm = detail::ExpandBlockPermutation(chosen.perm, block);
+  m.supernodal = m.method == FactorMethod::kSupernodal;
+  if (m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3)) {
+    m.block = std::make_unique<BlockFactor>(
+        detail::PermuteBlocks3(bp, chosen.perm, col_ptr, row_idx));
     m.work.assign(static_cast<std::size_t>(n), 0.0);
   } else {
     m.SetCholmodPattern(detail::PermuteUpper(n, col_ptr, row_idx, m.perm));
+    if (m.supernodal && block == 3) {
+      m.block_source = std::make_unique<BlockSource>(
+          BlockSource{std::move(bp), std::move(chosen.perm),
+                      {col_ptr.begin(), col_ptr.begin() + n + 1},
+                      {row_idx.begin(), row_idx.begin() + col_ptr[n]}});
+    }
   }
   m.patterned = true;
 }
@@ -140,24 +168,22 @@ std::span<double> SparseCholesky::values() {
 bool SparseCholesky::Factorize() {
   Impl& m = *impl_;
   if (!m.patterned) throw Error("SparseCholesky::Factorize before SetPattern");
-  if (m.use_block) {
-    if (!m.block_analysed) {
-      const auto t0 = std::chrono::steady_clock::now();
-      m.block.Analyze(m.n / 3, m.block_col_ptr, m.block_row_idx);
-      m.block_analysed = true;
+  if (m.block) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (m.block->Analyze(m.n / 3)) {
       ++m.analyses;
       m.analysis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-    for (std::size_t k = 0; k < m.values.size(); ++k) m.blocks[m.block_target[k]] = m.values[k];
-    m.factor_ok = m.block.Factorize(m.blocks);
+    m.factor_ok = m.block->Factorize(m.values);
     return m.factor_ok;
   }
+  if (m.marginals) m.marginals.reset();  // stale once the values change
   if (m.L == nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     m.c.nmethods = 1;
     m.c.method[0].ordering = CHOLMOD_NATURAL;  // A is already permuted
     m.c.postorder = 0;                         // and AMD's order is already postordered
-    m.c.supernodal = m.UseSupernodal() ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    m.c.supernodal = m.supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     m.c.final_ll = 0;
     m.L = cholmod_analyze(m.A, &m.c);
     if (m.L == nullptr) throw Error("CHOLMOD symbolic analysis failed");
@@ -177,9 +203,9 @@ void SparseCholesky::Solve(std::span<const double> rhs, std::span<double> x) {
   if (rhs.size() != static_cast<std::size_t>(m.n) || x.size() != rhs.size()) {
     throw Error("SparseCholesky::Solve: size mismatch");
   }
-  if (m.use_block) {
+  if (m.block) {
     for (int k = 0; k < m.n; ++k) m.work[k] = rhs[m.perm[k]];
-    m.block.Solve(m.work);
+    m.block->chol.Solve(m.work);
     for (int k = 0; k < m.n; ++k) x[m.perm[k]] = m.work[k];
     return;
   }
@@ -196,11 +222,11 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
   Impl& m = *impl_;
   if (!m.factor_ok) throw Error("SparseCholesky::Solve without a valid factor");
   if (rhs.rows() != m.n) throw Error("SparseCholesky::Solve: size mismatch");
-  if (m.use_block) {
+  if (m.block) {
     Eigen::MatrixXd out(m.n, rhs.cols());
     for (Eigen::Index c = 0; c < rhs.cols(); ++c) {
       for (int k = 0; k < m.n; ++k) m.work[k] = rhs(m.perm[k], c);
-      m.block.Solve(m.work);
+      m.block->chol.Solve(m.work);
       for (int k = 0; k < m.n; ++k) out(m.perm[k], c) = m.work[k];
     }
     return out;
@@ -229,8 +255,20 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
   if (m.n % 3 != 0) throw Error("SparseCholesky::InverseDiagonalBlocks needs 3x3 blocks");
   const int nb = m.n / 3;
   std::vector<Eigen::Matrix3d> out(static_cast<std::size_t>(nb));
-  if (m.use_block) {
-    const std::vector<Eigen::Matrix3d> permuted = m.block.InverseDiagonalBlocks();
+  if (m.block_source && !m.marginals) {
+    // The supernodal factor's selected inversion is not CHOLMOD's: factorise by blocks once.
+    const BlockSource& src = *m.block_source;
+    m.marginals = std::make_unique<BlockFactor>(
+        detail::PermuteBlocks3(src.bp, src.bperm, src.col_ptr, src.row_idx));
+    m.marginals->Analyze(nb);
+    if (!m.marginals->Factorize(m.values)) {
+      m.marginals.reset();
+      throw Error("SparseCholesky::InverseDiagonalBlocks: the block factorisation failed");
+    }
+  }
+  const BlockFactor* by_blocks = m.block ? m.block.get() : m.marginals.get();
+  if (by_blocks != nullptr) {
+    const std::vector<Eigen::Matrix3d> permuted = by_blocks->chol.InverseDiagonalBlocks();
     for (int k = 0; k < nb; ++k) out[m.perm[3 * k] / 3] = permuted[k];
     return out;
   }
@@ -246,7 +284,7 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
 int SparseCholesky::dimension() const { return impl_->n; }
 int SparseCholesky::analyses() const { return impl_->analyses; }
 long SparseCholesky::factor_nonzeros() const {
-  if (impl_->use_block) return impl_->block_analysed ? impl_->block.nonzeros() : 0;
+  if (impl_->block) return impl_->block->analysed ? impl_->block->chol.nonzeros() : 0;
   if (impl_->L == nullptr) return 0;
   if (impl_->L->is_super) return static_cast<long>(impl_->L->xsize);
   const int* colcount = static_cast<const int*>(impl_->L->nz);
@@ -261,9 +299,9 @@ double SparseCholesky::factor_flops() const {
     return f;
   };
   double flops = 0.0;
-  if (impl_->use_block) {
-    if (!impl_->block_analysed) return 0.0;
-    for (int count : impl_->block.column_block_counts()) flops += squares(3.0 * count, 3);
+  if (impl_->block) {
+    if (!impl_->block->analysed) return 0.0;
+    for (int count : impl_->block->chol.column_block_counts()) flops += squares(3.0 * count, 3);
     return flops;
   }
   const cholmod_factor* L = impl_->L;
@@ -282,9 +320,10 @@ double SparseCholesky::factor_flops() const {
 }
 bool SparseCholesky::supernodal() const { return impl_->L != nullptr && impl_->L->is_super; }
 const char* SparseCholesky::method_name() const {
-  if (impl_->use_block) return "block 3x3";
+  if (impl_->block) return "block 3x3";
   return supernodal() ? "CHOLMOD supernodal" : "CHOLMOD simplicial";
 }
+FillOrdering SparseCholesky::ordering() const { return impl_->ordering; }
 double SparseCholesky::analysis_seconds() const { return impl_->analysis_s; }
 
 }  // namespace slam2d

@@ -3,6 +3,8 @@
 // the odometry guess, from LAGO and from the truth (whose optimum is the reference). Prints a
 // Markdown table and the growth exponent of the time per factorisation and to convergence.
 //   slam2d_bench_large [--poses 10000,30000,100000] [--inits truth,file,lago] [--seed S]
+//                      [--factor auto|block|simplicial|supernodal] [--ordering auto|amd|metis]
+//                      [--reuse-factor-below M]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -44,18 +46,21 @@ struct Row {
   OptimizationSummary s;
 };
 
-Row RunOne(const bench::ManhattanGraph& m, const std::string& init) {
+Row RunOne(const bench::ManhattanGraph& m, const std::string& init, OptimizerOptions opt) {
   Row r;
   r.init = init;
   PoseGraph g = m.graph;
   if (init == "truth") {
     for (std::size_t i = 0; i < m.truth.size(); ++i) g.nodes()[i].pose = m.truth[i];
   } else if (init == "lago") {
-    r.guess_s = InitializeGuess(g, InitialGuess::kLago, true).seconds;
+    const InitialGuessChoice guess = InitializeGuess(g, InitialGuess::kLago, true);
+    r.guess_s = guess.seconds;
+    std::fprintf(stderr, "LAGO: headings %.3f s (%d solves, %d wrapped edges), positions %.3f s\n",
+                 guess.lago.heading_s, guess.lago.wrap_rounds, guess.lago.wrapped_edges,
+                 guess.lago.position_s);
   } else if (init != "file") {
     throw Error("--inits: '" + init + "' is not truth, file or lago");
   }
-  OptimizerOptions opt;
   opt.solver = Solver::kGaussNewton;
   opt.max_iterations = 100;
   r.s = Optimize(g, opt);
@@ -68,9 +73,9 @@ void PrintRow(const Row& r, double reference_chi2, double peak_mb) {
   const double per_factor = s.factorizations > 0 ? s.factor_s / s.factorizations : 0.0;
   const double gflops = per_factor > 0.0 ? s.factor_flops / per_factor * 1e-9 : 0.0;
   std::printf(
-      "| %d | %s | %d | %.3f | %.3f | %.3f | %.3f | %.1f M | %.2f | %.2f | %.6g | %.6g%s | %.0f "
-      "|\n",
-      r.poses, r.init.c_str(), s.iterations, r.guess_s + s.total_s, r.guess_s,
+      "| %d | %s | %s, %s | %d | %.3f | %.3f | %.3f | %.3f | %.1f M | %.2f | %.2f | %.6g | "
+      "%.6g%s | %.0f |\n",
+      r.poses, r.init.c_str(), s.factorization, ToString(s.ordering), s.iterations, r.guess_s + s.total_s, r.guess_s,
       s.iterations > 0 ? (s.total_s - s.setup_s - s.analysis_s) / s.iterations : 0.0, per_factor,
       s.factor_nonzeros * 1e-6, s.factor_flops * 1e-9, gflops, s.final_chi2, reference_chi2,
       s.converged ? "" : " (not conv.)", peak_mb);
@@ -93,6 +98,7 @@ double Exponent(const std::vector<double>& x, const std::vector<double>& y) {
 int Main(int argc, char** argv) {
   std::string sizes = "10000,30000,100000", inits = "truth,file,lago";
   std::uint32_t seed = 1;
+  OptimizerOptions opt;
   for (int i = 1; i < argc; ++i) {
     const bool more = i + 1 < argc;
     if (!std::strcmp(argv[i], "--poses") && more)
@@ -101,16 +107,24 @@ int Main(int argc, char** argv) {
       inits = argv[++i];
     else if (!std::strcmp(argv[i], "--seed") && more)
       seed = std::strtoul(argv[++i], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--factor") && more)
+      opt.factor_method = ParseFactorMethod(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ordering") && more)
+      opt.ordering = ParseFillOrdering(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reuse-factor-below") && more)
+      opt.reuse_factor_below_step = std::strtod(argv[++i], nullptr);
     else {
-      std::fprintf(stderr, "usage: %s [--poses N,N..] [--inits truth,file,lago] [--seed S]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--poses N,N..] [--inits truth,file,lago] [--seed S] [--factor "
+                   "auto|block|simplicial|supernodal] [--ordering auto|amd|metis] [--reuse-factor-below M]\n",
                    argv[0]);
       return 2;
     }
   }
   std::printf(
-      "| poses | start | GN iterations | total s | guess s | s / iteration | "
+      "| poses | start | factorisation | GN iterations | total s | guess s | s / iteration | "
       "s / factorisation | nnz(L) | GFlop per factorisation | GFlop/s | final χ² | "
-      "χ² from the truth | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "χ² from the truth | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<double> n, factor_time, lago_total;
   for (const std::string& size : Split(sizes)) {
     bench::ManhattanOptions o;
@@ -119,7 +133,7 @@ int Main(int argc, char** argv) {
     const bench::ManhattanGraph m = bench::MakeManhattanWorld(o);
     double reference = std::nan("");
     for (const std::string& init : Split(inits)) {
-      const Row r = RunOne(m, init);
+      const Row r = RunOne(m, init, opt);
       if (init == "truth") reference = r.s.final_chi2;
       PrintRow(r, reference, PeakRssMb());
       if (init == "lago" && r.s.factorizations > 0) {

@@ -198,10 +198,18 @@ void AddOptimizerRows(ParameterRows& rows) {
     {"optimizer", "factor", At<kOpt, &Opt::factor_method>, "",
      "the sparse Cholesky: block (slam2d's 3x3-block one), simplicial or supernodal "
      "(CHOLMOD's), auto (block for pose graphs)"},
+    {"optimizer", "ordering", At<kOpt, &Opt::ordering>, "",
+     "the fill-reducing ordering: amd, metis (nested dissection) or auto (AMD, or METIS where "
+     "it needs fewer flops on a large graph)"},
     {"optimizer", "reuse_factor_below_step", At<kOpt, &Opt::reuse_factor_below_step>, "m, rad",
      "once an accepted step's largest component is below this, the next system is first "
      "solved by conjugate gradients preconditioned with the previous factor (0 = never)",
      0, 1e6},
+    {"optimizer", "reuse_factor_min_flops", At<kOpt, &Opt::reuse_factor_min_flops>,
+     "multiply-adds",
+     "factor reuse only once a factorisation costs at least this (below it, factorising is "
+     "as cheap as conjugate gradients)",
+     0, 1e18},
     {"optimizer", "pcg_max_iterations", At<kOpt, &Opt::pcg, &Pcg::max_iterations>, "",
      "conjugate-gradient iterations on a reused factor before factorising afresh", 1, 1000},
     {"optimizer", "pcg_relative_tolerance", At<kOpt, &Opt::pcg, &Pcg::relative_tolerance>, "",

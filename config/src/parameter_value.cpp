@@ -2,6 +2,7 @@
 // How a parameter's value is spelled and what it may be.
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -35,12 +36,11 @@ std::string EnumChoices() {
   return JoinChoices(names, " or ");
 }
 
-std::string FactorChoices() {
+/// The choices of a back-end enum, as its ToString spells them.
+template <typename E>
+std::string ToStringChoices(std::initializer_list<E> values) {
   std::vector<std::string_view> names;
-  for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
-                         FactorMethod::kSupernodal}) {
-    names.push_back(ToString(m));
-  }
+  for (E v : values) names.push_back(ToString(v));
   return JoinChoices(names, " or ");
 }
 
@@ -87,7 +87,8 @@ std::string FormatParameter(const ParameterRef& ref) {
           return FormatNumber(*p);
         } else if constexpr (std::is_integral_v<T>) {
           return std::to_string(*p);
-        } else if constexpr (std::is_same_v<T, RobustKernel> || std::is_same_v<T, FactorMethod>) {
+        } else if constexpr (std::is_same_v<T, RobustKernel> || std::is_same_v<T, FactorMethod> ||
+                             std::is_same_v<T, FillOrdering>) {
           return ToString(*p);
         } else {
           return std::string(NameOf(*p));
@@ -115,7 +116,11 @@ std::string ParameterRange(const Parameter& parameter) {
         } else if constexpr (std::is_same_v<T, RobustKernel>) {
           return KernelChoices();
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
-          return FactorChoices();
+          return ToStringChoices({FactorMethod::kAuto, FactorMethod::kBlock,
+                                  FactorMethod::kSimplicial, FactorMethod::kSupernodal});
+        } else if constexpr (std::is_same_v<T, FillOrdering>) {
+          return ToStringChoices({FillOrdering::kAuto, FillOrdering::kAmd,
+                                  FillOrdering::kNestedDissection});
         } else {
           return EnumChoices<T>();
         }

@@ -82,6 +82,8 @@ void Assign(const Parameter& row, const ParameterRef& ref, const YAML::Node& nod
           *p = ParseRobustKernel(text);
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
           *p = ParseFactorMethod(text);
+        } else if constexpr (std::is_same_v<T, FillOrdering>) {
+          *p = ParseFillOrdering(text);
         } else if constexpr (std::is_enum_v<T>) {
           *p = ParseEnum<T>(text);
         } else if constexpr (std::is_same_v<T, double>) {

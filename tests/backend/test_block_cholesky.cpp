@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The 3x3-block Cholesky (FactorMethod::kBlock) against dense Eigen answers and against
-// CHOLMOD on random block-sparse matrices and on pose graphs.
+// CHOLMOD on random block-sparse matrices and on pose graphs; the fill-reducing orderings.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -121,7 +123,9 @@ TEST(BlockCholesky, SelectedInversionGivesTheDiagonalBlocksOfTheInverse) {
   for (const int nb : {1, 2, 40, 120}) {
     const BlockMatrix m = MakeBlockMatrix(nb, RandomPairs(nb, nb / 2, 13), 0.5, 13);
     const Eigen::MatrixXd inverse = m.dense.inverse();
-    for (FactorMethod method : {FactorMethod::kBlock, FactorMethod::kSimplicial}) {
+    // Supernodal: by a block factorisation of the same matrix, made for it.
+    for (FactorMethod method :
+         {FactorMethod::kBlock, FactorMethod::kSimplicial, FactorMethod::kSupernodal}) {
       bool ok = false;
       SparseCholesky chol = Factor(m, method, &ok);
       ASSERT_TRUE(ok);
@@ -171,6 +175,117 @@ TEST(BlockCholesky, CountsTheFactorisationsFlops) {
       EXPECT_DOUBLE_EQ(chol.factor_flops(), expected) << ToString(method);
     }
   }
+}
+
+// A side x side lattice of 3x3 blocks, each coupled to its right and lower neighbours, as a
+// large graph of many revisits is: stored by blocks (no dense copy), with A x by blocks.
+struct LatticeMatrix {
+  int n = 0;
+  std::vector<int> col_ptr, row_idx;
+  std::vector<double> values;
+  std::map<std::pair<int, int>, Eigen::Matrix3d> upper;  // (i, j), i <= j
+
+  Eigen::VectorXd Times(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+    for (const auto& [ij, b] : upper) {
+      const auto [i, j] = ij;
+      y.segment<3>(3 * i) += b * x.segment<3>(3 * j);
+      if (i != j) y.segment<3>(3 * j) += b.transpose() * x.segment<3>(3 * i);
+    }
+    return y;
+  }
+};
+
+LatticeMatrix MakeLattice(int side, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  LatticeMatrix m;
+  const int nb = side * side;
+  m.n = 3 * nb;
+  for (int k = 0; k < nb; ++k) m.upper[{k, k}] = 0.5 * Eigen::Matrix3d::Identity();
+  const auto couple = [&](int a, int b) {
+    Eigen::Matrix<double, 3, 6> jac;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 6; ++c) jac(r, c) = nd(rng);
+    const Eigen::Matrix<double, 6, 6> h = jac.transpose() * jac;
+    m.upper[{a, a}] += h.topLeftCorner<3, 3>();
+    m.upper[{b, b}] += h.bottomRightCorner<3, 3>();
+    m.upper[{a, b}] += h.topRightCorner<3, 3>();  // a < b
+  };
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const int k = r * side + c;
+      if (c + 1 < side) couple(k, k + 1);
+      if (r + 1 < side) couple(k, k + side);
+    }
+  }
+  // Compressed columns of the upper triangle: column c holds the blocks (i, c / 3), i <= c / 3,
+  // in block-row order (the map's order by (i, j) is by rows; gather by column first).
+  std::vector<std::vector<std::pair<int, const Eigen::Matrix3d*>>> by_column(nb);
+  for (const auto& [ij, b] : m.upper) by_column[ij.second].emplace_back(ij.first, &b);
+  m.col_ptr.push_back(0);
+  for (int c = 0; c < m.n; ++c) {
+    for (const auto& [rb, b] : by_column[c / 3]) {
+      for (int r = 3 * rb; r < 3 * rb + 3 && r <= c; ++r) {
+        m.row_idx.push_back(r);
+        m.values.push_back((*b)(r - 3 * rb, c % 3));
+      }
+    }
+    m.col_ptr.push_back(static_cast<int>(m.row_idx.size()));
+  }
+  return m;
+}
+
+SparseCholesky FactorLattice(const LatticeMatrix& m, FactorMethod method, FillOrdering ordering) {
+  SparseCholesky chol(method, ordering);
+  chol.SetPattern(m.n, m.col_ptr, m.row_idx, 3);
+  std::copy(m.values.begin(), m.values.end(), chol.values().begin());
+  EXPECT_TRUE(chol.Factorize());
+  return chol;
+}
+
+// Nested dissection and AMD factorise the same matrix with every factorisation: each solve's
+// residual is at rounding level, and each reports the ordering it took.
+TEST(FillOrdering, EveryOrderingAndFactorisationSolvesTheSystem) {
+  const LatticeMatrix m = MakeLattice(24, 3);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0);
+  for (FillOrdering ordering : {FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
+    for (FactorMethod method :
+         {FactorMethod::kBlock, FactorMethod::kSimplicial, FactorMethod::kSupernodal}) {
+      SparseCholesky chol = FactorLattice(m, method, ordering);
+      EXPECT_EQ(chol.ordering(), ordering);
+      const Eigen::VectorXd x = Solve(chol, b);
+      EXPECT_LT((m.Times(x) - b).norm(), 1e-10 * b.norm())
+          << ToString(method) << ", " << ToString(ordering);
+    }
+  }
+}
+
+// On a 2-D lattice nested dissection needs fewer flops than AMD (George 1973: O(n^1.5)
+// against AMD's worse growth on grids), and from kNestedDissectionMinFlops kAuto takes the
+// cheaper of the two, counted by the factors themselves. Small matrices keep AMD.
+TEST(FillOrdering, AutoTakesTheCheaperOrderingOnLargeGraphs) {
+  const LatticeMatrix small = MakeLattice(10, 5);
+  EXPECT_EQ(FactorLattice(small, FactorMethod::kBlock, FillOrdering::kAuto).ordering(),
+            FillOrdering::kAmd);
+  const LatticeMatrix m = MakeLattice(150, 7);
+  const SparseCholesky amd = FactorLattice(m, FactorMethod::kBlock, FillOrdering::kAmd);
+  const SparseCholesky nd = FactorLattice(m, FactorMethod::kBlock, FillOrdering::kNestedDissection);
+  SparseCholesky automatic = FactorLattice(m, FactorMethod::kAuto, FillOrdering::kAuto);
+  ASSERT_GE(amd.factor_flops(), kNestedDissectionMinFlops);
+  EXPECT_LT(nd.factor_flops(), amd.factor_flops());
+  EXPECT_EQ(automatic.ordering(), FillOrdering::kNestedDissection);
+  EXPECT_DOUBLE_EQ(automatic.factor_flops(), std::min(amd.factor_flops(), nd.factor_flops()));
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0);
+  EXPECT_LT((m.Times(Solve(automatic, b)) - b).norm(), 1e-10 * b.norm());
+}
+
+TEST(FillOrdering, NamesRoundTrip) {
+  for (FillOrdering o : {FillOrdering::kAuto, FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
+    EXPECT_EQ(ParseFillOrdering(ToString(o)), o);
+  }
+  EXPECT_THROW(ParseFillOrdering("METIS"), Error);
+  EXPECT_THROW(ParseFillOrdering(""), Error);
 }
 
 TEST(BlockCholesky, ReportsIndefiniteAndNonFiniteMatricesAndRecovers) {

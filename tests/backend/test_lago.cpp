@@ -11,6 +11,7 @@
 
 #include "slam2d/backend/lago.h"
 #include "slam2d/backend/normal_equations.h"
+#include "../../bench/backend/manhattan_world.h"
 #include "slam2d/backend/optimizer.h"
 #include "test_helpers.h"
 
@@ -178,6 +179,31 @@ TEST(Lago, GaussNewtonFromLagoReachesTheOptimumFromTruth) {
   EXPECT_NEAR(s.final_chi2, best.final_chi2, 1e-7 * best.final_chi2);
   for (std::size_t i = 0; i < g.numNodes(); ++i) {
     EXPECT_TRUE(g.nodes()[i].pose.isApprox(from_truth.nodes()[i].pose, 1e-6)) << "node " << i;
+  }
+}
+
+// Generated Manhattan worlds with 0.2 rad (11 degrees) of heading noise per edge: headings
+// summed along the forest are off by more than pi a few dozen edges from the root, so wraps
+// rounded from them leave a whole turn in some loops that no later rounding removes (GN then
+// ends at chi2 4003-6620 against 2329-2521 on all three). The chordal relaxation's
+// headings weigh every loop in; from them GN reaches the optimum found from the truth.
+TEST(Lago, GaussNewtonFromLagoReachesTheOptimumOnNoisyManhattanWorlds) {
+  OptimizerOptions opt;
+  opt.solver = Solver::kGaussNewton;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    bench::ManhattanOptions o;
+    o.poses = 3000;
+    o.sigma_theta = 0.2;
+    o.seed = seed;
+    const bench::ManhattanGraph m = bench::MakeManhattanWorld(o);
+    PoseGraph from_truth = m.graph;
+    for (std::size_t i = 0; i < m.truth.size(); ++i) from_truth.nodes()[i].pose = m.truth[i];
+    const OptimizationSummary best = Optimize(from_truth, opt);
+    PoseGraph g = m.graph;
+    InitializeLago(g);
+    const OptimizationSummary s = Optimize(g, opt);
+    EXPECT_TRUE(best.converged && s.converged) << "seed " << seed;
+    EXPECT_NEAR(s.final_chi2, best.final_chi2, 1e-6 * best.final_chi2) << "seed " << seed;
   }
 }
 

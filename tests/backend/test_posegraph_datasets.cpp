@@ -44,10 +44,10 @@ TEST_P(PoseGraphDataset, ConvergesToReferenceChi2) {
   EXPECT_LE(s.final_chi2, c.reference_chi2 * (1.0 + 1e-6));
   EXPECT_NEAR(s.final_chi2, Chi2(read.graph), 1e-9 * s.final_chi2);
 
-  // Reusing a factorisation as a PCG preconditioner (off by default) changes the cost, not
-  // the optimum.
+  // Reusing a factorisation as a PCG preconditioner (by default only for factorisations of
+  // 1e9 multiply-adds and more, beyond these graphs) changes the cost, not the optimum.
   EXPECT_EQ(s.factorizations, s.iterations);
-  opt.reuse_factor_below_step = 0.1;
+  opt.reuse_factor_min_flops = 0.0;
   const OptimizationSummary reused = Optimize(with_reuse, opt);
   EXPECT_LE(reused.factorizations, s.factorizations);
   EXPECT_NEAR(reused.final_chi2, s.final_chi2, 1e-8 * s.final_chi2);

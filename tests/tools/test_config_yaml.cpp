@@ -58,6 +58,8 @@ std::string OtherValue(const Parameter& p) {
           os << (d->type == RobustKernelType::kCauchy ? "huber:0.5" : "cauchy:2.5");
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
           os << (*d == FactorMethod::kSimplicial ? "block" : "simplicial");
+        } else if constexpr (std::is_same_v<T, FillOrdering>) {
+          os << (*d == FillOrdering::kNestedDissection ? "amd" : "metis");
         } else if constexpr (std::is_same_v<T, std::string>) {
           os << (d->empty() ? "\"/other \\\"name\\\"\"" : "\"\"");
         } else {

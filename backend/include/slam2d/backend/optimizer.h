@@ -77,19 +77,24 @@ struct OptimizerOptions {
   /// Robust kernel per EdgeKind (index static_cast<int>(kind)); kNone by default.
   KernelSet kernels{};
   FactorMethod factor_method = FactorMethod::kAuto;
+  /// The fill-reducing ordering (sparse_cholesky.h): AMD, METIS's nested dissection, or
+  /// whichever needs fewer flops on large graphs.
+  FillOrdering ordering = FillOrdering::kAuto;
   /// Factor reuse: once the last accepted step's largest component is below this (m / rad),
   /// the poses barely move and H barely changes, so the next system (H + lambda D) dx = -b is
   /// first solved by conjugate gradients preconditioned with the previous factorisation: a few
   /// triangular solves instead of a numeric factorisation. When PCG does not reach
   /// `pcg.relative_tolerance` within `pcg.max_iterations`, H is factorised afresh as usual.
   /// Converged poses are the same (the stopping tests are unchanged); 0 disables reuse.
-  /// Off by default: with the 3x3-block factorisation a factorisation costs about as much as
-  /// 4-6 triangular solves, and PCG's 5-6 iterations (a solve and a product with H each) cost
-  /// more (GN totals, `slam2d optimize --reuse-factor-below 0.1` vs 0: M3500 36.3 vs 34.8 ms,
-  /// ais2klinik 111 vs 105, ringCity 20.6 vs 19.0; only city10000 gains, 192 vs 203). With
-  /// CHOLMOD's simplicial factorisation (FactorMethod::kSimplicial) 0.1 pays: M3500 solve
-  /// 7.0 -> 5.8 ms, city10000 45 -> 28 ms.
-  double reuse_factor_below_step = 0.0;
+  double reuse_factor_below_step = 0.1;
+  /// ... and only once a factorisation costs at least this many multiply-adds. Below it, a
+  /// 3x3-block factorisation costs about as much as 4-6 triangular solves, and PCG's 5-6
+  /// iterations (a solve and a product with H each) cost more (GN totals with reuse at 0.1
+  /// against none: M3500 36.3 vs 34.8 ms, ais2klinik 111 vs 105, ringCity 20.6 vs 19.0;
+  /// city10000 192 vs 203). From 1e9 (graphs of about 30,000 poses and more) a factorisation
+  /// takes 0.1 s and more, and reuse saves it: GN on a generated 100,000-pose graph from the
+  /// truth 10.3 -> 6.2 s (bench/RESULTS.md, section 7).
+  double reuse_factor_min_flops = 1e9;
   PcgOptions pcg{};
   /// See ChooseFixedNodes: fix the first node of every component that has no fixed node
   /// instead of failing.
@@ -114,6 +119,7 @@ struct OptimizationSummary {
   double factor_flops = 0.0;       ///< multiply-adds per factorisation (SparseCholesky)
   bool supernodal = false;
   const char* factorization = "";  ///< SparseCholesky::method_name()
+  FillOrdering ordering = FillOrdering::kAmd;  ///< the ordering taken
   bool reused_analysis = false;    ///< the symbolic factorisation was reused from before
   /// setup_s: validation, sparsity pattern and fill-reducing ordering (once per structure);
   /// analysis_s: the symbolic factorisation (once per structure). total_s includes both.

@@ -13,10 +13,10 @@ namespace slam2d {
 
 /// Which factorisation to use. kBlock: slam2d's up-looking Cholesky on 3x3 blocks
 /// (backend/src/block_cholesky.h), 3-4x faster than CHOLMOD's simplicial LDL^T on pose graphs
-/// here (bench/RESULTS.md); the ordering is SuiteSparse's AMD either way. Debian's supernodal
-/// CHOLMOD opens a hard-coded 4-thread OpenMP region per supernode and calls the generic ATLAS
-/// BLAS on tiny supernodes, which costs more than it gains on 2-D graphs. kAuto: kBlock when
-/// the blocks are 3x3 (pose graphs), else CHOLMOD simplicial below `kSupernodalMinDimension`.
+/// here (bench/RESULTS.md). kSupernodal: CHOLMOD's supernodal L L^T, whose dense supernodes go
+/// to the BLAS; even on the nested dissection of 100,000-pose graphs, with OpenBLAS on two
+/// threads, it is no faster than kBlock (bench/RESULTS.md, section 7). kAuto: kBlock for 3x3
+/// blocks (pose graphs), else CHOLMOD simplicial.
 enum class FactorMethod { kAuto, kSimplicial, kSupernodal, kBlock };
 
 /// "auto", "block", "simplicial" or "supernodal".
@@ -24,19 +24,30 @@ const char* ToString(FactorMethod method);
 /// The inverse of ToString; throws slam2d::Error naming the choices on anything else.
 FactorMethod ParseFactorMethod(std::string_view text);
 
-/// Dimension from which kAuto chooses the supernodal factorisation.
-inline constexpr int kSupernodalMinDimension = 1 << 30;
+/// The fill-reducing ordering, computed on the graph of blocks. kAmd: SuiteSparse's
+/// approximate minimum degree. kNestedDissection: METIS's (through CHOLMOD), with far less
+/// fill on large graphs of many revisits. kAuto: AMD, and nested dissection as well once AMD's
+/// factorisation would need kNestedDissectionMinFlops multiply-adds, whichever needs fewer
+/// (below it the factorisation takes milliseconds, less than METIS would).
+enum class FillOrdering { kAuto, kAmd, kNestedDissection };
+inline constexpr double kNestedDissectionMinFlops = 2e8;
+
+/// "auto", "amd" or "metis".
+const char* ToString(FillOrdering ordering);
+/// The inverse of ToString; throws slam2d::Error naming the choices on anything else.
+FillOrdering ParseFillOrdering(std::string_view text);
 
 /// A sparse Cholesky factorisation of an n x n symmetric matrix given by its upper triangle in
 /// compressed-column form. The fill-reducing ordering and symbolic analysis run once per
 /// pattern (on the first Factorize after SetPattern) and are reused for every refactorisation
-/// with new values. The ordering is AMD on the graph of `block`-sized blocks (so each node's
-/// unknowns stay together), expanded to the scalar unknowns, and applied to the pattern once
+/// with new values. The ordering is computed on the graph of `block`-sized blocks (so each
+/// node's unknowns stay together), expanded to the scalar unknowns, and applied to the pattern once
 /// (the block factorisation, or CHOLMOD in its natural order, then factorises without copying
 /// the matrix each time). CHOLMOD types stay in the .cpp.
 class SparseCholesky {
  public:
-  explicit SparseCholesky(FactorMethod method = FactorMethod::kAuto);
+  explicit SparseCholesky(FactorMethod method = FactorMethod::kAuto,
+                          FillOrdering ordering = FillOrdering::kAuto);
   ~SparseCholesky();
   SparseCholesky(SparseCholesky&&) noexcept;
   SparseCholesky& operator=(SparseCholesky&&) noexcept;
@@ -58,7 +69,8 @@ class SparseCholesky {
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& rhs);
   /// The 3x3 diagonal blocks of A^-1 (n a multiple of 3), in the caller's order: with the
   /// block factorisation by one selected inversion of the factor (1-2.5 factorisations'
-  /// cost), with CHOLMOD by three solves per block.
+  /// cost), with CHOLMOD simplicial by three solves per block; with CHOLMOD supernodal the
+  /// matrix is factorised again by blocks for it.
   std::vector<Eigen::Matrix3d> InverseDiagonalBlocks();
 
   int dimension() const;
@@ -72,6 +84,8 @@ class SparseCholesky {
   bool supernodal() const;
   /// "block 3x3", "CHOLMOD simplicial" or "CHOLMOD supernodal".
   const char* method_name() const;
+  /// The ordering taken (kAmd or kNestedDissection once a pattern is set).
+  FillOrdering ordering() const;
   /// Seconds spent in the last analysis.
   double analysis_seconds() const;
 

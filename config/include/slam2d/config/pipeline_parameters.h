@@ -17,8 +17,8 @@ namespace slam2d {
 
 /// The member a parameter sets, by type.
 using ParameterRef = std::variant<double*, int*, std::size_t*, bool*, Solver*, IcpKernel*,
-                                  VoxelFilter*, FactorMethod*, RobustKernel*, MotionPrior*,
-                                  std::string*>;
+                                  VoxelFilter*, FactorMethod*, FillOrdering*, RobustKernel*,
+                                  MotionPrior*, std::string*>;
 
 struct Parameter {
   std::string_view section;                ///< YAML section, e.g. "loop_closure"

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+// Private: SparseCholesky's fill-reducing orderings of the block graph, what each costs, and
+// the automatic choice between them.
+#pragma once
+
+#include <vector>
+
+#include "permuted_pattern.h"
+#include "slam2d/backend/sparse_cholesky.h"
+
+namespace slam2d::detail {
+
+/// What factorising under an ordering costs, counted on the block graph: `blocks` of L (the
+/// diagonal ones included) and `flops`, the scalar multiply-adds of sparse_cholesky.h's
+/// factor_flops() for `block` x `block` blocks.
+struct OrderingCost {
+  long blocks = 0;
+  double flops = 0.0;
+};
+
+/// AMD on the block graph: permuted block k is original block result[k]. Throws Error when
+/// AMD fails.
+std::vector<int> BlockAmd(const BlockPattern& bp);
+
+/// METIS nested dissection (METIS_NodeND, through CHOLMOD) of the block graph, postordered.
+/// Throws Error when METIS fails.
+std::vector<int> BlockNestedDissection(const BlockPattern& bp);
+
+/// The factor's size and cost under `perm`, from the elimination tree's column counts.
+OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& perm, int block);
+
+struct ChosenOrdering {
+  std::vector<int> perm;
+  FillOrdering ordering = FillOrdering::kAmd;  // the one taken
+};
+
+/// The ordering `requested`, or for kAuto the cheaper of AMD and nested dissection (the
+/// latter tried only from kNestedDissectionMinFlops), by factorisation flops.
+ChosenOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block);
+
+}  // namespace slam2d::detail
