@@ -69,6 +69,16 @@ std::vector<int> BlockNestedDissection(const BlockPattern& bp) {
   return bperm;
 }
 
+bool IsPermutation(const std::vector<int>& perm, int n) {
+  if (perm.size() != static_cast<std::size_t>(n)) return false;
+  std::vector<char> seen(perm.size(), 0);
+  for (int k : perm) {
+    if (k < 0 || k >= n || seen[k]) return false;
+    seen[k] = 1;
+  }
+  return true;
+}
+
 OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& perm, int block) {
   const int nb = BlockCount(bp);
   OrderingCost cost;
@@ -94,8 +104,8 @@ OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& p
   return cost;
 }
 
-ChosenOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block) {
-  ChosenOrdering out;
+BlockOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block) {
+  BlockOrdering out;
   if (BlockCount(bp) == 0) return out;
   if (requested == FillOrdering::kNestedDissection) {
     out.perm = BlockNestedDissection(bp);

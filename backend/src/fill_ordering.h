@@ -26,16 +26,14 @@ std::vector<int> BlockAmd(const BlockPattern& bp);
 /// Throws Error when METIS fails.
 std::vector<int> BlockNestedDissection(const BlockPattern& bp);
 
+/// Whether `perm` holds each of 0 .. n - 1 once.
+bool IsPermutation(const std::vector<int>& perm, int n);
+
 /// The factor's size and cost under `perm`, from the elimination tree's column counts.
 OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& perm, int block);
 
-struct ChosenOrdering {
-  std::vector<int> perm;
-  FillOrdering ordering = FillOrdering::kAmd;  // the one taken
-};
-
 /// The ordering `requested`, or for kAuto the cheaper of AMD and nested dissection (the
 /// latter tried only from kNestedDissectionMinFlops), by factorisation flops.
-ChosenOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block);
+BlockOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block);
 
 }  // namespace slam2d::detail

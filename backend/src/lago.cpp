@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
+#include <span>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -24,15 +25,22 @@ double Since(std::chrono::steady_clock::time_point t) {
 }
 
 /// Factorises the symmetric positive-definite A given by upper-triangle triplets (duplicates
-/// summed), `block` unknowns per node.
-SparseCholesky FactorSpd(int n, int block, const Triplets& upper, const char* what) {
+/// summed), `block` unknowns per node; with `ordering`, the block ordering of an earlier
+/// system on the same graph of nodes (LAGO's three share it).
+SparseCholesky FactorSpd(int n, int block, const Triplets& upper, const char* what,
+                         const BlockOrdering* ordering = nullptr) {
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> a(n, n);
   a.setFromTriplets(upper.begin(), upper.end());
   a.makeCompressed();
   const auto nnz = static_cast<std::size_t>(a.nonZeros());
   SparseCholesky chol(FactorMethod::kSimplicial);
-  chol.SetPattern(n, {a.outerIndexPtr(), static_cast<std::size_t>(n) + 1}, {a.innerIndexPtr(), nnz},
-                  block);
+  const std::span<const int> col_ptr(a.outerIndexPtr(), static_cast<std::size_t>(n) + 1);
+  const std::span<const int> row_idx(a.innerIndexPtr(), nnz);
+  if (ordering != nullptr) {
+    chol.SetPattern(n, col_ptr, row_idx, block, *ordering);
+  } else {
+    chol.SetPattern(n, col_ptr, row_idx, block);
+  }
   std::copy(a.valuePtr(), a.valuePtr() + nnz, chol.values().begin());
   if (!chol.Factorize()) {
     throw Error(std::string("LAGO: the ") + what + " system is singular");
@@ -121,8 +129,8 @@ std::vector<double> HeadingWeights(const PoseGraph& graph) {
 ///   min sum_ij w_ij |z_j - R(dtheta_ij) z_i|^2
 /// is linear, with the roots' z held; th_i = atan2(z_i). Every loop's measurements weigh in,
 /// so these headings do not carry a forest path's summed noise; overwrites p.theta of the free
-/// nodes.
-void ChordalHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w) {
+/// nodes and returns the ordering of the graph of nodes that steps 1 and 2 reuse.
+BlockOrdering ChordalHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w) {
   const std::size_t m = graph.numEdges();
   Triplets upper;
   upper.reserve(10 * m);
@@ -162,13 +170,15 @@ void ChordalHeadings(const PoseGraph& graph, Problem& p, const std::vector<doubl
     const int u = p.unknown[i];
     if (u >= 0) p.theta[i] = std::atan2(z[2 * u + 1], z[2 * u]);
   }
+  return chol.block_ordering();
 }
 
 /// Step 1: the wrap-resolved heading least squares; overwrites p.theta of the free nodes.
 /// The wraps come from step 0's headings first, then again from each solution's, until they
 /// no longer change (at most kWrapRounds solves). The matrix does not depend on the wraps:
 /// one factorisation, one solve per round.
-int SolveHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w, int& rounds) {
+int SolveHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>& w,
+                  const BlockOrdering& ordering, int& rounds) {
   constexpr int kWrapRounds = 10;
   const std::size_t m = graph.numEdges();
   using V1 = Eigen::Matrix<double, 1, 1>;
@@ -180,7 +190,7 @@ int SolveHeadings(const PoseGraph& graph, Problem& p, const std::vector<double>&
     AddDifference<1>(p.unknown[p.from[e]], p.unknown[p.to[e]], V1(w[e]), V1(0.0), V1(0.0), V1(0.0),
                      upper, rhs);
   }
-  SparseCholesky chol = FactorSpd(p.free_nodes, 1, upper, "heading");
+  SparseCholesky chol = FactorSpd(p.free_nodes, 1, upper, "heading", &ordering);
   int wrapped = 0;
   for (rounds = 0; rounds < kWrapRounds; ++rounds) {
     bool changed = false;
@@ -221,7 +231,7 @@ bool IsotropicTranslations(const PoseGraph& graph) {
 /// Step 2: the position least squares at the headings p.theta; writes the free poses. With
 /// isotropic translation information, one scalar Laplacian (the heading system's pattern)
 /// serves x and y; otherwise one system of 2x2 blocks R_i Omega_tt R_i^T.
-void SolvePositions(PoseGraph& graph, const Problem& p) {
+void SolvePositions(PoseGraph& graph, const Problem& p, const BlockOrdering& ordering) {
   const bool isotropic = IsotropicTranslations(graph);
   const int b = isotropic ? 1 : 2;
   Triplets upper;
@@ -253,7 +263,7 @@ void SolvePositions(PoseGraph& graph, const Problem& p) {
     if (uj >= 0) ry[uj] += w * c;
   }
   const int n = b * p.free_nodes;
-  SparseCholesky chol = FactorSpd(n, b, upper, "position");
+  SparseCholesky chol = FactorSpd(n, b, upper, "position", &ordering);
   Eigen::VectorXd xy(2 * p.free_nodes);
   if (isotropic) {
     const Eigen::VectorXd x = Solve(chol, rhs.head(n)), y = Solve(chol, ry);
@@ -276,11 +286,11 @@ LagoSummary InitializeLago(PoseGraph& graph) {
   if (p.free_nodes == 0) return sum;
   auto t = std::chrono::steady_clock::now();
   const std::vector<double> w = HeadingWeights(graph);
-  ChordalHeadings(graph, p, w);
-  sum.wrapped_edges = SolveHeadings(graph, p, w, sum.wrap_rounds);
+  const BlockOrdering ordering = ChordalHeadings(graph, p, w);
+  sum.wrapped_edges = SolveHeadings(graph, p, w, ordering, sum.wrap_rounds);
   sum.heading_s = Since(t);
   t = std::chrono::steady_clock::now();
-  SolvePositions(graph, p);
+  SolvePositions(graph, p, ordering);
   sum.position_s = Since(t);
   return sum;
 }

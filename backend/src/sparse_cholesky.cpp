@@ -46,17 +46,16 @@ struct BlockFactor {
 };
 
 // What a supernodal factorisation needs to build a BlockFactor of the same matrix for
-// InverseDiagonalBlocks: the caller's pattern and the block ordering.
+// InverseDiagonalBlocks: the caller's pattern (the ordering is Impl::taken).
 struct BlockSource {
   detail::BlockPattern bp;
-  std::vector<int> bperm;
   std::vector<int> col_ptr, row_idx;
 };
 
 struct SparseCholesky::Impl {
   FactorMethod method;
   FillOrdering requested_ordering;
-  FillOrdering ordering = FillOrdering::kAmd;  // the one taken
+  BlockOrdering taken;  // the block ordering
   cholmod_common c{};
   cholmod_sparse* A = nullptr;
   cholmod_factor* L = nullptr;
@@ -109,13 +108,24 @@ SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
+void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                                int block) {
+  SetPatternWith(n, col_ptr, row_idx, block, nullptr);
+}
+
+void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                                int block, const BlockOrdering& ordering) {
+  SetPatternWith(n, col_ptr, row_idx, block, &ordering);
+}
+
 // CHOLMOD's simplicial factorisation of an upper-triangle matrix with a fill-reducing
 // permutation P transposes it twice into fresh memory on every call (cholmod_factorize.c);
 // with the natural ordering it reads the matrix as it is. So the permutation is applied here,
 // once per pattern: A holds the upper triangle of P H P^T (the block factorisation its 3x3
 // blocks), and each Factorize only scatters the new values through `target`.
-void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
-                                int block) {
+void SparseCholesky::SetPatternWith(int n, std::span<const int> col_ptr,
+                                    std::span<const int> row_idx, int block,
+                                    const BlockOrdering* given) {
   Impl& m = *impl_;
   if (n < 0 || block <= 0 || n % block != 0 || col_ptr.size() != static_cast<std::size_t>(n) + 1 ||
       row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
@@ -124,24 +134,27 @@ void SparseCholesky::SetPattern(int n, std::span<const int> col_ptr, std::span<c
   if (m.method == FactorMethod::kBlock && block != 3) {
     throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
   }
+  if (given != nullptr && !detail::IsPermutation(given->perm, n / block)) {
+    throw Error("SparseCholesky::SetPattern: the given ordering is not a permutation of the " +
+                std::to_string(n / block) + " blocks");
+  }
   m.FreeAll();
   m.patterned = false;
   m.n = n;
   m.values.assign(static_cast<std::size_t>(col_ptr[n]), 0.0);
   detail::BlockPattern bp = detail::BlockPatternOf(n, col_ptr, row_idx, block);
-  detail::ChosenOrdering chosen = detail::ChooseBlockOrdering(bp, m.requested_ordering, block);
-  m.ordering = chosen.ordering;
-  m.perm = detail::ExpandBlockPermutation(chosen.perm, block);
+  m.taken = given != nullptr ? *given : detail::ChooseBlockOrdering(bp, m.requested_ordering, block);
+  m.perm = detail::ExpandBlockPermutation(m.taken.perm, block);
   m.supernodal = m.method == FactorMethod::kSupernodal;
   if (m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3)) {
     m.block = std::make_unique<BlockFactor>(
-        detail::PermuteBlocks3(bp, chosen.perm, col_ptr, row_idx));
+        detail::PermuteBlocks3(bp, m.taken.perm, col_ptr, row_idx));
     m.work.assign(static_cast<std::size_t>(n), 0.0);
   } else {
     m.SetCholmodPattern(detail::PermuteUpper(n, col_ptr, row_idx, m.perm));
     if (m.supernodal && block == 3) {
       m.block_source = std::make_unique<BlockSource>(
-          BlockSource{std::move(bp), std::move(chosen.perm),
+          BlockSource{std::move(bp),
                       {col_ptr.begin(), col_ptr.begin() + n + 1},
                       {row_idx.begin(), row_idx.begin() + col_ptr[n]}});
     }
@@ -259,7 +272,7 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
     // The supernodal factor's selected inversion is not CHOLMOD's: factorise by blocks once.
     const BlockSource& src = *m.block_source;
     m.marginals = std::make_unique<BlockFactor>(
-        detail::PermuteBlocks3(src.bp, src.bperm, src.col_ptr, src.row_idx));
+        detail::PermuteBlocks3(src.bp, m.taken.perm, src.col_ptr, src.row_idx));
     m.marginals->Analyze(nb);
     if (!m.marginals->Factorize(m.values)) {
       m.marginals.reset();
@@ -323,7 +336,8 @@ const char* SparseCholesky::method_name() const {
   if (impl_->block) return "block 3x3";
   return supernodal() ? "CHOLMOD supernodal" : "CHOLMOD simplicial";
 }
-FillOrdering SparseCholesky::ordering() const { return impl_->ordering; }
+FillOrdering SparseCholesky::ordering() const { return impl_->taken.ordering; }
+const BlockOrdering& SparseCholesky::block_ordering() const { return impl_->taken; }
 double SparseCholesky::analysis_seconds() const { return impl_->analysis_s; }
 
 }  // namespace slam2d

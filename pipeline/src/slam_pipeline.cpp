@@ -48,7 +48,8 @@ struct ScanPlacement {
 
 /// Wall time per stage, s.
 struct StageTimes {
-  double preprocess = 0.0, tracking = 0.0, loop_search = 0.0, optimize = 0.0, final = 0.0;
+  double preprocess = 0.0, tracking = 0.0, loop_search = 0.0, optimize = 0.0;
+  double final_optimize = 0.0, final_refinement = 0.0;
   double map_check = 0.0;
   std::vector<double> optimization_ms;  ///< each re-optimisation on a loop closure
 };
@@ -194,7 +195,7 @@ void SlamPipeline::Impl::WarnAbout(pipeline::TrackingOutcome outcome) {
 
 void SlamPipeline::Impl::Finish() {
   if (!started) throw Error("no scan with enough valid points: nothing to map");
-  const auto t0 = Clock::now();
+  auto t0 = Clock::now();
   // The final optimisation starts from the closed-loop estimate, where a false closure is
   // the one edge left with a large error: the kernel turns it down.
   const LoopClosureOptions& lc = config.loop_closure;
@@ -205,7 +206,9 @@ void SlamPipeline::Impl::Finish() {
   o.relative_chi2_tolerance = 1e-9;
   o.step_tolerance = 1e-9;
   graph.Optimize(o);
+  times.final_optimize = Seconds(t0);
   if (lc.enabled && lc.refine_radius > 0.0) {
+    t0 = Clock::now();
     const pipeline::Refinement found = pipeline::RefineClosures(
         graph, lc, config.loop_icp, config.match_noise, config.local_map.voxel_size);
     for (const pipeline::RefinedClosure& r : found.closures) {
@@ -214,9 +217,13 @@ void SlamPipeline::Impl::Finish() {
     }
     refined = found.closures.size();
     refined_rejected_free_space = found.rejected_free_space;
-    if (!found.closures.empty()) graph.Optimize(o);
+    times.final_refinement = Seconds(t0);
+    if (!found.closures.empty()) {
+      t0 = Clock::now();
+      graph.Optimize(o);
+      times.final_optimize += Seconds(t0);
+    }
   }
-  times.final = Seconds(t0);
   CheckMap();
 }
 
@@ -277,7 +284,8 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.tracking_s = times.tracking;
   s.loop_search_s = times.loop_search;
   s.optimize_s = times.optimize;
-  s.final_optimize_s = times.final;
+  s.final_optimize_s = times.final_optimize;
+  s.final_refinement_s = times.final_refinement;
   s.map_check_s = times.map_check;
   s.first_timestamp = in.first_timestamp;
   s.last_timestamp = in.last_timestamp;

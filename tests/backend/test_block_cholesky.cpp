@@ -280,6 +280,27 @@ TEST(FillOrdering, AutoTakesTheCheaperOrderingOnLargeGraphs) {
   EXPECT_LT((m.Times(Solve(automatic, b)) - b).norm(), 1e-10 * b.norm());
 }
 
+// An ordering taken by one factorisation serves another matrix of the same graph of blocks
+// (LAGO's systems share one): the factor is the same as with the ordering computed afresh.
+TEST(FillOrdering, AGivenOrderingIsTakenAsItIs) {
+  const LatticeMatrix m = MakeLattice(16, 9);
+  const SparseCholesky first = FactorLattice(m, FactorMethod::kBlock, FillOrdering::kNestedDissection);
+  SparseCholesky again(FactorMethod::kSimplicial, FillOrdering::kAmd);
+  again.SetPattern(m.n, m.col_ptr, m.row_idx, 3, first.block_ordering());
+  std::copy(m.values.begin(), m.values.end(), again.values().begin());
+  ASSERT_TRUE(again.Factorize());
+  EXPECT_EQ(again.ordering(), FillOrdering::kNestedDissection);
+  EXPECT_EQ(again.block_ordering().perm, first.block_ordering().perm);
+  EXPECT_EQ(again.factor_nonzeros(), first.factor_nonzeros());
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0);
+  EXPECT_LT((m.Times(Solve(again, b)) - b).norm(), 1e-10 * b.norm());
+  BlockOrdering bad = first.block_ordering();
+  bad.perm[0] = bad.perm[1];
+  EXPECT_THROW(again.SetPattern(m.n, m.col_ptr, m.row_idx, 3, bad), Error);
+  bad.perm.pop_back();
+  EXPECT_THROW(again.SetPattern(m.n, m.col_ptr, m.row_idx, 3, bad), Error);
+}
+
 TEST(FillOrdering, NamesRoundTrip) {
   for (FillOrdering o : {FillOrdering::kAuto, FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
     EXPECT_EQ(ParseFillOrdering(ToString(o)), o);

@@ -32,6 +32,12 @@ FactorMethod ParseFactorMethod(std::string_view text);
 enum class FillOrdering { kAuto, kAmd, kNestedDissection };
 inline constexpr double kNestedDissectionMinFlops = 2e8;
 
+/// A fill-reducing ordering of the graph of blocks: permuted block k is block perm[k].
+struct BlockOrdering {
+  std::vector<int> perm;
+  FillOrdering ordering = FillOrdering::kAmd;  ///< how it was found (kAmd or kNestedDissection)
+};
+
 /// "auto", "amd" or "metis".
 const char* ToString(FillOrdering ordering);
 /// The inverse of ToString; throws slam2d::Error naming the choices on anything else.
@@ -58,6 +64,11 @@ class SparseCholesky {
   /// diagonal); drops any previous analysis and factor. `block` must divide n.
   void SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
                   int block = 1);
+  /// The same with the block ordering given, not computed: one taken by an earlier
+  /// SparseCholesky on a matrix of the same graph of blocks (its block size may differ).
+  /// Throws slam2d::Error when `ordering.perm` is not a permutation of the n / block blocks.
+  void SetPattern(int n, std::span<const int> col_ptr, std::span<const int> row_idx, int block,
+                  const BlockOrdering& ordering);
   /// The value array matching the pattern; write new values here before Factorize().
   std::span<double> values();
   /// Numeric factorisation (analysis first when the pattern is new). Returns false when the
@@ -86,10 +97,14 @@ class SparseCholesky {
   const char* method_name() const;
   /// The ordering taken (kAmd or kNestedDissection once a pattern is set).
   FillOrdering ordering() const;
+  /// The block ordering taken, to reuse on another matrix of the same graph of blocks.
+  const BlockOrdering& block_ordering() const;
   /// Seconds spent in the last analysis.
   double analysis_seconds() const;
 
  private:
+  void SetPatternWith(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
+                      int block, const BlockOrdering* given);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -48,7 +48,8 @@ struct PipelineStats {
   std::size_t optimizations = 0;
   std::vector<double> optimization_ms;  ///< ms, latency of each re-optimisation
   double preprocess_s = 0.0, tracking_s = 0.0, loop_search_s = 0.0, optimize_s = 0.0;  ///< s
-  double final_optimize_s = 0.0;                                                       ///< s
+  double final_optimize_s = 0.0;  ///< s, the final optimisations (before and after refinement)
+  double final_refinement_s = 0.0;  ///< s, the final search for closures (RefineClosures)
   double map_check_s = 0.0;                            ///< s, MapConsistencyOptions
   double first_timestamp = 0.0, last_timestamp = 0.0;  ///< s, of the first and last scan
   std::vector<std::string> warnings;                   ///< degraded conditions, said once each
