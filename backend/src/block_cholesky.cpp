@@ -29,7 +29,7 @@ bool Cholesky3(const Eigen::Matrix3d& d, Eigen::Matrix3d& l) {
 }
 
 // (L^-1)^T of a lower-triangular 3x3 L with a positive diagonal.
-Eigen::Matrix3d InverseTranspose(const Eigen::Matrix3d& l) {
+Eigen::Matrix3d InverseTranspose3(const Eigen::Matrix3d& l) {
   Eigen::Matrix3d inv = Eigen::Matrix3d::Zero();
   inv(0, 0) = 1.0 / l(0, 0);
   inv(1, 1) = 1.0 / l(1, 1);
@@ -40,11 +40,45 @@ Eigen::Matrix3d InverseTranspose(const Eigen::Matrix3d& l) {
   return inv.transpose();
 }
 
+// The same for any B x B block, column by column (B = 1, 2: LAGO's systems).
+template <int B>
+bool Cholesky(const Eigen::Matrix<double, B, B>& d, Eigen::Matrix<double, B, B>& l) {
+  if constexpr (B == 3) {
+    return Cholesky3(d, l);
+  } else {
+    l.setZero();
+    for (int j = 0; j < B; ++j) {
+      double s = d(j, j);
+      for (int k = 0; k < j; ++k) s -= l(j, k) * l(j, k);
+      if (!(s > 0.0) || !std::isfinite(s)) return false;
+      l(j, j) = std::sqrt(s);
+      for (int i = j + 1; i < B; ++i) {
+        double t = d(j, i);  // the upper triangle
+        for (int k = 0; k < j; ++k) t -= l(i, k) * l(j, k);
+        l(i, j) = t / l(j, j);
+      }
+    }
+    return true;
+  }
+}
+
+template <int B>
+Eigen::Matrix<double, B, B> InverseTranspose(const Eigen::Matrix<double, B, B>& l) {
+  if constexpr (B == 3) {
+    return InverseTranspose3(l);
+  } else {
+    using M = Eigen::Matrix<double, B, B>;
+    M inv = l.template triangularView<Eigen::Lower>().solve(M::Identity());
+    return inv.transpose();
+  }
+}
+
 }  // namespace
 
-void BlockCholesky3::Analyze(int nb, std::span<const int> col_ptr, std::span<const int> row_idx) {
+template <int B>
+void BlockCholesky<B>::Analyze(int nb, std::span<const int> col_ptr, std::span<const int> row_idx) {
   if (nb < 0 || col_ptr.size() != static_cast<std::size_t>(nb) + 1) {
-    throw Error("BlockCholesky3::Analyze: inconsistent pattern");
+    throw Error("BlockCholesky::Analyze: inconsistent pattern");
   }
   nb_ = nb;
   const auto unb = static_cast<std::size_t>(nb);
@@ -112,13 +146,17 @@ void BlockCholesky3::Analyze(int nb, std::span<const int> col_ptr, std::span<con
   work_.assign(unb, Block::Zero());
 }
 
-bool BlockCholesky3::Factorize(std::span<const double> blocks) {
-  if (blocks.size() != 9 * a_row_.size()) throw Error("BlockCholesky3::Factorize: size mismatch");
+template <int B>
+bool BlockCholesky<B>::Factorize(std::span<const double> blocks) {
+  constexpr std::size_t kSize = B * B;
+  if (blocks.size() != kSize * a_row_.size()) {
+    throw Error("BlockCholesky::Factorize: size mismatch");
+  }
   for (int k = 0; k < nb_; ++k) {
     // Scatter column k of the upper triangle as row k of the lower one: work(i) = A(k, i).
     Block d = Block::Zero();
     for (int p = a_ptr_[k]; p < a_ptr_[k + 1]; ++p) {
-      const Eigen::Map<const Block> a(blocks.data() + 9 * static_cast<std::size_t>(p));
+      const Eigen::Map<const Block> a(blocks.data() + kSize * static_cast<std::size_t>(p));
       if (a_row_[p] == k) {
         d = a;
       } else {
@@ -136,34 +174,39 @@ bool BlockCholesky3::Factorize(std::span<const double> blocks) {
     }
     Block lkk;
     // The loop left work_ all zero (every row it touched is in row k's pattern, after i).
-    if (!Cholesky3(d, lkk)) return false;
+    if (!Cholesky<B>(d, lkk)) return false;
     l_[l_ptr_[k]] = lkk;
-    diag_inv_t_[k] = InverseTranspose(lkk);
+    diag_inv_t_[k] = InverseTranspose<B>(lkk);
   }
   return true;
 }
 
-void BlockCholesky3::Solve(std::span<double> x) const {
-  if (x.size() != 3 * static_cast<std::size_t>(nb_)) throw Error("BlockCholesky3::Solve: size");
-  using Vec = Eigen::Map<Eigen::Vector3d>;
+template <int B>
+void BlockCholesky<B>::Solve(std::span<double> x) const {
+  if (x.size() != B * static_cast<std::size_t>(nb_)) throw Error("BlockCholesky::Solve: size");
+  using Vector = Eigen::Matrix<double, B, 1>;
+  using Vec = Eigen::Map<Vector>;
   for (int j = 0; j < nb_; ++j) {  // L z = b
-    Vec xj(x.data() + 3 * j);
-    xj = diag_inv_t_[j].transpose() * Eigen::Vector3d(xj);
+    Vec xj(x.data() + B * j);
+    xj = diag_inv_t_[j].transpose() * Vector(xj);
     for (int p = l_ptr_[j] + 1; p < l_ptr_[j + 1]; ++p) {
-      Vec(x.data() + 3 * l_row_[p]).noalias() -= l_[p] * xj;
+      Vec(x.data() + B * l_row_[p]).noalias() -= l_[p] * xj;
     }
   }
   for (int j = nb_ - 1; j >= 0; --j) {  // L^T x = z
-    Vec xj(x.data() + 3 * j);
-    Eigen::Vector3d s = xj;
+    Vec xj(x.data() + B * j);
+    Vector s = xj;
     for (int p = l_ptr_[j] + 1; p < l_ptr_[j + 1]; ++p) {
-      s.noalias() -= l_[p].transpose() * Vec(x.data() + 3 * l_row_[p]);
+      s.noalias() -= l_[p].transpose() * Vec(x.data() + B * l_row_[p]);
     }
     xj = diag_inv_t_[j] * s;
   }
 }
 
-std::vector<Eigen::Matrix3d> BlockCholesky3::InverseDiagonalBlocks() const {
+template <int B>
+std::vector<Eigen::Matrix3d> BlockCholesky<B>::InverseDiagonalBlocks() const
+  requires(B == 3)
+{
   // Z = A^-1 on L's pattern, stored like L. With A = L L^T, Z L = L^-T (upper triangular),
   // so for i > j: Z_ij = -(sum_{k > j} Z_ik L_kj) L_jj^-1, and
   // Z_jj = (L_jj^-T - sum_{k > j} Z_jk L_kj) L_jj^-1, the sums over k in column j of L.
@@ -203,14 +246,20 @@ std::vector<Eigen::Matrix3d> BlockCholesky3::InverseDiagonalBlocks() const {
   return out;
 }
 
-long BlockCholesky3::nonzeros() const {
-  return 6L * nb_ + 9L * (static_cast<long>(l_row_.size()) - nb_);
+template <int B>
+long BlockCholesky<B>::nonzeros() const {
+  return B * (B + 1) / 2L * nb_ + static_cast<long>(B) * B * (static_cast<long>(l_row_.size()) - nb_);
 }
 
-std::vector<int> BlockCholesky3::column_block_counts() const {
+template <int B>
+std::vector<int> BlockCholesky<B>::column_block_counts() const {
   std::vector<int> counts(static_cast<std::size_t>(nb_));
   for (int j = 0; j < nb_; ++j) counts[static_cast<std::size_t>(j)] = l_ptr_[j + 1] - l_ptr_[j];
   return counts;
 }
+
+template class BlockCholesky<1>;
+template class BlockCholesky<2>;
+template class BlockCholesky<3>;
 
 }  // namespace slam2d::detail

@@ -33,7 +33,7 @@ SparseCholesky FactorSpd(int n, int block, const Triplets& upper, const char* wh
   a.setFromTriplets(upper.begin(), upper.end());
   a.makeCompressed();
   const auto nnz = static_cast<std::size_t>(a.nonZeros());
-  SparseCholesky chol(FactorMethod::kSimplicial);
+  SparseCholesky chol(FactorMethod::kBlock);
   const std::span<const int> col_ptr(a.outerIndexPtr(), static_cast<std::size_t>(n) + 1);
   const std::span<const int> row_idx(a.innerIndexPtr(), nnz);
   if (ordering != nullptr) {

@@ -90,8 +90,9 @@ PermutedPattern PermuteUpper(int n, std::span<const int> col_ptr, std::span<cons
   return out;
 }
 
-PermutedPattern PermuteBlocks3(const BlockPattern& bp, const std::vector<int>& block_perm,
-                               std::span<const int> col_ptr, std::span<const int> row_idx) {
+PermutedPattern PermuteBlocks(const BlockPattern& bp, const std::vector<int>& block_perm,
+                              std::span<const int> col_ptr, std::span<const int> row_idx,
+                              int block) {
   // Block (R, C) of H moves to (inverse[R], inverse[C]), kept in the upper triangle (as its
   // transpose when the permutation swaps the two): the block pattern of the permuted matrix,
   // which also says which slot each of bp's blocks lands in.
@@ -101,17 +102,18 @@ PermutedPattern PermuteBlocks3(const BlockPattern& bp, const std::vector<int>& b
   PermutedPattern out;
   out.col_ptr = std::move(blocks.col_ptr);
   out.row_idx = std::move(blocks.row_idx);
-  // Where each of the caller's entries lands: 9 doubles per block, column-major.
+  // Where each of the caller's entries lands: block^2 doubles per block, column-major.
   std::vector<int> position(static_cast<std::size_t>(nb), -1);  // block row -> t, per column
   out.target.resize(static_cast<std::size_t>(col_ptr.back()));
   for (int cb = 0; cb < nb; ++cb) {
     for (int t = bp.col_ptr[cb]; t < bp.col_ptr[cb + 1]; ++t) position[bp.row_idx[t]] = t;
-    for (int c = 3 * cb; c < 3 * cb + 3; ++c) {
+    for (int c = block * cb; c < block * (cb + 1); ++c) {
       for (int k = col_ptr[c]; k < col_ptr[c + 1]; ++k) {
-        const int r = row_idx[k], rb = r / 3;
+        const int r = row_idx[k], rb = r / block;
+        const int rr = r % block, cc = c % block;
         const bool swapped = inverse[rb] > inverse[cb];
-        out.target[k] =
-            9 * blocks.target[position[rb]] + (swapped ? c % 3 + 3 * (r % 3) : r % 3 + 3 * (c % 3));
+        out.target[k] = block * block * blocks.target[position[rb]] +
+                        (swapped ? cc + block * rr : rr + block * cc);
       }
     }
   }

@@ -33,10 +33,12 @@ struct PermutedPattern {
 PermutedPattern PermuteUpper(int n, std::span<const int> col_ptr, std::span<const int> row_idx,
                              const std::vector<int>& perm);
 
-/// The same for 3x3 blocks: the permuted block pattern of `bp` under `block_perm`, and where
-/// each of H's scalar entries goes in an array of 9 doubles per block, column-major (a block
-/// that the permutation moves below the diagonal is stored transposed).
-PermutedPattern PermuteBlocks3(const BlockPattern& bp, const std::vector<int>& block_perm,
-                               std::span<const int> col_ptr, std::span<const int> row_idx);
+/// The same for `block` x `block` blocks: the permuted block pattern of `bp` under
+/// `block_perm`, and where each of H's scalar entries goes in an array of block^2 doubles per
+/// block, column-major (a block that the permutation moves below the diagonal is stored
+/// transposed).
+PermutedPattern PermuteBlocks(const BlockPattern& bp, const std::vector<int>& block_perm,
+                              std::span<const int> col_ptr, std::span<const int> row_idx,
+                              int block);
 
 }  // namespace slam2d::detail

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "block_cholesky.h"
@@ -18,30 +19,50 @@
 
 namespace slam2d {
 
-// slam2d's 3x3-block factorisation of the permuted matrix: the block pattern, where each of
-// the caller's values goes, and the factor.
+// slam2d's block factorisation of the permuted matrix (1x1, 2x2 or 3x3 blocks): the block
+// pattern, where each of the caller's values goes, and the factor.
 struct BlockFactor {
-  detail::BlockCholesky3 chol;
+  std::variant<detail::BlockCholesky<1>, detail::BlockCholesky<2>, detail::BlockCholesky<3>> chol;
+  int b;                              // the block size
   std::vector<int> col_ptr, row_idx;  // block pattern of P H P^T (upper)
   std::vector<int> target;            // values[k] goes to blocks[target[k]]
-  std::vector<double> blocks;         // 9 per block of the pattern
+  std::vector<double> blocks;         // b^2 per block of the pattern
   bool analysed = false;
 
-  explicit BlockFactor(detail::PermutedPattern permuted)
-      : col_ptr(std::move(permuted.col_ptr)),
+  BlockFactor(detail::PermutedPattern permuted, int block)
+      : b(block),
+        col_ptr(std::move(permuted.col_ptr)),
         row_idx(std::move(permuted.row_idx)),
         target(std::move(permuted.target)),
-        blocks(9 * row_idx.size(), 0.0) {}
-  // Analyses on the first call (returns true then), scatters `values` and factorises.
+        blocks(static_cast<std::size_t>(block * block) * row_idx.size(), 0.0) {
+    if (b == 1) chol.emplace<0>();
+    if (b == 2) chol.emplace<1>();
+    if (b == 3) chol.emplace<2>();
+  }
+  // Analyses on the first call (returns true then).
   bool Analyze(int nb) {
     if (analysed) return false;
-    chol.Analyze(nb, col_ptr, row_idx);
+    std::visit([&](auto& c) { c.Analyze(nb, col_ptr, row_idx); }, chol);
     analysed = true;
     return true;
   }
+  // Scatters `values` and factorises.
   bool Factorize(const std::vector<double>& values) {
     for (std::size_t k = 0; k < values.size(); ++k) blocks[target[k]] = values[k];
-    return chol.Factorize(blocks);
+    return std::visit([&](auto& c) { return c.Factorize(blocks); }, chol);
+  }
+  void Solve(std::span<double> x) const {
+    std::visit([&](const auto& c) { c.Solve(x); }, chol);
+  }
+  long nonzeros() const {
+    return std::visit([](const auto& c) { return c.nonzeros(); }, chol);
+  }
+  std::vector<int> column_block_counts() const {
+    return std::visit([](const auto& c) { return c.column_block_counts(); }, chol);
+  }
+  // 3x3 blocks only.
+  std::vector<Eigen::Matrix3d> InverseDiagonalBlocks() const {
+    return std::get<2>(chol).InverseDiagonalBlocks();
   }
 };
 
@@ -131,8 +152,8 @@ void SparseCholesky::SetPatternWith(int n, std::span<const int> col_ptr,
       row_idx.size() < static_cast<std::size_t>(col_ptr[n])) {
     throw Error("SparseCholesky::SetPattern: inconsistent pattern");
   }
-  if (m.method == FactorMethod::kBlock && block != 3) {
-    throw Error("SparseCholesky: the block factorisation needs 3x3 blocks");
+  if (m.method == FactorMethod::kBlock && block > 3) {
+    throw Error("SparseCholesky: the block factorisation needs 1x1, 2x2 or 3x3 blocks");
   }
   if (given != nullptr && !detail::IsPermutation(given->perm, n / block)) {
     throw Error("SparseCholesky::SetPattern: the given ordering is not a permutation of the " +
@@ -148,7 +169,7 @@ void SparseCholesky::SetPatternWith(int n, std::span<const int> col_ptr,
   m.supernodal = m.method == FactorMethod::kSupernodal;
   if (m.method == FactorMethod::kBlock || (m.method == FactorMethod::kAuto && block == 3)) {
     m.block = std::make_unique<BlockFactor>(
-        detail::PermuteBlocks3(bp, m.taken.perm, col_ptr, row_idx));
+        detail::PermuteBlocks(bp, m.taken.perm, col_ptr, row_idx, block), block);
     m.work.assign(static_cast<std::size_t>(n), 0.0);
   } else {
     m.SetCholmodPattern(detail::PermuteUpper(n, col_ptr, row_idx, m.perm));
@@ -183,7 +204,7 @@ bool SparseCholesky::Factorize() {
   if (!m.patterned) throw Error("SparseCholesky::Factorize before SetPattern");
   if (m.block) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (m.block->Analyze(m.n / 3)) {
+    if (m.block->Analyze(m.n / m.block->b)) {
       ++m.analyses;
       m.analysis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -218,7 +239,7 @@ void SparseCholesky::Solve(std::span<const double> rhs, std::span<double> x) {
   }
   if (m.block) {
     for (int k = 0; k < m.n; ++k) m.work[k] = rhs[m.perm[k]];
-    m.block->chol.Solve(m.work);
+    m.block->Solve(m.work);
     for (int k = 0; k < m.n; ++k) x[m.perm[k]] = m.work[k];
     return;
   }
@@ -239,7 +260,7 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& rhs) {
     Eigen::MatrixXd out(m.n, rhs.cols());
     for (Eigen::Index c = 0; c < rhs.cols(); ++c) {
       for (int k = 0; k < m.n; ++k) m.work[k] = rhs(m.perm[k], c);
-      m.block->chol.Solve(m.work);
+      m.block->Solve(m.work);
       for (int k = 0; k < m.n; ++k) out(m.perm[k], c) = m.work[k];
     }
     return out;
@@ -272,16 +293,16 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
     // The supernodal factor's selected inversion is not CHOLMOD's: factorise by blocks once.
     const BlockSource& src = *m.block_source;
     m.marginals = std::make_unique<BlockFactor>(
-        detail::PermuteBlocks3(src.bp, m.taken.perm, src.col_ptr, src.row_idx));
+        detail::PermuteBlocks(src.bp, m.taken.perm, src.col_ptr, src.row_idx, 3), 3);
     m.marginals->Analyze(nb);
     if (!m.marginals->Factorize(m.values)) {
       m.marginals.reset();
       throw Error("SparseCholesky::InverseDiagonalBlocks: the block factorisation failed");
     }
   }
-  const BlockFactor* by_blocks = m.block ? m.block.get() : m.marginals.get();
+  const BlockFactor* by_blocks = m.block && m.block->b == 3 ? m.block.get() : m.marginals.get();
   if (by_blocks != nullptr) {
-    const std::vector<Eigen::Matrix3d> permuted = by_blocks->chol.InverseDiagonalBlocks();
+    const std::vector<Eigen::Matrix3d> permuted = by_blocks->InverseDiagonalBlocks();
     for (int k = 0; k < nb; ++k) out[m.perm[3 * k] / 3] = permuted[k];
     return out;
   }
@@ -297,7 +318,7 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
 int SparseCholesky::dimension() const { return impl_->n; }
 int SparseCholesky::analyses() const { return impl_->analyses; }
 long SparseCholesky::factor_nonzeros() const {
-  if (impl_->block) return impl_->block->analysed ? impl_->block->chol.nonzeros() : 0;
+  if (impl_->block) return impl_->block->analysed ? impl_->block->nonzeros() : 0;
   if (impl_->L == nullptr) return 0;
   if (impl_->L->is_super) return static_cast<long>(impl_->L->xsize);
   const int* colcount = static_cast<const int*>(impl_->L->nz);
@@ -314,7 +335,8 @@ double SparseCholesky::factor_flops() const {
   double flops = 0.0;
   if (impl_->block) {
     if (!impl_->block->analysed) return 0.0;
-    for (int count : impl_->block->chol.column_block_counts()) flops += squares(3.0 * count, 3);
+    const int b = impl_->block->b;
+    for (int count : impl_->block->column_block_counts()) flops += squares(1.0 * b * count, b);
     return flops;
   }
   const cholmod_factor* L = impl_->L;
@@ -333,7 +355,10 @@ double SparseCholesky::factor_flops() const {
 }
 bool SparseCholesky::supernodal() const { return impl_->L != nullptr && impl_->L->is_super; }
 const char* SparseCholesky::method_name() const {
-  if (impl_->block) return "block 3x3";
+  if (impl_->block) {
+    static constexpr const char* kNames[] = {"block 1x1", "block 2x2", "block 3x3"};
+    return kNames[impl_->block->b - 1];
+  }
   return supernodal() ? "CHOLMOD supernodal" : "CHOLMOD simplicial";
 }
 FillOrdering SparseCholesky::ordering() const { return impl_->taken.ordering; }

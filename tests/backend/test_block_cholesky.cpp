@@ -119,6 +119,33 @@ TEST(BlockCholesky, SolvesLikeDenseCholeskyOnRandomBlockMatrices) {
   }
 }
 
+// The same matrices read as 1x1 or 2x2 blocks where their size allows (LAGO's systems): the
+// block factorisation of any block size solves them as dense Cholesky does.
+TEST(BlockCholesky, SolvesWithOneAndTwoUnknownBlocks) {
+  for (const int block : {1, 2}) {
+    const int nb = 3 * 24;  // 3 * nb unknowns: a multiple of 1 and of 2 when nb is even
+    const BlockMatrix m = MakeBlockMatrix(nb, RandomPairs(nb, nb / 3, 17), 0.5, 17);
+    SparseCholesky chol(FactorMethod::kBlock);
+    chol.SetPattern(m.n, m.col_ptr, m.row_idx, block);
+    std::copy(m.values.begin(), m.values.end(), chol.values().begin());
+    ASSERT_TRUE(chol.Factorize());
+    EXPECT_STREQ(chol.method_name(), block == 1 ? "block 1x1" : "block 2x2");
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0);
+    const Eigen::VectorXd expected = m.dense.llt().solve(b);
+    EXPECT_LT((Solve(chol, b) - expected).norm(), 1e-10 * expected.norm()) << block;
+    SparseCholesky cholmod(FactorMethod::kSimplicial);
+    cholmod.SetPattern(m.n, m.col_ptr, m.row_idx, block);
+    std::copy(m.values.begin(), m.values.end(), cholmod.values().begin());
+    ASSERT_TRUE(cholmod.Factorize());
+    if (block == 1) {  // the scalar pattern: CHOLMOD's fill, entry for entry
+      EXPECT_EQ(chol.factor_nonzeros(), cholmod.factor_nonzeros());
+      EXPECT_DOUBLE_EQ(chol.factor_flops(), cholmod.factor_flops());
+    } else {  // 2x2 blocks across these 3x3 ones also store some zeros
+      EXPECT_GE(chol.factor_nonzeros(), cholmod.factor_nonzeros());
+    }
+  }
+}
+
 TEST(BlockCholesky, SelectedInversionGivesTheDiagonalBlocksOfTheInverse) {
   for (const int nb : {1, 2, 40, 120}) {
     const BlockMatrix m = MakeBlockMatrix(nb, RandomPairs(nb, nb / 2, 13), 0.5, 13);
@@ -335,10 +362,10 @@ TEST(BlockCholesky, ReportsIndefiniteAndNonFiniteMatricesAndRecovers) {
   EXPECT_LT((Solve(chol, b) - expected).norm(), 1e-10 * expected.norm());
 }
 
-TEST(BlockCholesky, NeedsThreeByThreeBlocks) {
+TEST(BlockCholesky, NeedsBlocksOfThreeOrFewer) {
   const BlockMatrix m = MakeBlockMatrix(5, RandomPairs(5, 2, 1), 0.5, 1);
   SparseCholesky block(FactorMethod::kBlock);
-  EXPECT_THROW(block.SetPattern(m.n, m.col_ptr, m.row_idx, 1), Error);
+  EXPECT_THROW(block.SetPattern(m.n, m.col_ptr, m.row_idx, 5), Error);
   EXPECT_THROW(block.Factorize(), Error);  // no pattern was taken
   EXPECT_TRUE(block.values().empty());
   // kAuto falls back to CHOLMOD for other block sizes.

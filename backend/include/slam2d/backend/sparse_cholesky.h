@@ -11,9 +11,9 @@
 
 namespace slam2d {
 
-/// Which factorisation to use. kBlock: slam2d's up-looking Cholesky on 3x3 blocks
-/// (backend/src/block_cholesky.h), 3-4x faster than CHOLMOD's simplicial LDL^T on pose graphs
-/// here (bench/RESULTS.md). kSupernodal: CHOLMOD's supernodal L L^T, whose dense supernodes go
+/// Which factorisation to use. kBlock: slam2d's up-looking Cholesky on 3x3 blocks, or 2x2 and
+/// 1x1 ones (LAGO's systems) (backend/src/block_cholesky.h), 3-4x faster than CHOLMOD's
+/// simplicial LDL^T on pose graphs here (bench/RESULTS.md). kSupernodal: CHOLMOD's supernodal L L^T, whose dense supernodes go
 /// to the BLAS; even on the nested dissection of 100,000-pose graphs, with OpenBLAS on two
 /// threads, it is no faster than kBlock (bench/RESULTS.md, section 7). kAuto: kBlock for 3x3
 /// blocks (pose graphs), else CHOLMOD simplicial.
@@ -93,7 +93,7 @@ class SparseCholesky {
   /// (Davis 2006, sec. 4.6), for GFlop/s figures; 0 before the first analysis.
   double factor_flops() const;
   bool supernodal() const;
-  /// "block 3x3", "CHOLMOD simplicial" or "CHOLMOD supernodal".
+  /// "block 3x3" (2x2, 1x1), "CHOLMOD simplicial" or "CHOLMOD supernodal".
   const char* method_name() const;
   /// The ordering taken (kAmd or kNestedDissection once a pattern is set).
   FillOrdering ordering() const;
