@@ -204,9 +204,7 @@ void BlockCholesky<B>::Solve(std::span<double> x) const {
 }
 
 template <int B>
-std::vector<Eigen::Matrix3d> BlockCholesky<B>::InverseDiagonalBlocks() const
-  requires(B == 3)
-{
+std::vector<typename BlockCholesky<B>::Block> BlockCholesky<B>::InverseDiagonalBlocks() const {
   // Z = A^-1 on L's pattern, stored like L. With A = L L^T, Z L = L^-T (upper triangular),
   // so for i > j: Z_ij = -(sum_{k > j} Z_ik L_kj) L_jj^-1, and
   // Z_jj = (L_jj^-T - sum_{k > j} Z_jk L_kj) L_jj^-1, the sums over k in column j of L.
@@ -241,7 +239,7 @@ std::vector<Eigen::Matrix3d> BlockCholesky<B>::InverseDiagonalBlocks() const
     const Block d = zjj * l_inv;
     z[l_ptr_[j]] = 0.5 * (d + d.transpose());
   }
-  std::vector<Eigen::Matrix3d> out(static_cast<std::size_t>(nb_));
+  std::vector<Block> out(static_cast<std::size_t>(nb_));
   for (int j = 0; j < nb_; ++j) out[j] = z[l_ptr_[j]];
   return out;
 }

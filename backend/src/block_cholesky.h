@@ -32,13 +32,12 @@ class BlockCholesky {
   bool Factorize(std::span<const double> blocks);
   /// Solves L L^T x = b in place (x holds b on entry), B nb values.
   void Solve(std::span<double> x) const;
-  /// The 3x3 diagonal blocks of A^-1 from the current factor, by the selected inversion of
+  /// The diagonal blocks of A^-1 from the current factor, by the selected inversion of
   /// Takahashi, Fagan and Chin (1973): the entries of A^-1 on the pattern of L, from the last
   /// column back, each from entries already computed (the pattern is closed under the
   /// recurrence), without forming the dense inverse. Costs 1-2.5 factorisations (M3500 2.0 ms,
   /// city10000 26 ms: bench/RESULTS.md).
-  std::vector<Eigen::Matrix3d> InverseDiagonalBlocks() const
-    requires(B == 3);
+  std::vector<Block> InverseDiagonalBlocks() const;
 
   int block_columns() const { return nb_; }
   /// Scalar nonzeros of L: B (B + 1) / 2 per diagonal block, B^2 per off-diagonal block.
