@@ -30,10 +30,14 @@ Pose2 RefinePointToLine(const PointCloud2& source, const KdTree2& target, const 
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     std::size_t used = 0;
+    // T * p with its sine and cosine taken once (Pose2's own formula: the same q).
+    const double cos_t = std::cos(T.theta()), sin_t = std::sin(T.theta());
     for (const Correspondence& c : search.Find(T, gate)) {
       const Eigen::Vector2d& n = normals[c.target];
       if (n.isZero()) continue;
-      const Eigen::Vector2d q = T * source[c.source];
+      const Eigen::Vector2d& p = source[c.source];
+      const Eigen::Vector2d q(T.x() + cos_t * p.x() - sin_t * p.y(),
+                              T.y() + sin_t * p.x() + cos_t * p.y());
       const Eigen::Vector2d e = q - target.points()[c.target];
       const double r = n.dot(e);
       const double w = KernelWeight(options.kernel, options.kernel_scale, std::abs(r));
