@@ -84,8 +84,12 @@ std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_sou
       reuse = moved <= e.d2 - max_distance;  // d2: the gate of the search that found nothing
     }
     if (!reuse) {
+      // The two nearest lie no farther than the last search's two have moved to (d2 +
+      // moved): a tighter bound than the gate prunes the tree search, with the same answer.
+      double bound = max_distance;
+      if (e.second) bound = std::min(max_distance, (e.d2 + moved) * (1.0 + 1e-9) + 1e-12);
       std::array<Neighbor, 2> hits;
-      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), max_distance);
+      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), bound);
       ++searches_;
       e.query = q;
       e.found = n > 0;
@@ -94,7 +98,8 @@ std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_sou
         e.d1 = std::sqrt(hits[0].distance_sq);
       }
       // Nothing else lies closer than the second hit, or than the gate when there is none.
-      e.d2 = n > 1 ? std::sqrt(hits[1].distance_sq) : max_distance;
+      e.second = n > 1;
+      e.d2 = e.second ? std::sqrt(hits[1].distance_sq) : max_distance;
     }
     if (!e.found) continue;
     const Eigen::Vector2d diff = q - targets[e.nearest];

@@ -150,6 +150,7 @@ class CorrespondenceSearch {
     Eigen::Vector2d query = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
     std::uint32_t nearest = 0;
     bool found = false;
+    bool second = false;  ///< d2 is the second nearest's distance, not the gate's
     double d1 = 0.0;  ///< distance to the nearest (when found)
     double d2 = 0.0;  ///< lower bound on the distance to any other target point
   };
