@@ -47,7 +47,7 @@ int BlockCount(const BlockPattern& bp) { return static_cast<int>(bp.col_ptr.size
 
 }  // namespace
 
-std::vector<int> BlockAmd(const BlockPattern& bp) {
+std::vector<int> BlockAmd(const BlockPattern& bp, double* multiply_subtracts) {
   const int nb = BlockCount(bp);
   std::vector<int> bperm(static_cast<std::size_t>(nb));
   double control[AMD_CONTROL], info[AMD_INFO];
@@ -55,6 +55,7 @@ std::vector<int> BlockAmd(const BlockPattern& bp) {
   if (amd_order(nb, bp.col_ptr.data(), bp.row_idx.data(), bperm.data(), control, info) < AMD_OK) {
     throw Error("AMD ordering failed");
   }
+  if (multiply_subtracts != nullptr) *multiply_subtracts = info[AMD_NMULTSUBS_LDL];
   return bperm;
 }
 
@@ -112,9 +113,15 @@ BlockOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested
     out.ordering = FillOrdering::kNestedDissection;
     return out;
   }
-  out.perm = BlockAmd(bp);
+  double multiply_subtracts = 0.0;  // AMD's count for the block graph as a scalar matrix
+  out.perm = BlockAmd(bp, &multiply_subtracts);
   out.ordering = FillOrdering::kAmd;
   if (requested == FillOrdering::kAmd) return out;
+  // A block column of c blocks costs about 2 block^3 times the c^2 / 2 pairs AMD counts for a
+  // scalar one: below the threshold by that estimate, the exact count is not worth its cost
+  // (every re-optimisation of the pipeline's growing graph orders it anew).
+  const double b3 = static_cast<double>(block) * block * block;
+  if (2.0 * b3 * multiply_subtracts < 0.5 * kNestedDissectionMinFlops) return out;
   const double amd_flops = BlockOrderingCost(bp, out.perm, block).flops;
   if (amd_flops < kNestedDissectionMinFlops) return out;
   std::vector<int> nd = BlockNestedDissection(bp);

@@ -18,9 +18,10 @@ struct OrderingCost {
   double flops = 0.0;
 };
 
-/// AMD on the block graph: permuted block k is original block result[k]. Throws Error when
-/// AMD fails.
-std::vector<int> BlockAmd(const BlockPattern& bp);
+/// AMD on the block graph: permuted block k is original block result[k]; with
+/// `multiply_subtracts`, AMD's count of an LDL^T factorisation's multiply-subtract pairs for
+/// the block graph as a scalar matrix. Throws Error when AMD fails.
+std::vector<int> BlockAmd(const BlockPattern& bp, double* multiply_subtracts = nullptr);
 
 /// METIS nested dissection (METIS_NodeND, through CHOLMOD) of the block graph, postordered.
 /// Throws Error when METIS fails.
