@@ -65,16 +65,70 @@ void PlacementScorer::ScoreChildren(int h, const Candidate& c, int half, unsigne
 }
 
 std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattice& lattice) {
+  // The top level's placements step by `stride` cells, so a point's reads for consecutive x
+  // offsets lie `stride` bytes apart. Split by column phase (column mod stride), the level's
+  // rows hold them contiguously: every point then adds one run of bytes per y offset to the
+  // sums of a whole row of placements. Reads beyond the padded level are zeros, as
+  // LikelihoodGrid::At's beyond the grid: each run is clipped to the level, so the points
+  // outside the margins (RotatedScan::border) need no checks either. The sums are the
+  // integers PlacementScorer::Score adds.
+  const int stride = lattice.stride, top = lattice.top;
+  std::vector<int> offsets;
+  for (int v = -lattice.window; v <= lattice.window; v += stride) offsets.push_back(v);
+  const auto nx = static_cast<std::ptrdiff_t>(offsets.size());
+  const PaddedLevels& padded = scorer.padded;
+  const std::ptrdiff_t width = padded.width;
+  const std::ptrdiff_t rows = scorer.grid.height + padded.pad_y + padded.pad_y_hi;
+  const std::uint8_t* level = padded.levels[static_cast<std::size_t>(top)];
+  std::vector<std::vector<std::uint8_t>> phases(static_cast<std::size_t>(stride));
+  std::vector<std::ptrdiff_t> phase_width(static_cast<std::size_t>(stride));
+  for (int ph = 0; ph < stride; ++ph) {
+    const std::ptrdiff_t cols = ph < width ? (width - ph + stride - 1) / stride : 0;
+    phase_width[ph] = cols;
+    std::vector<std::uint8_t>& out = phases[ph];
+    out.resize(static_cast<std::size_t>(cols * rows));
+    for (std::ptrdiff_t r = 0; r < rows; ++r) {
+      const std::uint8_t* row = level + r * width + ph;
+      std::uint8_t* dst = out.data() + r * cols;
+      for (std::ptrdiff_t c = 0; c < cols; ++c) dst[c] = row[c * stride];
+    }
+  }
+  const auto floor_div = [](std::ptrdiff_t a, std::ptrdiff_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+  };
+  std::vector<unsigned> sums(static_cast<std::size_t>(nx * nx));
+  // Adds the point at padded (row0, col0) to every placement's sum.
+  const auto add_point = [&](std::ptrdiff_t row0, std::ptrdiff_t col0) {
+    const std::ptrdiff_t first_col = col0 - lattice.window;  // the read at offset index 0
+    const std::ptrdiff_t k_lo = std::max<std::ptrdiff_t>(0, -floor_div(first_col, stride));
+    const std::ptrdiff_t k_hi = std::min(nx - 1, floor_div(width - 1 - first_col, stride));
+    if (k_lo > k_hi) return;
+    const std::ptrdiff_t col = first_col + k_lo * stride;  // >= 0
+    const std::ptrdiff_t ph = col % stride, cols = phase_width[ph], n = k_hi - k_lo + 1;
+    for (std::ptrdiff_t j = 0; j < nx; ++j) {
+      const std::ptrdiff_t r = row0 + offsets[j];
+      if (r < 0 || r >= rows) continue;
+      const std::uint8_t* src = phases[ph].data() + r * cols + col / stride;
+      unsigned* dst = sums.data() + j * nx + k_lo;
+      for (std::ptrdiff_t k = 0; k < n; ++k) dst[k] += src[k];
+    }
+  };
   std::vector<Candidate> candidates;
+  candidates.reserve(scorer.scans.size() * offsets.size() * offsets.size());
   for (int a = 0; a < static_cast<int>(scorer.scans.size()); ++a) {
-    for (int y = -lattice.window; y <= lattice.window; y += lattice.stride) {
-      for (int x = -lattice.window; x <= lattice.window; x += lattice.stride) {
-        Candidate c{a, x, y, 0.0};
-        c.score = scorer.Score(lattice.top, c);
-        candidates.push_back(c);
+    const RotatedScan& scan = scorer.scans[static_cast<std::size_t>(a)];
+    std::fill(sums.begin(), sums.end(), 0u);
+    for (const std::ptrdiff_t i : scan.inside) add_point(i / width, i % width);
+    for (const Eigen::Vector2i& cell : scan.border) {
+      add_point(cell.y() + padded.pad_y, cell.x() + padded.pad_x);
+    }
+    for (std::ptrdiff_t j = 0; j < nx; ++j) {
+      for (std::ptrdiff_t k = 0; k < nx; ++k) {
+        candidates.push_back({a, offsets[k], offsets[j], sums[j * nx + k] / scorer.norm});
       }
     }
   }
+  scorer.evaluated += candidates.size();
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   return candidates;
