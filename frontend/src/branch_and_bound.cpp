@@ -25,6 +25,16 @@ void SortBestFirst(std::array<Candidate, 4>& children, std::size_t n) {
   }
 }
 
+std::vector<Candidate> SortedBestFirst(std::vector<Candidate> candidates) {
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  return candidates;
+}
+
+/// TopCandidates splits the top level by column phase when the placements read at least this
+/// many times its number of cells.
+constexpr std::size_t kPhaseSplitReadsPerCell = 8;
+
 }  // namespace
 
 double PlacementScorer::Score(int h, const Candidate& c) {
@@ -80,6 +90,27 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
   const std::ptrdiff_t width = padded.width;
   const std::ptrdiff_t rows = scorer.grid.height + padded.pad_y + padded.pad_y_hi;
   const std::uint8_t* level = padded.levels[static_cast<std::size_t>(top)];
+  std::vector<Candidate> candidates;
+  candidates.reserve(scorer.scans.size() * offsets.size() * offsets.size());
+  // Splitting the level costs a pass over it: with few placements per point (narrow windows)
+  // and no border points, scoring each placement as the finer levels do costs less.
+  std::size_t reads = 0, border = 0;
+  for (const RotatedScan& scan : scorer.scans) {
+    reads += (scan.inside.size() + scan.border.size()) * offsets.size() * offsets.size();
+    border += scan.border.size();
+  }
+  if (border == 0 && reads < kPhaseSplitReadsPerCell * static_cast<std::size_t>(rows * width)) {
+    for (int a = 0; a < static_cast<int>(scorer.scans.size()); ++a) {
+      for (const int y : offsets) {
+        for (const int x : offsets) {
+          Candidate c{a, x, y, 0.0};
+          c.score = scorer.Score(top, c);
+          candidates.push_back(c);
+        }
+      }
+    }
+    return SortedBestFirst(std::move(candidates));
+  }
   std::vector<std::vector<std::uint8_t>> phases(static_cast<std::size_t>(stride));
   std::vector<std::ptrdiff_t> phase_width(static_cast<std::size_t>(stride));
   for (int ph = 0; ph < stride; ++ph) {
@@ -113,8 +144,6 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
       for (std::ptrdiff_t k = 0; k < n; ++k) dst[k] += src[k];
     }
   };
-  std::vector<Candidate> candidates;
-  candidates.reserve(scorer.scans.size() * offsets.size() * offsets.size());
   for (int a = 0; a < static_cast<int>(scorer.scans.size()); ++a) {
     const RotatedScan& scan = scorer.scans[static_cast<std::size_t>(a)];
     std::fill(sums.begin(), sums.end(), 0u);
@@ -129,9 +158,7 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
     }
   }
   scorer.evaluated += candidates.size();
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  return candidates;
+  return SortedBestFirst(std::move(candidates));
 }
 
 bool BranchAndBound::Excluded(const Candidate& c, int h) const {
