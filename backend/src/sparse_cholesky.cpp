@@ -216,7 +216,7 @@ bool SparseCholesky::Factorize() {
     const auto t0 = std::chrono::steady_clock::now();
     m.c.nmethods = 1;
     m.c.method[0].ordering = CHOLMOD_NATURAL;  // A is already permuted
-    m.c.postorder = 0;                         // and AMD's order is already postordered
+    m.c.postorder = 0;                         // and AMD and METIS orders are postordered
     m.c.supernodal = m.supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
     m.c.final_ll = 0;
     m.L = cholmod_analyze(m.A, &m.c);
@@ -290,7 +290,7 @@ std::vector<Eigen::Matrix3d> SparseCholesky::InverseDiagonalBlocks() {
   const int nb = m.n / 3;
   std::vector<Eigen::Matrix3d> out(static_cast<std::size_t>(nb));
   if (m.block_source && !m.marginals) {
-    // The supernodal factor's selected inversion is not CHOLMOD's: factorise by blocks once.
+    // CHOLMOD has no selected inversion: the supernodal case factorises by blocks once for it.
     const BlockSource& src = *m.block_source;
     m.marginals = std::make_unique<BlockFactor>(
         detail::PermuteBlocks(src.bp, m.taken.perm, src.col_ptr, src.row_idx, 3), 3);
