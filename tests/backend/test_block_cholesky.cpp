@@ -235,9 +235,13 @@ LatticeMatrix MakeLattice(int side, unsigned seed) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 6; ++c) jac(r, c) = nd(rng);
     const Eigen::Matrix<double, 6, 6> h = jac.transpose() * jac;
-    m.upper[{a, a}] += h.topLeftCorner<3, 3>();
-    m.upper[{b, b}] += h.bottomRightCorner<3, 3>();
-    m.upper[{a, b}] += h.topRightCorner<3, 3>();  // a < b
+    // (A new Eigen matrix is uninitialised: each block starts from zero explicitly.)
+    const auto at = [&](int i, int j) -> Eigen::Matrix3d& {
+      return m.upper.try_emplace({i, j}, Eigen::Matrix3d::Zero()).first->second;
+    };
+    at(a, a) += h.topLeftCorner<3, 3>();
+    at(b, b) += h.bottomRightCorner<3, 3>();
+    at(a, b) += h.topRightCorner<3, 3>();  // a < b
   };
   for (int r = 0; r < side; ++r) {
     for (int c = 0; c < side; ++c) {
@@ -295,7 +299,7 @@ TEST(FillOrdering, AutoTakesTheCheaperOrderingOnLargeGraphs) {
   const LatticeMatrix small = MakeLattice(10, 5);
   EXPECT_EQ(FactorLattice(small, FactorMethod::kBlock, FillOrdering::kAuto).ordering(),
             FillOrdering::kAmd);
-  const LatticeMatrix m = MakeLattice(150, 7);
+  const LatticeMatrix m = MakeLattice(100, 7);  // AMD: about 2x kNestedDissectionMinFlops
   const SparseCholesky amd = FactorLattice(m, FactorMethod::kBlock, FillOrdering::kAmd);
   const SparseCholesky nd = FactorLattice(m, FactorMethod::kBlock, FillOrdering::kNestedDissection);
   SparseCholesky automatic = FactorLattice(m, FactorMethod::kAuto, FillOrdering::kAuto);

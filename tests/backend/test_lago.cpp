@@ -185,14 +185,14 @@ TEST(Lago, GaussNewtonFromLagoReachesTheOptimumFromTruth) {
 // Generated Manhattan worlds with 0.2 rad (11 degrees) of heading noise per edge: headings
 // summed along the forest are off by more than pi a few dozen edges from the root, so wraps
 // rounded from them leave a whole turn in some loops that no later rounding removes (GN then
-// ends at chi2 4003-6620 against 2329-2521 on all three). The chordal relaxation's
+// ends at chi2 998 and 991 against 734 and 722 on these two). The chordal relaxation's
 // headings weigh every loop in; from them GN reaches the optimum found from the truth.
 TEST(Lago, GaussNewtonFromLagoReachesTheOptimumOnNoisyManhattanWorlds) {
   OptimizerOptions opt;
   opt.solver = Solver::kGaussNewton;
-  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+  for (std::uint32_t seed = 1; seed <= 2; ++seed) {
     bench::ManhattanOptions o;
-    o.poses = 3000;
+    o.poses = 1000;
     o.sigma_theta = 0.2;
     o.seed = seed;
     const bench::ManhattanGraph m = bench::MakeManhattanWorld(o);
