@@ -1,12 +1,25 @@
 // SPDX-License-Identifier: MIT
-// The factorisation and ordering names, apart from sparse_cholesky.cpp so that readers of configs (the
-// YAML config and its fuzzer) need no CHOLMOD.
+// The factorisation and ordering names, apart from sparse_cholesky.cpp so that readers of
+// configs (the YAML config and its fuzzer) need no CHOLMOD.
+#include <cstddef>
 #include <string>
 
 #include "slam2d/backend/sparse_cholesky.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d {
+namespace {
+
+/// The value of `values` whose ToString is `text`; throws slam2d::Error naming the choices.
+template <typename E, std::size_t N>
+E ParseName(std::string_view text, const E (&values)[N], const char* choices) {
+  for (E v : values) {
+    if (text == ToString(v)) return v;
+  }
+  throw Error("'" + std::string(text) + "' is not " + choices);
+}
+
+}  // namespace
 
 const char* ToString(FactorMethod method) {
   switch (method) {
@@ -23,16 +36,8 @@ const char* ToString(FactorMethod method) {
 }
 
 FactorMethod ParseFactorMethod(std::string_view text) {
-  for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
-                         FactorMethod::kSupernodal}) {
-    if (text == ToString(m)) return m;
-  }
-  throw Error("'" + std::string(text) + "' is not auto, block, simplicial or supernodal");
+  return ParseName(text, kFactorMethods, "auto, block, simplicial or supernodal");
 }
-
-}  // namespace slam2d
-
-namespace slam2d {
 
 const char* ToString(FillOrdering ordering) {
   switch (ordering) {
@@ -47,10 +52,7 @@ const char* ToString(FillOrdering ordering) {
 }
 
 FillOrdering ParseFillOrdering(std::string_view text) {
-  for (FillOrdering o : {FillOrdering::kAuto, FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
-    if (text == ToString(o)) return o;
-  }
-  throw Error("'" + std::string(text) + "' is not auto, amd or metis");
+  return ParseName(text, kFillOrderings, "auto, amd or metis");
 }
 
 }  // namespace slam2d

@@ -80,10 +80,9 @@ bool IsPermutation(const std::vector<int>& perm, int n) {
   return true;
 }
 
-OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& perm, int block) {
+double BlockOrderingFlops(const BlockPattern& bp, const std::vector<int>& perm, int block) {
   const int nb = BlockCount(bp);
-  OrderingCost cost;
-  if (nb == 0) return cost;
+  if (nb == 0) return 0.0;
   Common common;
   PatternMatrix a(bp, &common.c);
   const auto n = static_cast<std::size_t>(nb);
@@ -95,14 +94,14 @@ OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& p
   }
   // A block column of c blocks: c - 1 full blocks and a triangular diagonal one, `block`
   // scalar columns of heights block * c, block * c - 1, ...
+  double flops = 0.0;
   for (int c : count) {
-    cost.blocks += c;
     for (int k = 0; k < block; ++k) {
       const double height = static_cast<double>(block) * c - k;
-      cost.flops += height * height;
+      flops += height * height;
     }
   }
-  return cost;
+  return flops;
 }
 
 BlockOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested, int block) {
@@ -122,10 +121,10 @@ BlockOrdering ChooseBlockOrdering(const BlockPattern& bp, FillOrdering requested
   // (every re-optimisation of the pipeline's growing graph orders it anew).
   const double b3 = static_cast<double>(block) * block * block;
   if (2.0 * b3 * multiply_subtracts < 0.5 * kNestedDissectionMinFlops) return out;
-  const double amd_flops = BlockOrderingCost(bp, out.perm, block).flops;
+  const double amd_flops = BlockOrderingFlops(bp, out.perm, block);
   if (amd_flops < kNestedDissectionMinFlops) return out;
   std::vector<int> nd = BlockNestedDissection(bp);
-  if (BlockOrderingCost(bp, nd, block).flops < amd_flops) {
+  if (BlockOrderingFlops(bp, nd, block) < amd_flops) {
     out.perm = std::move(nd);
     out.ordering = FillOrdering::kNestedDissection;
   }

@@ -10,14 +10,6 @@
 
 namespace slam2d::detail {
 
-/// What factorising under an ordering costs, counted on the block graph: `blocks` of L (the
-/// diagonal ones included) and `flops`, the scalar multiply-adds of sparse_cholesky.h's
-/// factor_flops() for `block` x `block` blocks.
-struct OrderingCost {
-  long blocks = 0;
-  double flops = 0.0;
-};
-
 /// AMD on the block graph: permuted block k is original block result[k]; with
 /// `multiply_subtracts`, AMD's count of an LDL^T factorisation's multiply-subtract pairs for
 /// the block graph as a scalar matrix. Throws Error when AMD fails.
@@ -30,8 +22,9 @@ std::vector<int> BlockNestedDissection(const BlockPattern& bp);
 /// Whether `perm` holds each of 0 .. n - 1 once.
 bool IsPermutation(const std::vector<int>& perm, int n);
 
-/// The factor's size and cost under `perm`, from the elimination tree's column counts.
-OrderingCost BlockOrderingCost(const BlockPattern& bp, const std::vector<int>& perm, int block);
+/// The scalar multiply-adds of factorising under `perm` (sparse_cholesky.h's factor_flops()
+/// for `block` x `block` blocks), from the elimination tree's column counts.
+double BlockOrderingFlops(const BlockPattern& bp, const std::vector<int>& perm, int block);
 
 /// The ordering `requested`, or for kAuto the cheaper of AMD and nested dissection (the
 /// latter tried only from kNestedDissectionMinFlops), by factorisation flops.

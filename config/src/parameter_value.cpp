@@ -2,7 +2,6 @@
 // How a parameter's value is spelled and what it may be.
 #include <charconv>
 #include <cmath>
-#include <initializer_list>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -37,8 +36,8 @@ std::string EnumChoices() {
 }
 
 /// The choices of a back-end enum, as its ToString spells them.
-template <typename E>
-std::string ToStringChoices(std::initializer_list<E> values) {
+template <typename E, std::size_t N>
+std::string ToStringChoices(const E (&values)[N]) {
   std::vector<std::string_view> names;
   for (E v : values) names.push_back(ToString(v));
   return JoinChoices(names, " or ");
@@ -116,11 +115,9 @@ std::string ParameterRange(const Parameter& parameter) {
         } else if constexpr (std::is_same_v<T, RobustKernel>) {
           return KernelChoices();
         } else if constexpr (std::is_same_v<T, FactorMethod>) {
-          return ToStringChoices({FactorMethod::kAuto, FactorMethod::kBlock,
-                                  FactorMethod::kSimplicial, FactorMethod::kSupernodal});
+          return ToStringChoices(kFactorMethods);
         } else if constexpr (std::is_same_v<T, FillOrdering>) {
-          return ToStringChoices({FillOrdering::kAuto, FillOrdering::kAmd,
-                                  FillOrdering::kNestedDissection});
+          return ToStringChoices(kFillOrderings);
         } else {
           return EnumChoices<T>();
         }

@@ -333,7 +333,7 @@ TEST(FillOrdering, AGivenOrderingIsTakenAsItIs) {
 }
 
 TEST(FillOrdering, NamesRoundTrip) {
-  for (FillOrdering o : {FillOrdering::kAuto, FillOrdering::kAmd, FillOrdering::kNestedDissection}) {
+  for (FillOrdering o : kFillOrderings) {
     EXPECT_EQ(ParseFillOrdering(ToString(o)), o);
   }
   EXPECT_THROW(ParseFillOrdering("METIS"), Error);
@@ -381,8 +381,7 @@ TEST(BlockCholesky, NeedsBlocksOfThreeOrFewer) {
 }
 
 TEST(BlockCholesky, FactorMethodNamesRoundTrip) {
-  for (FactorMethod m : {FactorMethod::kAuto, FactorMethod::kBlock, FactorMethod::kSimplicial,
-                         FactorMethod::kSupernodal}) {
+  for (FactorMethod m : kFactorMethods) {
     EXPECT_EQ(ParseFactorMethod(ToString(m)), m);
   }
   EXPECT_THROW(ParseFactorMethod("Block"), Error);

@@ -18,6 +18,10 @@ namespace slam2d {
 /// threads, it is no faster than kBlock (bench/RESULTS.md, section 7). kAuto: kBlock for 3x3
 /// blocks (pose graphs), else CHOLMOD simplicial.
 enum class FactorMethod { kAuto, kSimplicial, kSupernodal, kBlock };
+/// Every FactorMethod, in the order the choices are listed.
+inline constexpr FactorMethod kFactorMethods[] = {FactorMethod::kAuto, FactorMethod::kBlock,
+                                                  FactorMethod::kSimplicial,
+                                                  FactorMethod::kSupernodal};
 
 /// "auto", "block", "simplicial" or "supernodal".
 const char* ToString(FactorMethod method);
@@ -30,6 +34,9 @@ FactorMethod ParseFactorMethod(std::string_view text);
 /// factorisation would need kNestedDissectionMinFlops multiply-adds, whichever needs fewer
 /// (below it the factorisation takes milliseconds, less than METIS would).
 enum class FillOrdering { kAuto, kAmd, kNestedDissection };
+/// Every FillOrdering, in the order the choices are listed.
+inline constexpr FillOrdering kFillOrderings[] = {FillOrdering::kAuto, FillOrdering::kAmd,
+                                                  FillOrdering::kNestedDissection};
 inline constexpr double kNestedDissectionMinFlops = 2e8;
 
 /// A fill-reducing ordering of the graph of blocks: permuted block k is block perm[k].
