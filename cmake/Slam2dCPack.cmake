@@ -38,7 +38,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_NAME slam2d-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "slam2d (= ${PROJECT_VERSION}), libeigen3-dev")
 set(CPACK_DEBIAN_DEV_PACKAGE_RECOMMENDS
-  "zlib1g-dev, libpng-dev, libyaml-cpp-dev, libsuitesparse-dev, libnanoflann-dev, libzstd-dev, liblz4-dev, libsqlite3-dev, libcairo2-dev, libfontconfig-dev, librosbag-storage-dev, libpcl-dev, pkg-config")
+  "zlib1g-dev, libpng-dev, libyaml-cpp-dev, libsuitesparse-dev, libnanoflann-dev, libzstd-dev, liblz4-dev, libsqlite3-dev, libcairo2-dev, libfontconfig-dev, librosbag-storage-dev, pkg-config")
 set(CPACK_DEBIAN_DEV_DESCRIPTION
   "Graph-based 2-D lidar SLAM: headers, static libraries, CMake package\n\
 find_package(slam2d CONFIG) gives slam2d::core, ::frontend, ::backend, ::pipeline and the\n\

@@ -48,10 +48,6 @@ if(SLAM2D_HAS_ROS1)
          " -lrostime -lcpp_common -lconsole_bridge -lboost_filesystem")
 endif()
 string(APPEND SLAM2D_PC_LIBS_PRIVATE " -lcholmod -lamd -lcolamd -lcamd -lccolamd -lsuitesparseconfig")
-get_property(_slam2d_pcl GLOBAL PROPERTY SLAM2D_WITH_PCL)
-if(_slam2d_pcl)
-  string(APPEND SLAM2D_PC_LIBS_PRIVATE " -lpcl_filters -lpcl_common")
-endif()
 # Relocatable: the prefix is found from the .pc file's own folder (`cmake --install --prefix`,
 # the .deb's /usr).
 file(RELATIVE_PATH SLAM2D_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)

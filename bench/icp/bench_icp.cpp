@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "pcl_icp.h"
+#include "pcl_voxel_grid.h"
 #include "room_world.h"
 #include "slam2d/core/carmen.h"
 #include "slam2d/frontend/correlative_matcher.h"
@@ -173,14 +174,21 @@ void BenchPreprocess(const std::string& path, std::size_t count, const Preproces
   if (!std::filesystem::exists(path)) return;
   CarmenReader reader(path);
   Stats grid2d, pcl_grid;
-  PreprocessOptions pcl_pre = pre;
-  pcl_pre.voxel_filter = VoxelFilter::kPclVoxelGrid;
+  PreprocessOptions gated = pre;  // range gating only; then pcl::VoxelGrid
+  gated.voxel_size = 0.0;
+  gated.isolated_min_neighbors = 0;
   for (std::size_t n = 0; n < count;) {
     auto record = reader.Next();
     if (!record) break;
     if (auto* scan = std::get_if<LaserScan>(&*record)) {
       Timed(grid2d, [&] { return Preprocess(*scan, pre); });
-      Timed(pcl_grid, [&] { return Preprocess(*scan, pcl_pre); });
+      Timed(pcl_grid, [&] {
+        PointCloud2 points = PclVoxelGridDownsample(Preprocess(*scan, gated), pre.voxel_size);
+        if (pre.isolated_min_neighbors > 0) {
+          points = RemoveIsolatedPoints(points, pre.isolated_radius, pre.isolated_min_neighbors);
+        }
+        return points;
+      });
       ++n;
     }
   }

@@ -20,7 +20,6 @@ constexpr EnumName<IcpKernel> kIcpKernels[] = {
 constexpr EnumName<VoxelFilter> kVoxelFilters[] = {
     {VoxelFilter::kNone, "none"},
     {VoxelFilter::kGrid2d, "grid"},
-    {VoxelFilter::kPclVoxelGrid, "pcl"},
 };
 constexpr EnumName<MotionPrior> kMotionPriors[] = {
     {MotionPrior::kAuto, "auto"},

@@ -112,8 +112,8 @@ void AddInputAndMapRows(ParameterRows& rows) {
      "longer readings and 'no return' ones are dropped; in the map they clear free space but "
      "mark nothing", 0, 1e3},
     {"preprocess", "voxel_filter", At<kPre, &Pre::voxel_filter>, "",
-     "which voxel filter evens out the point density: grid (slam2d's 2-D grid), pcl "
-     "(pcl::VoxelGrid, the same output, needs PCL at build time) or none"},
+     "which voxel filter evens out the point density: grid (each voxel's centroid, as "
+     "pcl::VoxelGrid gives) or none"},
     {"preprocess", "voxel_size", At<kPre, &Pre::voxel_size>, "m",
      "edge of a square voxel; each voxel's points are replaced by their centroid (0 = no voxel "
      "filter)", 0, 10},

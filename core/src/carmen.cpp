@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/core/carmen.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string_view>
+#include <system_error>
 #include <unordered_map>
 
 #include "slam2d/core/error.h"
@@ -234,7 +237,8 @@ double InferFlaserMaxRange(const std::string& path, std::size_t max_scans) {
     std::string_view best_text;
     for (std::size_t i = 2; i < f.size() && i < 2 + n; ++i) {
       double v = 0.0;
-      if (std::sscanf(std::string(f[i]).c_str(), "%lf", &v) == 1 && v > best) {
+      const std::string_view t = f[i];
+      if (std::from_chars(t.data(), t.data() + t.size(), v).ec == std::errc() && v > best) {
         best = v;
         best_text = f[i];
       }

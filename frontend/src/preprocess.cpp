@@ -24,9 +24,6 @@ PointCloud2 Preprocess(const LaserScan& scan, const PreprocessOptions& options) 
       case VoxelFilter::kGrid2d:
         points = VoxelDownsample(points, options.voxel_size);
         break;
-      case VoxelFilter::kPclVoxelGrid:
-        points = PclVoxelDownsample(points, options.voxel_size);
-        break;
     }
   }
   if (options.isolated_min_neighbors > 0) {
@@ -83,11 +80,5 @@ PointCloud2 RemoveIsolatedPoints(const PointCloud2& points, double radius,
   }
   return out;
 }
-
-#ifndef SLAM2D_HAVE_PCL
-PointCloud2 PclVoxelDownsample(const PointCloud2& /*points*/, double /*voxel_size*/) {
-  throw Error("PclVoxelDownsample: slam2d_frontend was built without PCL");
-}
-#endif
 
 }  // namespace slam2d

@@ -366,10 +366,14 @@ void WriteSession(const std::string& path, const Session& session) {
 }
 
 Session ReadSession(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path + ": cannot open the session file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(path + ": cannot read the session file");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(path + ": cannot read the session file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  // One read of the whole file (an istreambuf_iterator copy goes a byte at a time).
+  if (!in.read(bytes.data(), size)) throw Error(path + ": cannot read the session file");
   return ParseSession(bytes, path);
 }
 

@@ -8,13 +8,12 @@
 #include "room_world.h"
 #include "slam2d/core/error.h"
 #include "slam2d/frontend/preprocess.h"
+#ifdef SLAM2D_TEST_WITH_PCL
+#include "pcl_voxel_grid.h"
+#endif
 
 namespace slam2d {
 namespace {
-
-/// The one error PclVoxelDownsample gives in a build without PCL (frontend/src/preprocess.cpp).
-constexpr const char* kBuiltWithoutPcl =
-    "PclVoxelDownsample: slam2d_frontend was built without PCL";
 
 bool Less(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
@@ -46,6 +45,7 @@ TEST(VoxelDownsample, CentroidPerVoxelMatchesBruteForce) {
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_LT((got[i] - expected[i]).norm(), 1e-12);
 }
 
+#ifdef SLAM2D_TEST_WITH_PCL
 TEST(VoxelDownsample, AgreesWithPclVoxelGrid) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> jitter(0.01, 0.04);
@@ -53,20 +53,14 @@ TEST(VoxelDownsample, AgreesWithPclVoxelGrid) {
   for (int i = -20; i < 20; ++i) {
     for (int k = 0; k < 3; ++k) pts.emplace_back(i * 0.05 + jitter(rng), 0.3 * i + 0.025);
   }
-  PointCloud2 pcl_points;
-  try {
-    pcl_points = PclVoxelDownsample(pts, 0.05);
-  } catch (const Error& e) {
-    // Only a build without PCL may skip; any other error on the PCL path fails.
-    if (std::string(e.what()) == kBuiltWithoutPcl) GTEST_SKIP() << e.what();
-    FAIL() << "PclVoxelDownsample: " << e.what();
-  }
+  PointCloud2 pcl_points = PclVoxelGridDownsample(pts, 0.05);
   auto ours = VoxelDownsample(pts, 0.05);
   ASSERT_EQ(ours.size(), pcl_points.size());
   std::sort(ours.begin(), ours.end(), Less);
   std::sort(pcl_points.begin(), pcl_points.end(), Less);
   for (std::size_t i = 0; i < ours.size(); ++i) EXPECT_LT((ours[i] - pcl_points[i]).norm(), 1e-5);
 }
+#endif
 
 TEST(VoxelDownsample, BadInput) {
   EXPECT_THROW(VoxelDownsample({{0, 0}}, 0.0), Error);

@@ -206,7 +206,7 @@ TEST(ConfigYaml, ChoicesAreEnforced) {
   ExpectError("optimizer:\n  solver: newton\n", 2, "optimizer.solver: 'newton' is not gn or lm");
   ExpectError("loop_icp:\n  kernel: tukey\n", 2,
               "loop_icp.kernel: 'tukey' is not none, huber or cauchy");
-  ExpectError("preprocess:\n  voxel_filter: octree\n", 2, "'octree' is not none, grid or pcl");
+  ExpectError("preprocess:\n  voxel_filter: octree\n", 2, "'octree' is not none or grid");
   ExpectError("loop_closure:\n  kernel: tukey\n", 2, "loop_closure.kernel: unknown robust kernel");
   ExpectError("loop_closure:\n  enabled: maybe\n", 2,
               "loop_closure.enabled: 'maybe' is not true or false");

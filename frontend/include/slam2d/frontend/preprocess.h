@@ -11,9 +11,8 @@ namespace slam2d {
 
 /// Which voxel filter evens out the point density.
 enum class VoxelFilter {
-  kNone,          ///< keep every point
-  kGrid2d,        ///< hand-written 2-D grid (default): same output as PCL's, ~10x cheaper per scan
-  kPclVoxelGrid,  ///< pcl::VoxelGrid on (x, y, 0) with leaf (v, v, 1); needs PCL at build time
+  kNone,    ///< keep every point
+  kGrid2d,  ///< a 2-D grid (default): the output of pcl::VoxelGrid, ~10x cheaper per scan
 };
 
 struct PreprocessOptions {
@@ -34,10 +33,6 @@ PointCloud2 Preprocess(const LaserScan& scan, const PreprocessOptions& options =
 /// Output order: voxels sorted by (i, j). Non-finite points are dropped. Throws Error when
 /// voxel_size is not positive and finite or a coordinate is too far out for 32-bit voxel keys.
 PointCloud2 VoxelDownsample(const PointCloud2& points, double voxel_size);
-
-/// The same with pcl::VoxelGrid (float precision; points within ~1e-6 m of a voxel border may
-/// land on the other side). Throws Error when slam2d was built without PCL.
-PointCloud2 PclVoxelDownsample(const PointCloud2& points, double voxel_size);
 
 /// Keeps the points with at least `min_neighbors` other points within `radius` (m).
 PointCloud2 RemoveIsolatedPoints(const PointCloud2& points, double radius,

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The only file of slam2d_frontend that includes PCL.
+// pcl::VoxelGrid as the oracle of VoxelDownsample (pcl_voxel_grid.h).
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -7,13 +7,13 @@
 #include <cmath>
 
 #include "slam2d/core/error.h"
-#include "slam2d/frontend/preprocess.h"
+#include "pcl_voxel_grid.h"
 
 namespace slam2d {
 
-PointCloud2 PclVoxelDownsample(const PointCloud2& points, double voxel_size) {
+PointCloud2 PclVoxelGridDownsample(const PointCloud2& points, double voxel_size) {
   if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) {
-    throw Error("PclVoxelDownsample: voxel size must be positive and finite");
+    throw Error("PclVoxelGridDownsample: voxel size must be positive and finite");
   }
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->reserve(points.size());
