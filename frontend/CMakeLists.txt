@@ -13,6 +13,7 @@ slam2d_add_library(frontend
   src/icp_point_to_line.cpp
   src/kd_tree.cpp
   src/likelihood_grid.cpp
+  src/nearest_grid.cpp
   src/point_cloud.cpp
   src/preprocess.cpp
 )

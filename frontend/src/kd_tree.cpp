@@ -2,8 +2,11 @@
 #include "slam2d/frontend/kd_tree.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nanoflann.hpp>
+
+#include "nearest_grid.h"
 
 namespace slam2d {
 namespace {
@@ -25,6 +28,16 @@ using Index =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
                                         CloudAdaptor, 2, std::size_t>;
 
+/// Bounded queries go to the grid while their bound spans at most this many of its cells (the
+/// rings searched grow with it); wider or unbounded ones descend the tree.
+constexpr double kGridMaxBoundCells = 6.0;
+/// The grid's cells are at most this many per point (plus a floor for small sets), so its
+/// memory stays proportional to the points.
+constexpr std::size_t kGridCellsPerPoint = 4;
+constexpr std::size_t kGridMinCells = 4096;
+/// The most neighbours one bounded query asks of the grid (ICP asks 2, normals 6).
+constexpr std::size_t kGridMaxK = 32;
+
 }  // namespace
 
 struct KdTree2::Impl {
@@ -35,10 +48,24 @@ struct KdTree2::Impl {
   PointCloud2 points;
   CloudAdaptor adaptor;
   Index index;
+  std::optional<detail::NearestGrid> grid;  ///< absent for small or unbucketable sets
+
+  /// Whether a query bounded by max_distance (m) for k neighbours goes to the grid.
+  bool UsesGrid(double max_distance, std::size_t k) const {
+    return grid && k <= kGridMaxK && max_distance <= kGridMaxBoundCells * grid->cell();
+  }
 };
 
-KdTree2::KdTree2(PointCloud2 points, std::size_t leaf_size)
-    : impl_(std::make_unique<Impl>(std::move(points), leaf_size == 0 ? 1 : leaf_size)) {}
+KdTree2::KdTree2(PointCloud2 points, std::size_t leaf_size, QueryGrid grid_choice)
+    : impl_(std::make_unique<Impl>(std::move(points), leaf_size == 0 ? 1 : leaf_size)) {
+  if (grid_choice == QueryGrid::kNone) return;
+  const std::size_t max_cells = kGridCellsPerPoint * impl_->points.size() + kGridMinCells;
+  const double cell = detail::NearestGrid::ChooseCell(impl_->points, *this, max_cells);
+  if (cell > 0.0) {
+    detail::NearestGrid grid(impl_->points, cell, max_cells);
+    if (grid.usable()) impl_->grid = std::move(grid);
+  }
+}
 KdTree2::~KdTree2() = default;
 KdTree2::KdTree2(KdTree2&&) noexcept = default;
 KdTree2& KdTree2::operator=(KdTree2&&) noexcept = default;
@@ -47,6 +74,11 @@ const PointCloud2& KdTree2::points() const { return impl_->points; }
 
 std::optional<Neighbor> KdTree2::Nearest(const Eigen::Vector2d& query, double max_distance) const {
   if (impl_->points.empty() || !(max_distance > 0.0)) return std::nullopt;
+  if (impl_->UsesGrid(max_distance, 1)) {
+    std::array<Neighbor, 1> hit;
+    if (impl_->grid->Knn(query, std::span<Neighbor>(hit), max_distance) == 0) return std::nullopt;
+    return hit[0];
+  }
   std::size_t index = 0;
   double distance_sq = 0.0;
   nanoflann::KNNResultSet<double, std::size_t> result(1);
@@ -77,6 +109,7 @@ std::size_t KdTree2::Knn(const Eigen::Vector2d& query, std::span<Neighbor> out,
   constexpr std::size_t kMaxStack = 32;
   const std::size_t k = std::min(out.size(), impl_->points.size());
   if (k == 0) return 0;
+  if (impl_->UsesGrid(max_distance, k)) return impl_->grid->Knn(query, out.first(k), max_distance);
   if (k > kMaxStack) {
     const auto found = Knn(query, k);
     std::copy(found.begin(), found.end(), out.begin());

@@ -52,7 +52,7 @@ struct Localizer::Impl {
 
   Impl(const Session& session, LocalizerOptions o)
       : options(std::move(o)),
-        map(MapPoints(session, options.map_voxel_size)),
+        map(MapPoints(session, options.map_voxel_size), 10, QueryGrid::kBuild),
         normals(map, options.icp.normal_neighbors, options.icp.normal_radius),
         grid(BuildLikelihoodGrid(map.points(), options.global_grid)) {
     Eigen::Vector2d lo = map.points().front(), hi = lo;
@@ -65,7 +65,7 @@ struct Localizer::Impl {
   }
 
   LocalizerOptions options;
-  KdTree2 map;
+  KdTree2 map;  ///< with a query grid: every scan is matched against it
   TargetNormals normals;
   LikelihoodGrid grid;
   Eigen::Vector2d center;

@@ -74,6 +74,70 @@ TEST(KdTree2, KnnAndRadiusEqualBruteForce) {
   }
 }
 
+/// Walls of samples 5 cm apart (a scan's or a map's points), some repeated exactly, and a
+/// dense cluster: with QueryGrid::kBuild the bounded queries ICP makes go to the grid.
+PointCloud2 WallPoints(std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.005);
+  PointCloud2 pts;
+  for (int i = 0; i < 300; ++i) pts.emplace_back(-5.0 + 0.05 * i, 2.0 + noise(rng));
+  for (int i = 0; i < 200; ++i) pts.emplace_back(4.0 + noise(rng), -3.0 + 0.05 * i);
+  for (int i = 0; i < 40; ++i) pts.push_back(pts[static_cast<std::size_t>(7 * i)]);  // repeats
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int i = 0; i < 60; ++i) pts.emplace_back(1.0 + u(rng), -1.0 + u(rng));
+  return pts;
+}
+
+/// The k nearest strictly within `bound`, ties to the lower index.
+std::vector<Neighbor> BruteKnn(const PointCloud2& pts, const Eigen::Vector2d& q, std::size_t k,
+                               double bound) {
+  std::vector<Neighbor> all;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double d = (pts[i] - q).squaredNorm();
+    if (d < bound * bound) all.push_back({i, d});
+  }
+  std::sort(all.begin(), all.end(), [](const Neighbor& a, const Neighbor& b) {
+    return a.distance_sq < b.distance_sq || (a.distance_sq == b.distance_sq && a.index < b.index);
+  });
+  if (all.size() > k) all.resize(k);
+  return all;
+}
+
+TEST(KdTree2, BoundedQueriesOnWallsEqualBruteForce) {
+  std::mt19937 rng(4);
+  const PointCloud2 pts = WallPoints(rng);
+  const KdTree2 tree(pts, 10, QueryGrid::kBuild);
+  std::uniform_real_distribution<double> ux(-6.0, 6.0), uy(-4.0, 8.0), near(-0.3, 0.3);
+  std::vector<Eigen::Vector2d> queries;
+  for (int i = 0; i < 400; ++i) queries.emplace_back(ux(rng), uy(rng));
+  for (int i = 0; i < 400; ++i) {  // near the points, as ICP's queries are
+    const Eigen::Vector2d& p = pts[static_cast<std::size_t>(i) % pts.size()];
+    queries.emplace_back(p.x() + near(rng), p.y() + near(rng));
+  }
+  for (int i = 0; i < 40; ++i) queries.push_back(pts[static_cast<std::size_t>(7 * i)]);  // on one
+  queries.emplace_back(1e6, -1e6);  // far outside
+  for (const Eigen::Vector2d& q : queries) {
+    for (double bound : {0.01, 0.04, 0.1, 0.3, 0.6, 1.0, 5.0}) {
+      for (std::size_t k : {1u, 2u, 6u}) {
+        const std::vector<Neighbor> expected = BruteKnn(pts, q, k, bound);
+        std::array<Neighbor, 6> buffer;
+        const std::size_t found = tree.Knn(q, std::span<Neighbor>(buffer.data(), k), bound);
+        ASSERT_EQ(found, expected.size()) << q.transpose() << " bound " << bound << " k " << k;
+        for (std::size_t i = 0; i < found; ++i) {
+          EXPECT_EQ(buffer[i].distance_sq, expected[i].distance_sq) << i;
+          // Among exact ties any index may come first, but it is one of the tied points.
+          EXPECT_EQ((pts[buffer[i].index] - q).squaredNorm(), expected[i].distance_sq);
+        }
+      }
+      const auto hit = tree.Nearest(q, bound);
+      const std::vector<Neighbor> one = BruteKnn(pts, q, 1, bound);
+      ASSERT_EQ(hit.has_value(), !one.empty());
+      if (hit) {
+        EXPECT_EQ(hit->distance_sq, one[0].distance_sq);
+      }
+    }
+  }
+}
+
 TEST(KdTree2, EmptyAndTinyTrees) {
   const KdTree2 empty(PointCloud2{});
   EXPECT_TRUE(empty.empty());

@@ -20,13 +20,25 @@ struct Neighbor {
   double distance_sq = 0.0;
 };
 
+/// Whether a KdTree2 also buckets its points on a grid for bounded queries.
+enum class QueryGrid {
+  kNone,
+  /// Nearest() and the bounded Knn() with a bound of a few grid cells (ICP's correspondence
+  /// and normal searches) read the grid's cells instead of descending the tree: about 1.5x
+  /// faster a query, for a build of about a tree's cost again. It pays where one tree serves
+  /// many matches (the localiser's fixed map), not for a target matched a few times.
+  kBuild,
+};
+
 /// KD-tree over a copy of `points`, built once in the constructor and then read-only, so one
 /// tree (e.g. of a keyframe) serves any number of queries and matches, also from several
-/// threads at once. Exact (not approximate) nearest neighbours, Euclidean metric.
+/// threads at once. Exact (not approximate) nearest neighbours, Euclidean metric; among
+/// neighbours at exactly the same distance either may come first.
 class KdTree2 {
  public:
   /// Builds the tree; `leaf_size` is nanoflann's maximum number of points per leaf.
-  explicit KdTree2(PointCloud2 points, std::size_t leaf_size = 10);
+  explicit KdTree2(PointCloud2 points, std::size_t leaf_size = 10,
+                   QueryGrid grid = QueryGrid::kNone);
   ~KdTree2();
   KdTree2(KdTree2&&) noexcept;
   KdTree2& operator=(KdTree2&&) noexcept;
