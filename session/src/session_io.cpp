@@ -132,12 +132,18 @@ class Reader {
     return m;
   }
   PointCloud2 GetPoints() {
-    PointCloud2 points(Count(16));
+    PointCloud2 points(Count(16));  // Count checked that they fit: copied without more checks
     for (Eigen::Vector2d& p : points) {
-      p.x() = Get<double>();
-      p.y() = Get<double>();
+      std::memcpy(p.data(), data_ + pos_, 16);
+      pos_ += 16;
     }
     return points;
+  }
+  std::vector<float> GetFloats() {
+    std::vector<float> values(Count(sizeof(float)));
+    if (!values.empty()) std::memcpy(values.data(), data_ + pos_, values.size() * sizeof(float));
+    pos_ += values.size() * sizeof(float);
+    return values;
   }
   std::string Rest() {
     std::string s(data_ + pos_, size_ - pos_);
@@ -185,8 +191,7 @@ SessionKeyframe GetKeyframe(Reader& r) {
   k.view.T_robot_sensor = r.GetPose();
   k.view.angle_min = r.Get<double>();
   k.view.angle_increment = r.Get<double>();
-  k.view.ranges.resize(r.Count(sizeof(float)));
-  for (float& v : k.view.ranges) v = r.Get<float>();
+  k.view.ranges = r.GetFloats();
   return k;
 }
 
