@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 slam2d_add_library(config
   src/enum_names.cpp
   src/loop_parameters.cpp
+  src/localization_parameters.cpp
   src/map_consistency_parameters.cpp
   src/parameter_value.cpp
   src/pipeline_config_yaml.cpp

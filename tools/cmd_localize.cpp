@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "progress.h"
 #include "slam2d/bag/log_reader.h"
+#include "slam2d/config/pipeline_config_yaml.h"
 #include "slam2d/core/atomic_file.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/trajectory.h"
@@ -23,6 +24,8 @@ namespace {
 struct LocalizeArgs {
   std::string session, log, out;
   std::string initial_pose;  ///< "x,y,theta" (m, m, rad), map frame
+  std::string config;        ///< YAML config: its input, preprocess and localization sections
+  bool print_config = false;
   double max_range = 0.0;
   double flaser_increment_deg = 0.0;
   BagReadOptions bag;
@@ -52,11 +55,12 @@ double ThreadCpuSeconds() {
 }
 
 /// Gives the log's scans to the localiser; the first scan's laser must match the session's.
-Fed FeedScans(const LocalizeArgs& a, const Session& session, Localizer& localizer) {
+Fed FeedScans(const LocalizeArgs& a, const PipelineConfig& config, const Session& session,
+              Localizer& localizer) {
   LogReadOptions o;
   o.carmen.flaser_max_range = a.max_range;
   o.carmen.flaser_angle_increment = a.flaser_increment_deg * 3.14159265358979323846 / 180.0;
-  o.bag = a.bag;
+  o.bag = OverriddenBy(config.bag, a.bag);
   LogReader reader(a.log, o);
   ProgressBar bar("slam2d localize", !Output().quiet, reader.carmen() ? 0 : reader.scanMessages());
   Fed fed;
@@ -155,11 +159,20 @@ void PrintSummary(const LocalizeArgs& a, const Localizer& localizer, const Fed& 
 }
 
 void Localize(const LocalizeArgs& a) {
+  const PipelineConfig config =
+      a.config.empty() ? DefaultPipelineConfig() : ReadPipelineConfig(a.config);
+  if (a.print_config) {
+    PrintPipelineConfig(std::cout, config);
+    return;
+  }
+  if (a.session.empty() || a.log.empty() || a.out.empty()) {
+    throw Error("localize needs a SESSION, a LOG and -o OUTDIR (see --help)");
+  }
   const auto start = std::chrono::steady_clock::now();
   const Session session = ReadSession(a.session);
-  Localizer localizer(session);
+  Localizer localizer(session, config.localization, config.preprocess);
   if (!a.initial_pose.empty()) localizer.SetInitialPose(ParsePose(a.initial_pose));
-  const Fed fed = FeedScans(a, session, localizer);
+  const Fed fed = FeedScans(a, config, session, localizer);
 
   Trajectory trajectory;  // the localised scans only, map frame
   for (const LocalizedScan& s : localizer.scans()) {
@@ -190,12 +203,15 @@ void RegisterLocalizeCommand(CLI::App& app) {
       "localize", "Localise a laser log in a saved session's map (slam2d run's session.slam2d)");
   auto a = std::make_shared<LocalizeArgs>();
   cmd->add_option("SESSION", a->session, "session.slam2d written by slam2d run")
-      ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("LOG", a->log, "CARMEN log, ROS 1 bag, MCAP file or rosbag2 folder")
-      ->required()
       ->check(CLI::ExistingPath);
-  cmd->add_option("-o,--output", a->out, "Output directory (created if needed)")->required();
+  cmd->add_option("-o,--output", a->out, "Output directory (created if needed)");
+  cmd->add_option("--config", a->config,
+                  "YAML config, as slam2d run's: its input, preprocess, localization and "
+                  "localization_icp sections apply")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--print-config", a->print_config, "Print the config (defaults or --config's) and exit");
   cmd->add_option(
       "--initial-pose", a->initial_pose,
       "x,y,theta (m, m, rad) of the first scan in the map frame (default: global search)");

@@ -55,8 +55,10 @@ struct RunArgs {
 /// starts at the first scan placed there, and is given the held scans from it on.
 class ResumeStart {
  public:
-  ResumeStart(const RunArgs& a, Session session)
-      : args_(a), session_(std::move(session)), localizer_(std::in_place, *session_) {
+  ResumeStart(const RunArgs& a, const PipelineConfig& config, Session session)
+      : args_(a),
+        session_(std::move(session)),
+        localizer_(std::in_place, *session_, config.localization, config.preprocess) {
     info_.session = a.resume;
     info_.keyframes = session_->keyframes.size();
   }
@@ -291,7 +293,7 @@ void Run(const RunArgs& a) {
   }
   if (a.log.empty() || a.out.empty()) throw Error("run needs a LOG and -o OUTDIR (see --help)");
   std::optional<ResumeStart> resume;  // with --resume: holds the session until it is placed
-  if (!a.resume.empty()) resume.emplace(a, ReadSession(a.resume));
+  if (!a.resume.empty()) resume.emplace(a, config, ReadSession(a.resume));
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);

@@ -69,6 +69,14 @@ constexpr ParameterSection kSections[] = {
      "hits it too. Contradictions are grouped into regions on a coarse grid; a region counts "
      "when many beams and keyframes on both sides support it and it runs along a structure: a "
      "wall drawn where another pass saw through, as a missed or wrong loop closure leaves it."},
+    {"localization",
+     "Localisation in a saved session's map (slam2d localize, and the start of run --resume): "
+     "the map stays fixed, each scan is matched by ICP (localization_icp) against the "
+     "session's keyframe points from the motion prior's prediction. Without an initial pose, "
+     "and again once lost, the correlative matcher searches the whole map at every heading; "
+     "an unambiguous placement is taken once the next scans confirm it. The scans are "
+     "preprocessed as the preprocess section says."},
+    {"localization_icp", "ICP of each scan against the saved map."},
 };
 
 using Bag = BagReadOptions;
@@ -229,6 +237,7 @@ ParameterRows MakeRows() {
   AddLoopClosureRows(rows);
   AddOptimizerRows(rows);
   AddMapConsistencyRows(rows);
+  AddLocalizationRows(rows);
   return rows;
 }
 

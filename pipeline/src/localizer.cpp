@@ -50,8 +50,9 @@ const char* ToString(LocalizationEvent::Kind kind) {
 struct Localizer::Impl {
   enum class Mode { kSearching, kConfirming, kTracking };
 
-  Impl(const Session& session, LocalizerOptions o)
+  Impl(const Session& session, LocalizerOptions o, PreprocessOptions pre)
       : options(std::move(o)),
+        preprocess(pre),
         map(MapPoints(session, options.map_voxel_size), 10, QueryGrid::kBuild),
         normals(map, options.icp.normal_neighbors, options.icp.normal_radius),
         grid(BuildLikelihoodGrid(map.points(), options.global_grid)) {
@@ -65,6 +66,7 @@ struct Localizer::Impl {
   }
 
   LocalizerOptions options;
+  PreprocessOptions preprocess;
   KdTree2 map;  ///< with a query grid: every scan is matched against it
   TargetNormals normals;
   LikelihoodGrid grid;
@@ -159,7 +161,7 @@ void Localizer::Impl::Placed(std::size_t index, const Pose2& pose, const IcpResu
 void Localizer::Impl::AddScan(const LaserScan& scan) {
   const std::size_t index = scans.size();
   scans.push_back({scan.timestamp, LocalizationState::kNotLocalized, Pose2(), 0.0, 0.0});
-  const PointCloud2 points = Preprocess(scan, options.preprocess);
+  const PointCloud2 points = Preprocess(scan, preprocess);
   const Pose2 delta = Predict(scan);
   if (mode == Mode::kSearching && initial) {
     T_last = *initial;
@@ -247,8 +249,9 @@ void Localizer::Impl::Track(std::size_t index, const PointCloud2& points, const 
   since_search = 0;
 }
 
-Localizer::Localizer(const Session& session, LocalizerOptions options)
-    : impl_(std::make_unique<Impl>(session, std::move(options))) {}
+Localizer::Localizer(const Session& session, LocalizerOptions options,
+                     PreprocessOptions preprocess)
+    : impl_(std::make_unique<Impl>(session, std::move(options), preprocess)) {}
 Localizer::~Localizer() = default;
 void Localizer::Restart() {
   Impl& m = *impl_;
@@ -268,7 +271,7 @@ const std::vector<LocalizedScan>& Localizer::scans() const { return impl_->scans
 const std::vector<LocalizationEvent>& Localizer::events() const { return impl_->events; }
 std::size_t Localizer::global_searches() const { return impl_->searches; }
 GlobalPlacement Localizer::PlaceGlobally(const LaserScan& scan) const {
-  return impl_->Place(Preprocess(scan, impl_->options.preprocess));
+  return impl_->Place(Preprocess(scan, impl_->preprocess));
 }
 
 GlobalPlacement Localizer::PlacePointsGlobally(const PointCloud2& points) const {

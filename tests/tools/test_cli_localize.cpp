@@ -78,6 +78,41 @@ TEST_F(LocalizeCli, TheMappedLogLocalisesInItsOwnSession) {
   }
 }
 
+TEST_F(LocalizeCli, TheConfigFileSetsTheLocaliser) {
+  // The printed defaults, read back, localise exactly as no config does.
+  const RunResult printed = RunSlam2d("localize --print-config");
+  ASSERT_EQ(printed.code, 0) << printed.output;
+  EXPECT_NE(printed.output.find("\nlocalization:\n"), std::string::npos);
+  EXPECT_NE(printed.output.find("\nlocalization_icp:\n"), std::string::npos);
+  const fs::path defaults = *dir_ / "defaults.yaml";
+  WriteBytes(defaults, printed.output);
+  const auto localize_with = [&](const fs::path& config, const std::string& out) {
+    return RunSlam2d("localize " + SessionFile().string() + " " + Log("office").string() +
+                     " -o " + (*dir_ / out).string() + " --config " + config.string());
+  };
+  const RunResult plain = Localize(SessionFile(), Log("office"), "plain");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  const RunResult same = localize_with(defaults, "with_defaults");
+  ASSERT_EQ(same.code, 0) << same.output;
+  EXPECT_EQ(Bytes(*dir_ / "with_defaults" / "trajectory.tum"),
+            Bytes(*dir_ / "plain" / "trajectory.tum"));
+  // A global search that must score 1 places nothing: no scan is localised.
+  const fs::path strict = *dir_ / "strict.yaml";
+  WriteBytes(strict, "localization:\n  global_min_score: 1\n");
+  const RunResult none = localize_with(strict, "strict_out");
+  EXPECT_EQ(none.code, 1) << none.output;
+  const nlohmann::json j = nlohmann::json::parse(Bytes(*dir_ / "strict_out" / "report.json"));
+  EXPECT_EQ(j["localised"], 0);
+  // A value out of its range names the file, the line and the key.
+  const fs::path bad = *dir_ / "bad.yaml";
+  WriteBytes(bad, "localization:\n  lost_after: 0\n");
+  const RunResult refused = localize_with(bad, "bad_out");
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_NE(refused.output.find("bad.yaml:2"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("localization.lost_after"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(*dir_ / "bad_out"));
+}
+
 TEST_F(LocalizeCli, ALogOfAnotherLaserIsRefused) {
   const RunResult sim =
       RunSlam2d("simulate --world office --seed 9 --max-scans 5 --beams 361 -o " +

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -81,8 +82,12 @@ TEST(ParameterTable, EveryMemberOfEveryOptionsStructHasARow) {
   const std::size_t kernels = std::tuple_size_v<KernelSet>;
   EXPECT_EQ(Rows("optimizer"),
             FieldCount<OptimizerOptions>() - 3 + kernels + FieldCount<PcgOptions>() + 1);
-  // One section per PipelineConfig member, but final_iterations and bag.
-  EXPECT_EQ(PipelineParameterSections().size() + 2, FieldCount<PipelineConfig>());
+  // The localiser's ICP has a section of its own; its grid is expanded.
+  EXPECT_EQ(Rows("localization"), FieldCount<LocalizerOptions>() - 2 + kGrid);
+  EXPECT_EQ(Rows("localization_icp"), FieldCount<IcpOptions>());
+  // One section per PipelineConfig member, but final_iterations and bag, and two for
+  // localization.
+  EXPECT_EQ(PipelineParameterSections().size() + 2 - 1, FieldCount<PipelineConfig>());
 }
 
 TEST(ParameterTable, NamesAreUniqueAndSectionsContiguousInTheirOrder) {
@@ -96,6 +101,26 @@ TEST(ParameterTable, NamesAreUniqueAndSectionsContiguousInTheirOrder) {
     EXPECT_FALSE(p.meaning.empty()) << p.name();
   }
   for (const ParameterSection& s : sections) EXPECT_GT(Rows(s.name), 0u) << s.name;
+}
+
+TEST(ParameterTable, TheLocalisersIcpIsTrackingsWithANarrowerGateAndFewerIterations) {
+  PipelineConfig c;
+  std::map<std::string_view, std::string> tracking, localization;
+  for (const Parameter& p : PipelineParameters()) {
+    if (p.section == "tracking_icp") tracking[p.key] = FormatParameter(p.field(c));
+    if (p.section == "localization_icp") localization[p.key] = FormatParameter(p.field(c));
+  }
+  ASSERT_EQ(tracking.size(), localization.size());
+  for (const auto& [key, value] : tracking) {
+    if (key == "max_iterations" || key == "max_correspondence_distance" ||
+        key == "point_to_line_iterations") {
+      continue;
+    }
+    EXPECT_EQ(localization[key], value) << key;
+  }
+  EXPECT_EQ(c.localization.icp.max_iterations, 15);
+  EXPECT_DOUBLE_EQ(c.localization.icp.max_correspondence_distance, 0.3);
+  EXPECT_EQ(c.localization.icp.point_to_line_iterations, 5);
 }
 
 TEST(ParameterTable, DefaultsLieWithinFiniteBounds) {

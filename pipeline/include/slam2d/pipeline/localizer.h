@@ -4,7 +4,6 @@
 
 #include <cstddef>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,46 +17,6 @@
 #include "slam2d/session/session.h"
 
 namespace slam2d {
-
-/// Tracking's ICP (PipelineConfig::tracking_icp) with a narrower first gate and fewer
-/// iterations: against a fixed map the prediction is rarely more than a few cm off.
-inline IcpOptions LocalizationIcp() {
-  IcpOptions o = PipelineConfig{}.tracking_icp;
-  o.max_correspondence_distance = 0.3;
-  o.max_iterations = 15;
-  o.point_to_line_iterations = 5;
-  return o;
-}
-
-/// The localiser's parameters. Preprocessing and scan matching derive from the mapping
-/// pipeline's (PipelineConfig).
-struct LocalizerOptions {
-  PreprocessOptions preprocess = PipelineConfig{}.preprocess;
-  IcpOptions icp = LocalizationIcp();
-  double map_voxel_size = 0.05;  ///< m; the keyframes' points are merged on this grid
-  /// A match is good when its inliers reach this fraction of the scan's points...
-  double min_inlier_ratio = 0.6;
-  double max_rmse = 0.08;  ///< m; ...and their RMSE stays below this
-  /// This many poor matches in a row (placed by the motion prior meanwhile): the robot is lost
-  /// and searched for globally again (kidnapped, or the map does not cover where it is).
-  int lost_after = 10;
-  /// Global search: the correlative matcher over the whole map at every heading.
-  LikelihoodGridOptions global_grid{
-      .resolution = 0.1, .sigma = 0.1, .levels = 6, .max_extent = 400.0};
-  /// rad; ICP refines the placement found, so a coarse step serves (40 ms per search on the
-  /// office, against 80 ms at 0.5 deg, with the same placements)
-  double global_angular_step = 1.0 * std::numbers::pi / 180.0;
-  double global_min_score = 0.45;  ///< a best placement scoring less is no placement
-  /// A placement with another beyond this distance (m) scoring ambiguity_ratio of it is
-  /// ambiguous (a row of identical rooms): the search waits for a later scan.
-  double ambiguity_distance = 1.0;
-  double ambiguity_ratio = 0.92;
-  /// Good matches in a row, from a global placement on, that confirm it.
-  int confirm_scans = 3;
-  /// While searching, the global search runs on every this-many-th scan (bounds its cost on
-  /// a log that leaves the map; a corridor's scans stay ambiguous for a while anyway).
-  int search_every = 5;
-};
 
 /// What happened to one scan.
 enum class LocalizationState {
@@ -102,8 +61,10 @@ struct GlobalPlacement {
 /// follow it (the scans meanwhile are placed when it is confirmed).
 class Localizer {
  public:
-  /// Throws Error when the session has no keyframe points.
-  explicit Localizer(const Session& session, LocalizerOptions options = {});
+  /// Throws Error when the session has no keyframe points. `preprocess` makes each scan's
+  /// points (as the mapping pipeline's does).
+  explicit Localizer(const Session& session, LocalizerOptions options = {},
+                     PreprocessOptions preprocess = PipelineConfig{}.preprocess);
   ~Localizer();
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;

@@ -5,6 +5,8 @@
 // (`slam2d run --print-config`) and generates docs/parameters.md.
 #pragma once
 
+#include <numbers>
+
 #include "slam2d/backend/optimizer.h"
 #include "slam2d/backend/robust_kernel.h"
 #include "slam2d/core/bag_read_options.h"
@@ -146,6 +148,40 @@ struct DynamicFilterOptions {
   DynamicPointOptions points;
 };
 
+/// Localisation in a saved map (Localizer, `slam2d localize`, the start of `run --resume`).
+struct LocalizerOptions {
+  /// Tracking's ICP with a narrower first gate and fewer iterations: against a fixed map the
+  /// prediction is rarely more than a few cm off.
+  IcpOptions icp{.max_iterations = 15,
+                 .max_correspondence_distance = 0.3,
+                 .degeneracy_ratio = 50.0,
+                 .point_to_line_iterations = 5,
+                 .point_to_point_weight = 0.3};
+  double map_voxel_size = 0.05;  ///< m; the keyframes' points are merged on this grid
+  /// A match is good when its inliers reach this fraction of the scan's points...
+  double min_inlier_ratio = 0.6;
+  double max_rmse = 0.08;  ///< m; ...and their RMSE stays below this
+  /// This many poor matches in a row (placed by the motion prior meanwhile): the robot is lost
+  /// and searched for globally again (kidnapped, or the map does not cover where it is).
+  int lost_after = 10;
+  /// Global search: the correlative matcher over the whole map at every heading.
+  LikelihoodGridOptions global_grid{
+      .resolution = 0.1, .sigma = 0.1, .levels = 6, .max_extent = 400.0};
+  /// rad; ICP refines the placement found, so a coarse step serves (40 ms per search on the
+  /// office, against 80 ms at 0.5 deg, with the same placements)
+  double global_angular_step = 1.0 * std::numbers::pi / 180.0;
+  double global_min_score = 0.45;  ///< a best placement scoring less is no placement
+  /// A placement with another beyond this distance (m) scoring ambiguity_ratio of it is
+  /// ambiguous (a row of identical rooms): the search waits for a later scan.
+  double ambiguity_distance = 1.0;
+  double ambiguity_ratio = 0.92;
+  /// Good matches in a row, from a global placement on, that confirm it.
+  int confirm_scans = 3;
+  /// While searching, the global search runs on every this-many-th scan (bounds its cost on
+  /// a log that leaves the map; a corridor's scans stay ambiguous for a while anyway).
+  int search_every = 5;
+};
+
 /// The pipeline's parameters. Where the pipeline's default of a component differs from the
 /// component library's own, it is set here.
 struct PipelineConfig {
@@ -181,6 +217,8 @@ struct PipelineConfig {
   int final_iterations = 30;  ///< Levenberg-Marquardt iterations of the final optimisation
   /// The check of the map against its own scans after the final optimisation (only reads).
   MapConsistencyOptions map_consistency;
+  /// Localisation in a saved session's map; its scans are preprocessed as `preprocess` says.
+  LocalizerOptions localization;
 };
 
 /// The default pipeline, tuned on Intel, ACES and the simulated datasets together.
