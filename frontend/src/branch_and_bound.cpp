@@ -25,10 +25,9 @@ void SortBestFirst(std::array<Candidate, 4>& children, std::size_t n) {
   }
 }
 
-/// Best first, ties in generation order (heading, then y, then x).
 std::vector<Candidate> SortedBestFirst(std::vector<Candidate> candidates) {
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   return candidates;
 }
 
@@ -75,8 +74,7 @@ void PlacementScorer::ScoreChildren(int h, const Candidate& c, int half, unsigne
   sums[3] = s3;
 }
 
-std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattice& lattice,
-                                     double floor) {
+std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattice& lattice) {
   // The top level's placements step by `stride` cells, so a point's reads for consecutive x
   // offsets lie `stride` bytes apart. Split by column phase (column mod stride), the level's
   // rows hold them contiguously: every point then adds one run of bytes per y offset to the
@@ -93,6 +91,7 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
   const std::ptrdiff_t rows = scorer.grid.height + padded.pad_y + padded.pad_y_hi;
   const std::uint8_t* level = padded.levels[static_cast<std::size_t>(top)];
   std::vector<Candidate> candidates;
+  candidates.reserve(scorer.scans.size() * offsets.size() * offsets.size());
   // Splitting the level costs a pass over it: with few placements per point (narrow windows)
   // and no border points, scoring each placement as the finer levels do costs less.
   std::size_t reads = 0, border = 0;
@@ -106,7 +105,7 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
         for (const int x : offsets) {
           Candidate c{a, x, y, 0.0};
           c.score = scorer.Score(top, c);
-          if (c.score > floor) candidates.push_back(c);
+          candidates.push_back(c);
         }
       }
     }
@@ -154,12 +153,11 @@ std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattic
     }
     for (std::ptrdiff_t j = 0; j < nx; ++j) {
       for (std::ptrdiff_t k = 0; k < nx; ++k) {
-        const double score = sums[j * nx + k] / scorer.norm;
-        if (score > floor) candidates.push_back({a, offsets[k], offsets[j], score});
+        candidates.push_back({a, offsets[k], offsets[j], sums[j * nx + k] / scorer.norm});
       }
     }
   }
-  scorer.evaluated += scorer.scans.size() * static_cast<std::size_t>(nx * nx);
+  scorer.evaluated += candidates.size();
   return SortedBestFirst(std::move(candidates));
 }
 

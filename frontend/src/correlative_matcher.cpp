@@ -93,8 +93,7 @@ CorrelativeResult MatchCorrelative(const PointCloud2& source, const LikelihoodGr
 
   detail::PlacementScorer scorer{grid, padded, rotated.scans,
                                  255.0 * static_cast<double>(source.size()), 0};
-  // Branch takes nothing at or below min_score, nor does SecondBest (its floor is higher).
-  const std::vector<Candidate> candidates = detail::TopCandidates(scorer, lattice, o.min_score);
+  const std::vector<Candidate> candidates = detail::TopCandidates(scorer, lattice);
   detail::BranchAndBound search{scorer, lattice.window};
   Candidate none;
   none.score = o.min_score;

@@ -95,11 +95,8 @@ struct PlacementScorer {
   void ScoreChildren(int h, const Candidate& c, int half, unsigned sums[4]) const;
 };
 
-/// The top-level candidates of the lattice scoring above `floor`, sorted best first (ties in
-/// generation order: heading, y, x). The others bound placements that cannot score above the
-/// floor, so a search that takes nothing at or below it (a match's min_score) never needs them.
-std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattice& lattice,
-                                     double floor);
+/// Every top-level candidate of the lattice, scored and sorted best first.
+std::vector<Candidate> TopCandidates(PlacementScorer& scorer, const SearchLattice& lattice);
 
 /// Depth-first branch and bound over the levels (Hess et al. 2016, Sec. V).
 struct BranchAndBound {

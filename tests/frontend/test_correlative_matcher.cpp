@@ -216,9 +216,8 @@ CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid
         c.score = score(top, c);
         cands.push_back(c);
       }
-  // Top-level ties in generation order, as the matcher's (it leaves out the candidates at or
-  // below min_score, which sort last here and are never explored).
-  std::stable_sort(cands.begin(), cands.end(), by_score);
+  // Top-level ties are broken as the matcher does (std::sort of the same sequence).
+  std::sort(cands.begin(), cands.end(), by_score);
   const Cand best = branch(cands, top, Cand{-1, 0, 0, o.min_score});
   CorrelativeResult r;
   r.evaluated = evaluated;
