@@ -24,9 +24,10 @@ struct Neighbor {
 enum class QueryGrid {
   kNone,
   /// Nearest() and the bounded Knn() with a bound of a few grid cells (ICP's correspondence
-  /// and normal searches) read the grid's cells instead of descending the tree: about 1.5x
-  /// faster a query, for a build of about a tree's cost again. It pays where one tree serves
-  /// many matches (the localiser's fixed map), not for a target matched a few times.
+  /// and normal searches) read the grid's cells instead of descending the tree, for a build
+  /// of about a tree's cost again. It pays where one tree serves many matches (the
+  /// localiser's fixed map: its CPU 0.135 -> 0.117 s on data/office_b), not for a target
+  /// matched a few times (tracking's local map, a scan pair: no faster, or slower).
   kBuild,
 };
 
