@@ -9,21 +9,14 @@
 #include <cstring>
 
 #include "byte_cursor.h"
+#include "mcap_records.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d::bag {
 namespace {
 
-constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-enum Op : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kDataEnd = 0x0F,
-};
+using mcap::kMagic;
+using enum mcap::Op;
 /// A chunk may claim at most this much decompressed data (bounded memory on bad input).
 constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;
 

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstring>
 
+#include "mcap_records.h"
 #include "slam2d/core/error.h"
 
 namespace slam2d::bag {
@@ -15,20 +16,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "MCAP is little-endian");
 
-constexpr char kMagic[] = "\x89MCAP0\r\n";
-enum Op : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
+using mcap::kMagic;
+using enum mcap::Op;
 
 template <typename T>
 void Put(std::string& s, T v) {
