@@ -12,23 +12,19 @@
 #include <sstream>
 
 #include "bag_fixtures.h"
+#include "file_bytes.h"
 #include "run_slam2d.h"
 #include "shared_data.h"
 #include "slam2d/core/trajectory.h"
 
 namespace {
 
+using slam2d::testing::ReadBytes;
+
 namespace fs = std::filesystem;
 
 using slam2d::testing::RunResult;
 using slam2d::testing::RunSlam2d;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   const fs::path dir = slam2d::testing::BagTempDir("cli");
@@ -49,15 +45,15 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
       b.output.find("ros1_bag (lz4), scan topic /scan, odometry /odom (odom -> base_link)"),
       std::string::npos)
       << b.output;
-  const nlohmann::json report = nlohmann::json::parse(Slurp(dir / "bag" / "report.json"));
+  const nlohmann::json report = nlohmann::json::parse(ReadBytes(dir / "bag" / "report.json"));
   EXPECT_EQ(report["input_format"], "ros1_bag");
   EXPECT_EQ(report["input_compression"], "lz4");
-  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "carmen" / "report.json"))["input_format"],
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir / "carmen" / "report.json"))["input_format"],
             "carmen_log");
   for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum", "map.pgm", "map.yaml"}) {
-    const std::string want = Slurp(dir / "carmen" / f);
+    const std::string want = ReadBytes(dir / "carmen" / f);
     ASSERT_FALSE(want.empty()) << f;
-    EXPECT_TRUE(Slurp(dir / "bag" / f) == want) << f << " differs";
+    EXPECT_TRUE(ReadBytes(dir / "bag" / f) == want) << f << " differs";
   }
   // `slam2d map` places the bag's scans by the same trajectory.
   const std::string traj = (dir / "carmen" / "trajectory.tum").string();
@@ -66,7 +62,7 @@ TEST(BagCli, RunAndMapOnABagGiveTheCarmenOutputsByteForByte) {
   const RunResult m =
       RunSlam2d("map " + bag.string() + " " + traj + " -o " + (dir / "m_bag").string());
   ASSERT_EQ(m.code, 0) << m.output;
-  EXPECT_TRUE(Slurp(dir / "m_bag.pgm") == Slurp(dir / "m_carmen.pgm"));
+  EXPECT_TRUE(ReadBytes(dir / "m_bag.pgm") == ReadBytes(dir / "m_carmen.pgm"));
 }
 
 TEST(BagCli, RunOnARosbag2McapFolderFollowsTheCarmenRun) {
@@ -120,7 +116,7 @@ TEST(BagCli, ABagWithoutOdometryIsTrackedByConstantVelocityAndSaysSo) {
   EXPECT_NE(r.output.find("ros1_bag, scan topic /scan, no odometry (base base_link)"),
             std::string::npos)
       << r.output;
-  const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "out" / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadBytes(dir / "out" / "report.json"));
   EXPECT_EQ(j["scans"], 300);
   EXPECT_EQ(j["tracking"]["scans_predicted_by_constant_velocity"], 299);
   EXPECT_EQ(j["input_topics"]["odometry"], "none");
@@ -149,9 +145,9 @@ TEST(BagCli, RunOnADb3GivesTheMcapRunByteForByte) {
       RunSlam2d("run " + db3.string() + " -o " + (dir / "db3").string() + " --no-map");
   ASSERT_EQ(b.code, 0) << b.output;
   for (const char* f : {"trajectory.tum", "graph.g2o", "keyframes.tum"}) {
-    const std::string want = Slurp(dir / "mcap" / f);
+    const std::string want = ReadBytes(dir / "mcap" / f);
     ASSERT_FALSE(want.empty()) << f;
-    EXPECT_TRUE(Slurp(dir / "db3" / f) == want) << f << " differs";
+    EXPECT_TRUE(ReadBytes(dir / "db3" / f) == want) << f << " differs";
   }
   // And so within the MCAP test's tolerance of the CARMEN run (headings an ulp apart).
   const RunResult c =
@@ -165,13 +161,13 @@ TEST(BagCli, RunOnADb3GivesTheMcapRunByteForByte) {
     sum2 += (ta[i].pose.translation() - tb[i].pose.translation()).squaredNorm();
   }
   EXPECT_LT(std::sqrt(sum2 / static_cast<double>(ta.size())), 0.05);
-  const nlohmann::json r = nlohmann::json::parse(Slurp(dir / "db3" / "report.json"));
+  const nlohmann::json r = nlohmann::json::parse(ReadBytes(dir / "db3" / "report.json"));
   EXPECT_EQ(r["input_format"], "rosbag2_sqlite3");
   EXPECT_FALSE(r.contains("input_compression"));
   EXPECT_EQ(r["input_topics"],
             nlohmann::json({{"scan_topic", "/scan"}, {"odometry", "/odom"},
                             {"odom_frame", "odom"}, {"base_frame", "base_link"}}));
-  EXPECT_EQ(nlohmann::json::parse(Slurp(dir / "mcap" / "report.json"))["input_format"], "mcap");
+  EXPECT_EQ(nlohmann::json::parse(ReadBytes(dir / "mcap" / "report.json"))["input_format"], "mcap");
   // A bad message: exit 1 naming the file and the row, no outputs.
   const fs::path bad = dir / "bad.db3";
   SLAM2D_WRITE_FIXTURE("mcap_to_db3.py " + mcap.string() + " " + bad.string() +
@@ -200,7 +196,7 @@ TEST(BagCli, ConfigInputKeysPickTheTopicsAndTheCommandLineOverridesThem) {
       << file.output;
   const RunResult cli = RunSlam2d(run + " -o " + (dir / "cli").string() + " --scan-topic /scan");
   ASSERT_EQ(cli.code, 0) << cli.output;
-  const nlohmann::json j = nlohmann::json::parse(Slurp(dir / "cli" / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadBytes(dir / "cli" / "report.json"));
   EXPECT_EQ(j["input_topics"]["scan_topic"], "/scan");
   EXPECT_EQ(j["input_topics"]["odometry"], "/odom");
   EXPECT_EQ(j["input_compression"], "none");
@@ -235,7 +231,7 @@ TEST(BagCli, TruncatedBagExitsNonZeroNamingTheFile) {
   SLAM2D_WRITE_FIXTURE("carmen_to_ros1_bag.py " +
                        slam2d::testing::SourcePath("data/office/log.clf.gz").string() + " " +
                        bag.string() + " --max-scans 100");
-  const std::string bytes = Slurp(bag);
+  const std::string bytes = ReadBytes(bag);
   const fs::path cut = dir / "cut.bag";
   std::ofstream(cut, std::ios::binary)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));

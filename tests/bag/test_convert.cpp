@@ -12,23 +12,19 @@
 #include <vector>
 
 #include "bag_fixtures.h"
+#include "file_bytes.h"
 #include "run_slam2d.h"
 #include "shared_data.h"
 #include "slam2d/core/carmen.h"
 
 namespace {
 
+using slam2d::testing::ReadBytes;
+
 namespace fs = std::filesystem;
 
 using slam2d::testing::RunResult;
 using slam2d::testing::RunSlam2d;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The first `scans` scans of a shipped world's log (4 comment lines, then ODOM + FLASER per
 /// scan).
@@ -79,7 +75,7 @@ void RoundTrip(const std::string& name, const std::vector<Case>& cases,
   const RunResult base =
       RunSlam2d("run " + log.string() + " -o " + (dir / "carmen").string() + " --no-map");
   ASSERT_EQ(base.code, 0) << base.output;
-  const std::string want = Slurp(dir / "carmen" / "trajectory.tum");
+  const std::string want = ReadBytes(dir / "carmen" / "trajectory.tum");
   ASSERT_FALSE(want.empty());
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
@@ -90,7 +86,7 @@ void RoundTrip(const std::string& name, const std::vector<Case>& cases,
     const fs::path run = dir / ("run_" + std::to_string(i));
     const RunResult r = RunSlam2d("run " + out.string() + " -o " + run.string() + " --no-map");
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_TRUE(Slurp(run / "trajectory.tum") == want) << c.out << ": trajectory.tum differs";
+    EXPECT_TRUE(ReadBytes(run / "trajectory.tum") == want) << c.out << ": trajectory.tum differs";
     const fs::path back = dir / ("back_" + std::to_string(i) + ".clf");
     const RunResult b = RunSlam2d("convert " + out.string() + " " + back.string());
     ASSERT_EQ(b.code, 0) << b.output;
@@ -126,7 +122,7 @@ TEST(Convert, ALogWithoutOdometryStaysWithoutIt) {
   const RunResult direct = RunSlam2d("run " + bag.string() + " -o " + (dir / "bag").string() +
                                      " --no-map");
   ASSERT_EQ(direct.code, 0) << direct.output;
-  const std::string want = Slurp(dir / "bag" / "trajectory.tum");
+  const std::string want = ReadBytes(dir / "bag" / "trajectory.tum");
   // To CARMEN as RAWLASER1 (no pose, no ODOM) and to MCAP without /odom or /tf, and back.
   for (const char* out : {"office.clf", "office.mcap"}) {
     const RunResult c = RunSlam2d("convert " + bag.string() + " " + (dir / out).string());
@@ -134,7 +130,7 @@ TEST(Convert, ALogWithoutOdometryStaysWithoutIt) {
     const RunResult r = RunSlam2d("run " + (dir / out).string() + " -o " +
                                   (dir / (std::string("run_") + out)).string() + " --no-map");
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_TRUE(Slurp(dir / (std::string("run_") + out) / "trajectory.tum") == want) << out;
+    EXPECT_TRUE(ReadBytes(dir / (std::string("run_") + out) / "trajectory.tum") == want) << out;
   }
   const std::vector<slam2d::LaserScan> scans = Scans(dir / "office.clf");
   ASSERT_EQ(scans.size(), 300u);
@@ -142,7 +138,7 @@ TEST(Convert, ALogWithoutOdometryStaysWithoutIt) {
     ASSERT_FALSE(s.has_odometry);
     ASSERT_EQ(s.sensor, "RAWLASER1");
   }
-  EXPECT_EQ(Slurp(dir / "office.clf").find("ODOM "), std::string::npos);
+  EXPECT_EQ(ReadBytes(dir / "office.clf").find("ODOM "), std::string::npos);
 }
 
 TEST(Convert, CarmenToCarmenKeepsEveryRecord) {
@@ -160,9 +156,9 @@ TEST(Convert, CarmenToCarmenKeepsEveryRecord) {
     }
     return out;
   };
-  const std::string want = records(Slurp(log));
+  const std::string want = records(ReadBytes(log));
   ASSERT_EQ(std::count(want.begin(), want.end(), '\n'), 1200);
-  EXPECT_TRUE(records(Slurp(dir / "copy.log")) == want);
+  EXPECT_TRUE(records(ReadBytes(dir / "copy.log")) == want);
 }
 
 TEST(Convert, Python3RosbagReadsTheBagAsTheLogSays) {

@@ -9,12 +9,15 @@
 #include <vector>
 
 #include "bag_fixtures.h"
+#include "file_bytes.h"
 #include "scan_stream.h"
 #include "shared_data.h"
 #include "slam2d/bag/log_reader.h"
 #include "slam2d/core/error.h"
 
 namespace {
+
+using slam2d::testing::ReadBytes;
 
 namespace fs = std::filesystem;
 using slam2d::LaserScan;
@@ -31,11 +34,6 @@ std::string ErrorOf(const fs::path& bag) {
     return e.what();
   }
   return "";
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 void Write(const fs::path& p, const std::string& bytes) {
@@ -81,7 +79,7 @@ TEST(Mcap, TruncatedCorruptOrUnknownCompressionIsAnErrorNamingTheFileAndOffset) 
                     " --max-scans 100 --compression none --chunk-size 20000");
   SLAM2D_WRITE_MCAP(OfficeLog() + " " + zstd.string() +
                     " --max-scans 100 --compression zstd --chunk-size 20000");
-  const std::string bytes = Slurp(plain);
+  const std::string bytes = ReadBytes(plain);
   for (const std::size_t size :
        {std::size_t{5}, std::size_t{30}, bytes.size() / 2, bytes.size() - 9}) {
     const fs::path cut = dir / ("cut" + std::to_string(size) + ".mcap");
@@ -97,7 +95,7 @@ TEST(Mcap, TruncatedCorruptOrUnknownCompressionIsAnErrorNamingTheFileAndOffset) 
   EXPECT_NE(crc.find((dir / "flipped.mcap").string() + ": byte offset "), std::string::npos) << crc;
   EXPECT_NE(crc.find("chunk CRC mismatch"), std::string::npos) << crc;
   // A chunk compression slam2d does not know.
-  std::string renamed = Slurp(zstd);
+  std::string renamed = ReadBytes(zstd);
   const std::size_t at = renamed.find(std::string("\x04\x00\x00\x00zstd", 8));
   ASSERT_NE(at, std::string::npos);
   renamed[at + 7] = 'x';

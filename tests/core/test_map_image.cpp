@@ -7,12 +7,15 @@
 #include <sstream>
 #include <string>
 
+#include "file_bytes.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/map_png.h"
 
 namespace slam2d {
 namespace {
+
+using slam2d::testing::ReadBytes;
 
 namespace fs = std::filesystem;
 
@@ -21,13 +24,6 @@ fs::path TempDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 void Spit(const fs::path& p, const std::string& text) {
@@ -49,14 +45,14 @@ MapImage SmallMap() {
 TEST(MapImage, PgmYamlRoundTripKeepsClassesOrientationAndGeometry) {
   const fs::path dir = TempDir("roundtrip");
   WriteMapPgmYaml((dir / "map").string(), SmallMap());
-  const std::string pgm = Slurp(dir / "map.pgm");
+  const std::string pgm = ReadBytes(dir / "map.pgm");
   ASSERT_EQ(pgm.rfind("P5\n", 0), 0u);
   // The last 12 bytes are the pixels, top row first: 0 205 205 254 | 0 0 254 254 | 205 254 254 205
   const std::string px = pgm.substr(pgm.size() - 12);
   const unsigned char expect[12] = {0, 205, 205, 254, 0, 0, 254, 254, 205, 254, 254, 205};
   for (int i = 0; i < 12; ++i) EXPECT_EQ(static_cast<unsigned char>(px[i]), expect[i]) << i;
 
-  const std::string yaml = Slurp(dir / "map.yaml");
+  const std::string yaml = ReadBytes(dir / "map.yaml");
   for (const char* key :
        {"image: map.pgm", "resolution: 0.1", "origin: [-1.25, 2.5, 0.0]", "negate: 0",
         "occupied_thresh: 0.65", "free_thresh: 0.196", "mode: trinary"}) {

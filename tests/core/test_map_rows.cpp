@@ -14,6 +14,7 @@
 #include <sstream>
 #include <vector>
 
+#include "file_bytes.h"
 #include "slam2d/core/error.h"
 #include "slam2d/core/map_image.h"
 #include "slam2d/core/map_png.h"
@@ -22,6 +23,8 @@
 
 namespace slam2d {
 namespace {
+
+using slam2d::testing::ReadBytes;
 
 std::vector<PosedScan> Scans() {
   std::mt19937 rng(11);
@@ -36,13 +39,6 @@ std::vector<PosedScan> Scans() {
     scans.push_back({Pose2(0.2 * i, 0.1 * std::sin(0.5 * i), 0.1 * i), s});
   }
   return scans;
-}
-
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::vector<std::uint8_t> DecodeRgb(const std::string& path, int* w, int* h) {
@@ -75,7 +71,7 @@ TEST_F(MapRowsTest, StreamedPgmIsTheDenseMapsFileAndReadsBackAsItsCells) {
   const TiledOccupancyGrid tiled = BuildTiledOccupancyGrid(scans);
   WriteMapPgmYaml((dir_ / "dense").string(), dense);
   WriteMapPgmYaml((dir_ / "tiled").string(), tiled.Rows());
-  EXPECT_EQ(ReadAll(dir_ / "dense.pgm"), ReadAll(dir_ / "tiled.pgm"));
+  EXPECT_EQ(ReadBytes(dir_ / "dense.pgm"), ReadBytes(dir_ / "tiled.pgm"));
   const MapImage back = ReadMapYaml((dir_ / "tiled.yaml").string());
   ASSERT_EQ(back.width, dense.width);
   ASSERT_EQ(back.height, dense.height);

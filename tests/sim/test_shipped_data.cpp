@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_bytes.h"
 #include "shared_data.h"
 #include "slam2d/core/line_reader.h"
 #include "slam2d/sim/builtin_worlds.h"
@@ -15,6 +16,8 @@
 
 namespace slam2d::sim {
 namespace {
+
+using slam2d::testing::ReadBytes;
 
 /// One shipped dataset; keep in sync with data/README.md.
 struct Shipped {
@@ -32,13 +35,6 @@ constexpr Shipped kShipped[] = {
     {"building", "building", 3, 5.0},
     {"office_b", "office", 4, 10.0, 18, 200000000.0, 1500},
 };
-
-std::string Bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Decompressed text (LineReader inflates gzip).
 std::string Text(const std::filesystem::path& p) {
@@ -78,7 +74,7 @@ TEST_P(ShippedData, RegeneratesByteForByte) {
   WriteSimulation(out.string(), world, Simulate(world, o), o, output);
   for (const char* f : {"groundtruth.tum", "relations", "groundtruth_map.pgm",
                         "groundtruth_map.yaml", "world.txt"}) {
-    EXPECT_TRUE(Bytes(out / f) == Bytes(shipped / f))
+    EXPECT_TRUE(ReadBytes(out / f) == ReadBytes(shipped / f))
         << d.dir << "/" << f << " differs from a fresh simulation";
   }
   // The log is compared decompressed: other zlib versions may compress the same text differently.

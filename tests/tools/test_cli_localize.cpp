@@ -10,25 +10,18 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "file_bytes.h"
 #include "run_slam2d.h"
 #include "slam2d/core/trajectory.h"
 
 namespace {
 
+using slam2d::testing::ReadBytes;
+using slam2d::testing::WriteBytes;
+
 namespace fs = std::filesystem;
 using slam2d::testing::RunResult;
 using slam2d::testing::RunSlam2d;
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteBytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream(p, std::ios::binary) << bytes;
-}
 
 /// A short office log mapped once, shared by the tests (simulate + run, ~1 s).
 class LocalizeCli : public ::testing::Test {
@@ -61,7 +54,7 @@ fs::path* LocalizeCli::dir_ = nullptr;
 TEST_F(LocalizeCli, TheMappedLogLocalisesInItsOwnSession) {
   const RunResult r = Localize(SessionFile(), Log("office"), "self");
   ASSERT_EQ(r.code, 0) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(Bytes(*dir_ / "self" / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadBytes(*dir_ / "self" / "report.json"));
   EXPECT_EQ(j["scans"], 300);
   EXPECT_GE(j["localised"].get<int>(), 250) << j.dump(2);
   ASSERT_GE(j["events"].size(), 1u);
@@ -94,14 +87,14 @@ TEST_F(LocalizeCli, TheConfigFileSetsTheLocaliser) {
   ASSERT_EQ(plain.code, 0) << plain.output;
   const RunResult same = localize_with(defaults, "with_defaults");
   ASSERT_EQ(same.code, 0) << same.output;
-  EXPECT_EQ(Bytes(*dir_ / "with_defaults" / "trajectory.tum"),
-            Bytes(*dir_ / "plain" / "trajectory.tum"));
+  EXPECT_EQ(ReadBytes(*dir_ / "with_defaults" / "trajectory.tum"),
+            ReadBytes(*dir_ / "plain" / "trajectory.tum"));
   // A global search that must score 1 places nothing: no scan is localised.
   const fs::path strict = *dir_ / "strict.yaml";
   WriteBytes(strict, "localization:\n  global_min_score: 1\n");
   const RunResult none = localize_with(strict, "strict_out");
   EXPECT_EQ(none.code, 1) << none.output;
-  const nlohmann::json j = nlohmann::json::parse(Bytes(*dir_ / "strict_out" / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadBytes(*dir_ / "strict_out" / "report.json"));
   EXPECT_EQ(j["localised"], 0);
   // A value out of its range names the file, the line and the key.
   const fs::path bad = *dir_ / "bad.yaml";
@@ -132,13 +125,13 @@ TEST_F(LocalizeCli, ALogThatNeverOverlapsTheMapExitsNonZero) {
   const RunResult r = Localize(SessionFile(), Log("corridor"), "corridor_out");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("no scan of"), std::string::npos) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(Bytes(*dir_ / "corridor_out" / "report.json"));
+  const nlohmann::json j = nlohmann::json::parse(ReadBytes(*dir_ / "corridor_out" / "report.json"));
   EXPECT_EQ(j["not_localised"], 40);
   EXPECT_EQ(j["localised"], 0);
 }
 
 TEST_F(LocalizeCli, ANewerOrDamagedSessionIsAClearError) {
-  std::string bytes = Bytes(SessionFile());
+  std::string bytes = ReadBytes(SessionFile());
   ASSERT_GT(bytes.size(), 100u);
   // Version 2, with the header's checksum made right: refused as newer, not as damaged.
   std::string newer = bytes;
