@@ -59,12 +59,9 @@ struct KdTree2::Impl {
 KdTree2::KdTree2(PointCloud2 points, std::size_t leaf_size, QueryGrid grid_choice)
     : impl_(std::make_unique<Impl>(std::move(points), leaf_size == 0 ? 1 : leaf_size)) {
   if (grid_choice == QueryGrid::kNone) return;
-  const std::size_t max_cells = kGridCellsPerPoint * impl_->points.size() + kGridMinCells;
-  const double cell = detail::NearestGrid::ChooseCell(impl_->points, *this, max_cells);
-  if (cell > 0.0) {
-    detail::NearestGrid grid(impl_->points, cell, max_cells);
-    if (grid.usable()) impl_->grid = std::move(grid);
-  }
+  // The tree (this, its grid still absent) finds the points' spacing.
+  impl_->grid = detail::NearestGrid::Build(
+      impl_->points, *this, kGridCellsPerPoint * impl_->points.size() + kGridMinCells);
 }
 KdTree2::~KdTree2() = default;
 KdTree2::KdTree2(KdTree2&&) noexcept = default;

@@ -44,24 +44,43 @@ class Best {
 
 }  // namespace
 
-NearestGrid::NearestGrid(const PointCloud2& points, double cell, std::size_t max_cells) {
-  if (points.empty() || !(cell > 0.0) || !std::isfinite(cell) ||
-      points.size() >= std::numeric_limits<std::uint32_t>::max()) {
-    return;
+std::optional<NearestGrid> NearestGrid::Build(const PointCloud2& points, const KdTree2& tree,
+                                              std::size_t max_cells) {
+  constexpr std::size_t kSamples = 64;
+  constexpr double kSpacings = 3.0;  // a cell holds a few points along a wall
+  if (points.size() < 16 || points.size() >= std::numeric_limits<std::uint32_t>::max()) {
+    return std::nullopt;
   }
   Eigen::Vector2d lo = points.front(), hi = points.front();
   for (const Eigen::Vector2d& p : points) {
-    if (!p.allFinite()) return;
+    if (!p.allFinite()) return std::nullopt;
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double wx = std::floor((hi.x() - lo.x()) / cell) + 1.0;
-  const double wy = std::floor((hi.y() - lo.y()) / cell) + 1.0;
-  if (!(wx * wy <= static_cast<double>(max_cells))) return;
-  cell_ = cell;
-  origin_ = lo;
-  nx_ = static_cast<int>(wx);
-  ny_ = static_cast<int>(wy);
+  std::vector<double> spacing;
+  spacing.reserve(kSamples);
+  const std::size_t step = std::max<std::size_t>(1, points.size() / kSamples);
+  for (std::size_t i = 0; i < points.size() && spacing.size() < kSamples; i += step) {
+    std::array<Neighbor, 2> hits;
+    if (tree.Knn(points[i], std::span<Neighbor>(hits)) == 2 && hits[1].distance_sq > 0.0) {
+      spacing.push_back(std::sqrt(hits[1].distance_sq));
+    }
+  }
+  if (spacing.empty()) return std::nullopt;
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  double cell = kSpacings * spacing[spacing.size() / 2];
+  const Eigen::Vector2d extent = hi - lo;
+  const auto cells_along = [&](double e) { return std::floor(e / cell) + 1.0; };
+  while (cells_along(extent.x()) * cells_along(extent.y()) > static_cast<double>(max_cells)) {
+    cell *= 1.25;
+  }
+  return NearestGrid(points, lo, cell, static_cast<int>(cells_along(extent.x())),
+                     static_cast<int>(cells_along(extent.y())));
+}
+
+NearestGrid::NearestGrid(const PointCloud2& points, const Eigen::Vector2d& origin, double cell,
+                         int nx, int ny)
+    : cell_(cell), origin_(origin), nx_(nx), ny_(ny) {
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   std::vector<std::uint32_t> of(points.size());
   start_.assign(cells + 1, 0);
@@ -83,40 +102,9 @@ NearestGrid::NearestGrid(const PointCloud2& points, double cell, std::size_t max
   }
 }
 
-double NearestGrid::ChooseCell(const PointCloud2& points, const KdTree2& tree,
-                               std::size_t max_cells) {
-  constexpr std::size_t kSamples = 64;
-  constexpr double kSpacings = 3.0;  // a cell holds a few points along a wall
-  if (points.size() < 16) return 0.0;
-  std::vector<double> spacing;
-  spacing.reserve(kSamples);
-  const std::size_t step = std::max<std::size_t>(1, points.size() / kSamples);
-  for (std::size_t i = 0; i < points.size() && spacing.size() < kSamples; i += step) {
-    std::array<Neighbor, 2> hits;
-    if (tree.Knn(points[i], std::span<Neighbor>(hits)) == 2 && hits[1].distance_sq > 0.0) {
-      spacing.push_back(std::sqrt(hits[1].distance_sq));
-    }
-  }
-  if (spacing.empty()) return 0.0;
-  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-  double cell = kSpacings * spacing[spacing.size() / 2];
-  Eigen::Vector2d lo = points.front(), hi = points.front();
-  for (const Eigen::Vector2d& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Eigen::Vector2d extent = hi - lo;
-  if (!extent.allFinite() || !std::isfinite(cell)) return 0.0;
-  const auto cells = [&](double c) {
-    return (std::floor(extent.x() / c) + 1.0) * (std::floor(extent.y() / c) + 1.0);
-  };
-  while (cells(cell) > static_cast<double>(max_cells)) cell *= 1.25;
-  return cell;
-}
-
 std::size_t NearestGrid::Knn(const Eigen::Vector2d& query, std::span<Neighbor> out,
                              double max_distance) const {
-  if (out.empty() || !usable() || !(max_distance > 0.0)) return 0;
+  if (out.empty() || !(max_distance > 0.0)) return 0;
   Best best(out, max_distance * max_distance);
   const Eigen::Vector2d d = (query - origin_) / cell_;
   // The caller bounds max_distance by a few cells, so a query the bound lets reach the grid

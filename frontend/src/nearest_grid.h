@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -19,16 +20,13 @@ namespace slam2d::detail {
 
 class NearestGrid {
  public:
-  /// Buckets `points` on cells of edge `cell` (m, > 0). Returns an empty grid (usable() false)
-  /// when a point is not finite or the cells would outnumber max_cells.
-  NearestGrid(const PointCloud2& points, double cell, std::size_t max_cells);
+  /// `points` (those `tree` holds) bucketed on cells a few times their typical spacing: the
+  /// median distance from a sample of points to their nearest other one, made coarser where
+  /// the bounding box would need more than `max_cells` cells. Nothing for fewer than 16
+  /// points, a non-finite one, or no two apart.
+  static std::optional<NearestGrid> Build(const PointCloud2& points, const KdTree2& tree,
+                                          std::size_t max_cells);
 
-  /// A cell edge for `points`: a few times their typical spacing (the median distance from a
-  /// sample of points to their nearest other one, found with `tree`), made coarser where the
-  /// bounding box would need more than `max_cells` cells. 0 when there are too few points.
-  static double ChooseCell(const PointCloud2& points, const KdTree2& tree, std::size_t max_cells);
-
-  bool usable() const { return !start_.empty(); }
   double cell() const { return cell_; }
 
   /// Up to out.size() nearest points strictly closer than `max_distance` (finite), closest
@@ -37,6 +35,9 @@ class NearestGrid {
                   double max_distance) const;
 
  private:
+  NearestGrid(const PointCloud2& points, const Eigen::Vector2d& origin, double cell, int nx,
+              int ny);
+
   double cell_ = 0.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int nx_ = 0, ny_ = 0;

@@ -8,10 +8,8 @@
 
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <random>
-#include <sstream>
 #include <vector>
 
 #include "file_bytes.h"

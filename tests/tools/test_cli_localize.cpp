@@ -6,9 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "file_bytes.h"
 #include "run_slam2d.h"
