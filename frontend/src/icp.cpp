@@ -73,40 +73,43 @@ std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_sou
   std::vector<Correspondence> pairs;
   pairs.reserve(source_.size());
   const PointCloud2& targets = target_.points();
+  const double gate_sq = max_distance * max_distance;
+  const auto distance_sq = [&](const Eigen::Vector2d& q, std::uint32_t j) {
+    const Eigen::Vector2d diff = q - targets[j];
+    return diff.x() * diff.x() + diff.y() * diff.y();
+  };
   for (std::size_t i = 0; i < source_.size(); ++i) {
     const Eigen::Vector2d q = R * source_[i] + t;
     Entry& e = cache_[i];
-    const double moved = (q - e.query).norm();  // NaN before the first search: not <
-    bool reuse = false;
-    if (e.found) {
-      reuse = 2.0 * moved < e.d2 - e.d1;
-    } else {
-      reuse = moved <= e.d2 - max_distance;  // d2: the gate of the search that found nothing
+    // No target point but the kept ones lies closer than `limit` to q; a hair is taken off
+    // for the rounding of the distances compared (NaN before the first search: no reuse).
+    const double limit = (e.reach - (q - e.query).norm()) * (1.0 - 1e-12) - 1e-12;
+    std::uint32_t nearest = 0;
+    double nearest_sq = std::numeric_limits<double>::infinity();
+    for (std::uint32_t k = 0; k < e.count; ++k) {
+      const double d = distance_sq(q, e.kept[k]);
+      if (d < nearest_sq) {
+        nearest_sq = d;
+        nearest = e.kept[k];
+      }
     }
-    if (!reuse) {
-      // The two nearest lie no farther than the last search's two have moved to (d2 +
-      // moved): a tighter bound than the gate prunes the tree search, with the same answer.
-      double bound = max_distance;
-      if (e.second) bound = std::min(max_distance, (e.d2 + moved) * (1.0 + 1e-9) + 1e-12);
-      std::array<Neighbor, 2> hits;
-      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), bound);
+    const bool known = limit > 0.0 && nearest_sq < limit * limit;
+    if (!known) {
+      if (limit >= max_distance) continue;  // nothing within the gate
+      std::array<Neighbor, kKept> hits;
+      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), max_distance);
       ++searches_;
       e.query = q;
-      e.found = n > 0;
-      if (e.found) {
-        e.nearest = static_cast<std::uint32_t>(hits[0].index);
-        e.d1 = std::sqrt(hits[0].distance_sq);
-      }
-      // Nothing else lies closer than the second hit, or than the gate when there is none.
-      e.second = n > 1;
-      e.d2 = e.second ? std::sqrt(hits[1].distance_sq) : max_distance;
+      e.count = static_cast<std::uint32_t>(n);
+      for (std::size_t k = 0; k < n; ++k) e.kept[k] = static_cast<std::uint32_t>(hits[k].index);
+      // Nothing else lies closer than the farthest kept point, or than the gate when fewer
+      // than kKept lay within it.
+      e.reach = n == kKept ? std::sqrt(hits[kKept - 1].distance_sq) : max_distance;
+      if (n == 0) continue;
+      nearest = e.kept[0];
+      nearest_sq = distance_sq(q, nearest);
     }
-    if (!e.found) continue;
-    const Eigen::Vector2d diff = q - targets[e.nearest];
-    const double distance_sq = diff.x() * diff.x() + diff.y() * diff.y();
-    if (distance_sq < max_distance * max_distance) {
-      pairs.push_back({static_cast<std::uint32_t>(i), e.nearest, distance_sq});
-    }
+    if (nearest_sq < gate_sq) pairs.push_back({static_cast<std::uint32_t>(i), nearest, nearest_sq});
   }
   return pairs;
 }

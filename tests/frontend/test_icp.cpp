@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -91,6 +92,55 @@ TEST(IcpSteps, CachedCorrespondenceSearchEqualsFindCorrespondences) {
   }
   // The point of it: later iterations barely move the points, and most are not searched again.
   EXPECT_LT(search.searches(), steps.size() * source.size() / 2);
+}
+
+TEST(IcpSteps, CachedSearchOnWallsEqualsBruteForceOverSmallMoves) {
+  // Walls sampled every 5 cm, as a local map is, and a scan of them that creeps by up to a
+  // few centimetres a step with gates from 5 cm to 0.5 m: each pair must be the brute-force
+  // nearest, and most steps must answer from the kept neighbours without a search.
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> jitter(-0.004, 0.004);
+  PointCloud2 target;
+  for (int i = 0; i < 160; ++i) {
+    target.emplace_back(-4.0 + 0.05 * i + jitter(rng), -2.0 + jitter(rng));
+    target.emplace_back(-4.0 + 0.05 * i + jitter(rng), 1.5 + jitter(rng));
+    if (i < 70) target.emplace_back(3.9 + jitter(rng), -2.0 + 0.05 * i + jitter(rng));
+  }
+  PointCloud2 source;
+  std::uniform_real_distribution<double> along(-3.8, 3.6);
+  for (int i = 0; i < 150; ++i) {
+    source.emplace_back(along(rng), (i % 3 == 0 ? 1.45 : -1.95) + jitter(rng));
+    if (i % 4 == 0) source.emplace_back(3.85 + jitter(rng), 0.9 * along(rng) / 3.8 - 0.3);
+  }
+  const KdTree2 tree(target);
+  CorrespondenceSearch search(source, tree);
+  std::uniform_real_distribution<double> step(-0.02, 0.02), turn(-0.004, 0.004);
+  std::uniform_real_distribution<double> gate(0.05, 0.5);
+  Pose2 T(0.1, -0.05, 0.02);
+  const int steps = 60;
+  for (int k = 0; k < steps; ++k) {
+    T = Pose2(step(rng), step(rng), turn(rng)) * T;
+    const double g = k % 10 == 0 ? 0.5 : gate(rng);
+    const std::vector<Correspondence> got = search.Find(T, g);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < source.size(); ++i) {
+      const Eigen::Vector2d q = T * source[i];
+      std::size_t best = 0;
+      double best_sq = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < target.size(); ++j) {
+        const double d = (q - target[j]).squaredNorm();
+        if (d < best_sq) best_sq = d, best = j;
+      }
+      if (best_sq >= g * g) continue;
+      ASSERT_LT(n, got.size()) << "step " << k;
+      EXPECT_EQ(got[n].source, i) << "step " << k;
+      EXPECT_EQ(got[n].target, best) << "step " << k << " point " << i;
+      EXPECT_NEAR(got[n].distance_sq, best_sq, 1e-15);
+      ++n;
+    }
+    EXPECT_EQ(n, got.size()) << "step " << k;
+  }
+  EXPECT_LT(search.searches(), steps * source.size() / 3);
 }
 
 TEST(IcpSteps, EstimateNormalOfALineAndNoneForABlob) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
@@ -128,10 +129,13 @@ std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const
                                                 const Pose2& T_target_source, double max_distance);
 
 /// FindCorrespondences over the iterations of one match, with the same result, searching
-/// again only where the answer can have changed. Each search keeps the nearest (d1) and the
-/// second-nearest (d2) distance; after the source point has moved by delta since, no other
-/// target point can have come closer than the old nearest while 2 delta < d2 - d1 (triangle
-/// inequality), and no point at all can have entered a gate g while delta <= g_then - g.
+/// again only where the answer can have changed. Each search keeps the source point's few
+/// nearest target points and a reach: every other target point lies at least that far from
+/// the query (the farthest kept one's distance, or the search's gate when fewer were found).
+/// After the source point has moved by delta since, no other point lies closer than
+/// reach - delta (triangle inequality): while the nearest of the kept ones is closer than
+/// that, it is the nearest of all, and while reach - delta is at least the gate, nothing else
+/// lies within the gate.
 class CorrespondenceSearch {
  public:
   CorrespondenceSearch(const PointCloud2& source, const KdTree2& target);
@@ -146,13 +150,12 @@ class CorrespondenceSearch {
                                            const PointCloud2& source, const KdTree2& target);
 
  private:
+  static constexpr std::size_t kKept = 3;  ///< nearest target points kept per source point
   struct Entry {
     Eigen::Vector2d query = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-    std::uint32_t nearest = 0;
-    bool found = false;
-    bool second = false;  ///< d2 is the second nearest's distance, not the gate's
-    double d1 = 0.0;  ///< distance to the nearest (when found)
-    double d2 = 0.0;  ///< lower bound on the distance to any other target point
+    double reach = 0.0;  ///< m; no target point but the kept ones lies closer to `query`
+    std::uint32_t count = 0;
+    std::array<std::uint32_t, kKept> kept{};  ///< nearest first
   };
   const PointCloud2& source_;
   const KdTree2& target_;
