@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "slam2d/frontend/free_space.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#include "slam2d/core/bearing.h"
 
 namespace slam2d {
 
@@ -21,16 +25,57 @@ RangeView MakeRangeView(const LaserScan& scan, double max_range) {
   return v;
 }
 
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+/// The bearing's position among the beams: 0 at the first beam, 1 at the second, in the
+/// direction the beams go, from a bearing turned into [0, 2 pi) from the first beam (a
+/// scanner's beams may start anywhere, 0 to 2 pi or -pi/2 to pi/2, and run either way).
+struct BeamPosition {
+  double from_first = 0.0;  ///< rad, in [0, 2 pi)
+  double index = 0.0;
+};
+
+BeamPosition PositionOf(double bearing, const RangeView& view) {
+  BeamPosition b;
+  b.from_first = bearing - view.angle_min;
+  if (view.angle_increment < 0.0) b.from_first = -b.from_first;
+  b.from_first -= kTwoPi * std::floor(b.from_first / kTwoPi);
+  b.index = b.from_first / std::abs(view.angle_increment);
+  return b;
+}
+
+/// The beam position of p, as std::atan2's bearing gives it: FastAtan2's when no beam and no
+/// turn of the circle lies within its error of it (the integer part is then the same), else
+/// std::atan2's. The fast value is turned into [0, 2 pi) by adding or taking off turns, which
+/// rounds differently from PositionOf's floor by far less than that error.
+double BeamIndex(const RangeView& view, const Eigen::Vector2d& p) {
+  double from_first = FastAtan2(p.y(), p.x()) - view.angle_min;
+  if (view.angle_increment < 0.0) from_first = -from_first;
+  // Two turns at most either way; a bearing still outside [0, 2 pi) goes to std::atan2.
+  for (int turn = 0; turn < 2; ++turn) {
+    if (from_first < 0.0) from_first += kTwoPi;
+    if (from_first >= kTwoPi) from_first -= kTwoPi;
+  }
+  const double doubt_angle = 2.0 * kFastAtan2MaxError + 1e-12;
+  if (from_first > doubt_angle && from_first < kTwoPi - doubt_angle) {  // false for NaN
+    const double step = std::abs(view.angle_increment);
+    const double index = from_first / step;
+    if (!(index < 1e9)) return PositionOf(std::atan2(p.y(), p.x()), view).index;
+    const double frac = index - static_cast<double>(static_cast<std::int64_t>(index));
+    const double doubt = doubt_angle / step;
+    if (frac > doubt && frac < 1.0 - doubt) return index;
+  }
+  return PositionOf(std::atan2(p.y(), p.x()), view).index;
+}
+
+}  // namespace
+
 Seen ClassifyInSensorFrame(const RangeView& view, const Eigen::Vector2d& p, double margin) {
   if (view.ranges.size() < 2 || !(view.angle_increment != 0.0)) return Seen::kUnknown;
   const double range = p.norm();
-  // The bearing from the first beam, turned the way the beams go, in [0, 2 pi): a scanner's
-  // beams may start anywhere (0 to 2 pi, or -pi/2 to pi/2) and run either way.
-  constexpr double kTwoPi = 6.283185307179586;
-  double from_first = std::atan2(p.y(), p.x()) - view.angle_min;
-  if (view.angle_increment < 0.0) from_first = -from_first;
-  from_first -= kTwoPi * std::floor(from_first / kTwoPi);
-  const double f = from_first / std::abs(view.angle_increment);
+  const double f = BeamIndex(view, p);
   if (!(f >= 0.0) || f > static_cast<double>(view.ranges.size() - 1)) return Seen::kUnknown;
   const std::size_t i0 = static_cast<std::size_t>(f);
   const std::size_t i1 = std::min(i0 + 1, view.ranges.size() - 1);
@@ -60,10 +105,12 @@ std::vector<std::uint8_t> MovedPoints(const PointCloud2& points, const Pose2& T_
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     int through = 0, hit = 0;
-    // Stop once the views left cannot make it moved (most points: hit by the first half).
-    for (std::size_t k = 0; k < views.size(); ++k) {
-      const int left = static_cast<int>(views.size() - k);
-      if (hit >= through + left) break;
+    // Newest view first (the likeliest to hit the point); stop once the views left cannot
+    // make it moved (most points: hit by the first half).
+    for (std::size_t n = 0; n < views.size(); ++n) {
+      const int left = static_cast<int>(views.size() - n);
+      if (hit >= through + left || through + left < options.min_through) break;
+      const std::size_t k = views.size() - 1 - n;
       switch (ClassifyInSensorFrame(*views[k].view, R[k] * points[i] + t[k], options.margin)) {
         case Seen::kThrough:
           ++through;

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 slam2d_add_tests(slam2d_core_tests
   test_bad_input.cpp
+  test_bearing.cpp
   test_io_roundtrip.cpp
   test_pose2.cpp
   test_pose_graph.cpp

@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "room_world.h"
 #include "slam2d/frontend/free_space.h"
@@ -88,6 +90,72 @@ TEST(Classify, BeamsMayStartAnywhereAndRunEitherWay) {
     const Seen front = d.x() > 0.0 ? Seen::kThrough : Seen::kUnknown;  // it looks ahead only
     EXPECT_EQ(Classify(reversed, 2.0 * d.normalized(), 0.3), front) << d.transpose();
   }
+}
+
+/// ClassifyInSensorFrame as first written: the beam index from std::atan2.
+Seen ClassifyWithStdAtan2(const RangeView& view, const Eigen::Vector2d& p, double margin) {
+  if (view.ranges.size() < 2 || !(view.angle_increment != 0.0)) return Seen::kUnknown;
+  const double range = p.norm();
+  constexpr double kTwoPi = 6.283185307179586;
+  double from_first = std::atan2(p.y(), p.x()) - view.angle_min;
+  if (view.angle_increment < 0.0) from_first = -from_first;
+  from_first -= kTwoPi * std::floor(from_first / kTwoPi);
+  const double f = from_first / std::abs(view.angle_increment);
+  if (!(f >= 0.0) || f > static_cast<double>(view.ranges.size() - 1)) return Seen::kUnknown;
+  const std::size_t i0 = static_cast<std::size_t>(f);
+  const std::size_t i1 = std::min(i0 + 1, view.ranges.size() - 1);
+  const double r0 = view.ranges[i0], r1 = view.ranges[i1];
+  if (std::isnan(r0) || std::isnan(r1)) return Seen::kUnknown;
+  if (std::min(r0, r1) > range + margin) return Seen::kThrough;
+  if (std::abs(r0 - range) <= margin || std::abs(r1 - range) <= margin) return Seen::kHit;
+  return Seen::kUnknown;
+}
+
+TEST(Classify, EqualsTheStdAtan2BeamIndexOnAndBetweenEveryBeam) {
+  // Ranges that differ from beam to beam (so a beam index off by one changes the answer), for
+  // scanners that start anywhere and run either way; points exactly on each beam's bearing,
+  // a hair either side of it, half-way between beams, at the sensor, and random ones.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> range(0.5, 9.0), angle(-4.0, 4.0);
+  struct Spec {
+    int beams;
+    double angle_min, increment;
+  };
+  const Spec specs[] = {{181, -std::numbers::pi / 2.0, std::numbers::pi / 180.0},
+                        {360, 0.0, 2.0 * std::numbers::pi / 360.0},
+                        {1081, -2.35619449, 0.004363323},
+                        {181, std::numbers::pi / 2.0, -std::numbers::pi / 180.0},
+                        {720, 3.0, -2.0 * std::numbers::pi / 720.0},
+                        {181, 40.0, 0.01},  // beyond the turns the fast path takes off
+                        {500, 0.0, 1e-12}};
+  std::size_t compared = 0;
+  for (const Spec& spec : specs) {
+    RangeView view;
+    view.angle_min = spec.angle_min;
+    view.angle_increment = spec.increment;
+    for (int i = 0; i < spec.beams; ++i) {
+      view.ranges.push_back(i % 7 == 3 ? std::numeric_limits<float>::quiet_NaN()
+                                       : static_cast<float>(1.0 + (i * 37 % 11)));
+    }
+    std::vector<Eigen::Vector2d> points{Eigen::Vector2d::Zero()};
+    for (int i = 0; i < spec.beams; ++i) {
+      for (const double offset : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 0.5}) {
+        const double a = spec.angle_min + (i + offset) * spec.increment;
+        const double r = 1.0 + (i * 37 % 11) + (i % 3 - 1) * 0.2;
+        points.push_back(r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+    }
+    for (int i = 0; i < 20000; ++i) {
+      const double a = angle(rng);
+      points.push_back(range(rng) * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+    for (const Eigen::Vector2d& p : points) {
+      ASSERT_EQ(ClassifyInSensorFrame(view, p, 0.3), ClassifyWithStdAtan2(view, p, 0.3))
+          << "beams " << spec.beams << " from " << spec.angle_min << " point " << p.transpose();
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100000u);
 }
 
 TEST(Classify, NoReturnSaysNothing) {
