@@ -81,6 +81,7 @@ void KeyframeGraph::Resume(Session session, const Eigen::Matrix3d& start_cov) {
   first_of_run_ = keyframes_.size();
   path_offset_ = keyframes_.back().path_distance + loop_.min_path_distance;
   start_cov_ = start_cov;
+  ++pose_version_;
 }
 
 void KeyframeGraph::TieToSession(const Keyframe& kf, const Pose2& T_world) {
@@ -115,12 +116,16 @@ void KeyframeGraph::AddLoopClosure(const Edge& edge, const LoopClosure& closure)
 
 void KeyframeGraph::Reoptimize() {
   optimizer_.Optimize();
+  ++pose_version_;
   // The back end updates poses additively in the world frame: its marginal is world-frame.
   newest_cov_ = optimizer_.MarginalCovariance(keyframes_.back().id);
   search_cov_ = loop_.uncertainty_scale * newest_cov_;
 }
 
-void KeyframeGraph::Optimize(const OptimizerOptions& options) { optimizer_.Optimize(options); }
+void KeyframeGraph::Optimize(const OptimizerOptions& options) {
+  optimizer_.Optimize(options);
+  ++pose_version_;
+}
 
 PointCloud2 KeyframeGraph::Merge(std::size_t first, std::size_t last, const Pose2& T_frame_world,
                                  double radius, double voxel_size, bool with_moved) const {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -79,6 +80,9 @@ class KeyframeGraph {
   const Keyframe& operator[](std::size_t k) const { return keyframes_[k]; }
   std::size_t newest() const { return keyframes_.size() - 1; }
   Pose2 pose(std::size_t k) const { return optimizer_.pose(keyframes_[k].id); }
+  /// Changes whenever keyframes already made may have moved (an optimisation, a resume):
+  /// what was computed from their poses under another version is out of date.
+  std::uint64_t pose_version() const { return pose_version_; }
   /// The newest keyframe's world-frame covariance: propagated along the chain since the last
   /// re-optimisation, from the back end's marginal there.
   const Eigen::Matrix3d& newest_covariance() const { return newest_cov_; }
@@ -110,6 +114,7 @@ class KeyframeGraph {
   Eigen::Matrix3d newest_cov_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d search_cov_ = Eigen::Matrix3d::Zero();
   std::vector<LoopClosure> closures_;
+  std::uint64_t pose_version_ = 0;
   std::size_t first_of_run_ = 0;
   double path_offset_ = 0.0;  ///< m, added to this run's path distances
   Eigen::Matrix3d start_cov_ = Eigen::Matrix3d::Zero();

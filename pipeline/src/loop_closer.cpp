@@ -22,7 +22,7 @@ struct IcpStart {
   CorrelativeOptions window;
 };
 
-IcpStart FindIcpStart(const PointCloud2& points, const PointCloud2& submap, const Pose2& guess,
+IcpStart FindIcpStart(const PointCloud2& points, CandidateTarget& target, const Pose2& guess,
                       double sigma_xy, double sigma_theta, const LoopClosureOptions& lc) {
   IcpStart s;
   s.pose = guess;
@@ -36,8 +36,7 @@ IcpStart FindIcpStart(const PointCloud2& points, const PointCloud2& submap, cons
   co.min_score = lc.min_correlative_score;
   co.ambiguity_distance = lc.ambiguity_distance;
   co.ambiguity_ratio = lc.ambiguity_ratio;
-  const LikelihoodGrid grid = BuildLikelihoodGrid(submap, lc.grid);
-  const CorrelativeResult cr = MatchCorrelative(points, grid, guess, co);
+  const CorrelativeResult cr = MatchCorrelative(points, target.grid(), guess, co);
   s.found = cr.found;
   if (!cr.found) return s;
   s.pose = cr.T_target_source;
@@ -78,7 +77,9 @@ LoopCloser::LoopCloser(const PipelineConfig& config)
     : options_(config.loop_closure),
       icp_(config.loop_icp),
       match_noise_(config.match_noise),
-      voxel_size_(config.local_map.voxel_size) {}
+      voxel_size_(config.local_map.voxel_size),
+      submaps_(config.loop_closure, config.local_map.voxel_size,
+               2 * static_cast<std::size_t>(std::max(config.loop_closure.max_candidates, 1))) {}
 
 bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver* observer) {
   const LoopClosureOptions& lc = options_;
@@ -144,17 +145,16 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   const Pose2 T_cur = graph.pose(cur);
   const Pose2 guess = graph.pose(c).between(T_cur);
   const PointCloud2& points = graph[cur].points;
-  PointCloud2 submap = CandidateSubmap(graph, c, lc, voxel_size_);
+  CandidateTarget& target = submaps_.Get(graph, c);
   ++counts_.candidates;
-  const IcpStart start = FindIcpStart(points, submap, guess, sigma_xy, sigma_theta, lc);
+  const IcpStart start = FindIcpStart(points, target, guess, sigma_xy, sigma_theta, lc);
   Describe(start, cur, c, sigma_xy, sigma_theta, event);
   if (start.searched) counts_.linear_windows.push_back(static_cast<float>(event.linear_window));
   if (!start.found) {
     ++counts_.rejected_icp;
     return LoopVerdict::kRejectedCorrelative;
   }
-  const KdTree2 target(std::move(submap));
-  const IcpResult best = Align(points, target, start.pose, icp_);
+  const IcpResult best = Align(points, target.tree(), start.pose, icp_);
   DescribeMatch(best, guess, event);
   if (!UsableMatch(best) || best.inlier_ratio < lc.min_inlier_ratio || best.rmse > lc.max_rmse) {
     ++counts_.rejected_icp;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "keyframe_graph.h"
+#include "submap_cache.h"
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/pipeline/pipeline_observer.h"
 
@@ -64,6 +65,7 @@ class LoopCloser {
   IcpOptions icp_;
   MatchNoiseFloor match_noise_;
   double voxel_size_;
+  SubmapCache submaps_;
   LoopClosureCounts counts_;
 };
 

@@ -8,10 +8,7 @@
 #include "motion_model.h"
 
 namespace slam2d::pipeline {
-namespace {
 
-/// The keyframes of `center`'s submap: it and submap_half_width neighbours on each side, of
-/// the same run (a resumed session's keyframes and this run's are not neighbours).
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
                                                 const LoopClosureOptions& options) {
   const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
@@ -21,8 +18,6 @@ std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std:
   if (run > 0 && center < run) hi = std::min(hi, run - 1);
   return {lo, hi};
 }
-
-}  // namespace
 
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
                             const LoopClosureOptions& options, double voxel_size) {

@@ -15,6 +15,11 @@ inline bool UsableMatch(const IcpResult& r) {
   return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
 }
 
+/// The keyframes [first, last] of `center`'s submap: it and submap_half_width neighbours on
+/// each side, of the same run (a resumed session's keyframes and this run's are not neighbours).
+std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
+                                                const LoopClosureOptions& options);
+
 /// A loop-closure candidate's submap, in the candidate's frame: its keyframe and
 /// submap_half_width neighbours on each side, points within submap_radius, voxel-filtered.
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,

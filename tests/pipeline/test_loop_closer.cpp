@@ -9,6 +9,7 @@
 #include "loop_closer.h"
 #include "loop_match.h"
 #include "refiner.h"
+#include "submap_cache.h"
 #include "stage_world.h"
 
 namespace slam2d::pipeline {
@@ -120,6 +121,41 @@ TEST(LoopCloser, RejectsACandidateThatIsNotThePlace) {
   EXPECT_FALSE(closer.Search(graph, 0.0, nullptr));
   EXPECT_GT(closer.counts().candidates, 0u);
   EXPECT_TRUE(graph.closures().empty());
+}
+
+TEST(SubmapCache, KeepsATargetWhileItsKeyframesStayAndRebuildsItAfterTheyMove) {
+  const PipelineConfig config;
+  const std::vector<Pose2> truth = LoopPath();
+  KeyframeGraph graph = DriftedLoop(config, truth);
+  const LoopClosureOptions& lc = config.loop_closure;
+  const double voxel = config.local_map.voxel_size;
+  SubmapCache cache(lc, voxel, 2);
+  const auto same_points = [](const PointCloud2& a, const PointCloud2& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+  };
+  CandidateTarget& first = cache.Get(graph, 3);
+  ASSERT_TRUE(same_points(first.points(), CandidateSubmap(graph, 3, lc, voxel)));
+  const LikelihoodGrid& grid = first.grid();
+  const LikelihoodGrid want = BuildLikelihoodGrid(CandidateSubmap(graph, 3, lc, voxel), lc.grid);
+  EXPECT_EQ(grid.levels, want.levels);
+  EXPECT_EQ(grid.origin, want.origin);
+  // Asked again with nothing moved: the same target, its grid not built again.
+  EXPECT_EQ(&cache.Get(graph, 3), &first);
+  EXPECT_EQ(&cache.Get(graph, 3).grid(), &grid);
+  // Two more candidates push the least recently used one out of two slots.
+  cache.Get(graph, 9);
+  cache.Get(graph, 15);
+  CandidateTarget& again = cache.Get(graph, 3);
+  EXPECT_TRUE(same_points(again.points(), CandidateSubmap(graph, 3, lc, voxel)));
+  // A closure moves the keyframes: the target is merged again where they now are.
+  LoopCloser closer(config);
+  ASSERT_TRUE(closer.Search(graph, 0.0, nullptr));
+  const PointCloud2 before = again.points();
+  graph.Reoptimize();
+  CandidateTarget& moved = cache.Get(graph, 3);
+  const PointCloud2 now = CandidateSubmap(graph, 3, lc, voxel);
+  EXPECT_FALSE(same_points(before, now));  // the re-optimisation did move them
+  EXPECT_TRUE(same_points(moved.points(), now));
 }
 
 TEST(FreeSpaceConflict, FewPointsAtTheTruePoseManyAtAShiftedOne) {
