@@ -8,6 +8,8 @@
 #include <ostream>
 #include <string>
 
+#include "slam2d/core/error.h"
+
 namespace slam2d {
 
 const char* ToString(IcpStatus status) {
@@ -52,10 +54,25 @@ std::vector<Correspondence> FindCorrespondences(const PointCloud2& source, const
 }
 
 CorrespondenceSearch::CorrespondenceSearch(const PointCloud2& source, const KdTree2& target)
-    : source_(source), target_(target), cache_(source.size()) {}
+    : source_(&source), target_(&target), cache_(source.size()) {}
 
 bool CorrespondenceSearch::Serves(const PointCloud2& source, const KdTree2& target) const {
-  return &source_ == &source && &target_ == &target;
+  return source_ == &source && target_ == &target;
+}
+
+void CorrespondenceSearch::KeepOnly(const PointCloud2& kept, std::span<const std::uint8_t> dropped) {
+  if (dropped.size() != cache_.size()) {
+    throw Error("CorrespondenceSearch::KeepOnly: one flag per point of the old source");
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < cache_.size(); ++i) {
+    if (!dropped[i]) cache_[n++] = cache_[i];
+  }
+  if (n != kept.size()) {
+    throw Error("CorrespondenceSearch::KeepOnly: not as many kept points as unflagged ones");
+  }
+  cache_.resize(n);
+  source_ = &kept;
 }
 
 CorrespondenceSearch& CorrespondenceSearch::SharedOrOwn(CorrespondenceSearch* shared,
@@ -71,15 +88,15 @@ std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_sou
   const Eigen::Matrix2d R = T_target_source.rotation();
   const Eigen::Vector2d t = T_target_source.translation();
   std::vector<Correspondence> pairs;
-  pairs.reserve(source_.size());
-  const PointCloud2& targets = target_.points();
+  pairs.reserve(source_->size());
+  const PointCloud2& targets = target_->points();
   const double gate_sq = max_distance * max_distance;
   const auto distance_sq = [&](const Eigen::Vector2d& q, std::uint32_t j) {
     const Eigen::Vector2d diff = q - targets[j];
     return diff.x() * diff.x() + diff.y() * diff.y();
   };
-  for (std::size_t i = 0; i < source_.size(); ++i) {
-    const Eigen::Vector2d q = R * source_[i] + t;
+  for (std::size_t i = 0; i < source_->size(); ++i) {
+    const Eigen::Vector2d q = R * (*source_)[i] + t;
     Entry& e = cache_[i];
     // No target point but the kept ones lies closer than `limit` to q; a hair is taken off
     // for the rounding of the distances compared (NaN before the first search: no reuse).
@@ -97,7 +114,7 @@ std::vector<Correspondence> CorrespondenceSearch::Find(const Pose2& T_target_sou
     if (!known) {
       if (limit >= max_distance) continue;  // nothing within the gate
       std::array<Neighbor, kKept> hits;
-      const std::size_t n = target_.Knn(q, std::span<Neighbor>(hits), max_distance);
+      const std::size_t n = target_->Knn(q, std::span<Neighbor>(hits), max_distance);
       ++searches_;
       e.query = q;
       e.count = static_cast<std::uint32_t>(n);

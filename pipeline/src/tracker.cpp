@@ -62,14 +62,15 @@ Pose2 Tracker::Predict(const LaserScan& scan, bool& by_odometry) const {
 }
 
 IcpResult Tracker::TrackFrom(const PointCloud2& points, const Pose2& guess, bool by_odometry,
-                             LocalMap& map, double time, PipelineObserver* observer,
-                             MatchCounts& counts) const {
-  IcpResult r = TrackPoints(points, guess, map, time, observer, counts);
+                             LocalMap& map, CorrespondenceSearch& search, double time,
+                             PipelineObserver* observer, MatchCounts& counts) const {
+  IcpResult r = TrackPoints(points, guess, map, search, time, observer, counts);
   if (by_odometry) return r;
   // Without odometry a start or a stop (the robot's speed changing faster than it did) is
   // not foreseen: the scan is matched from standing still too, and the better match kept.
   MatchCounts still_counts;
-  const IcpResult still = TrackPoints(points, T_world_last_, map, time, nullptr, still_counts);
+  const IcpResult still =
+      TrackPoints(points, T_world_last_, map, search, time, nullptr, still_counts);
   // RMSEs of matches that stopped at different gates do not compare: a good match replaces
   // a poor one, and a converged one a match with fewer inliers by the margin.
   const bool r_good = UsableMatch(r) && r.rmse <= recovery_.max_rmse;
@@ -95,18 +96,22 @@ TrackedScan Tracker::Track(const LaserScan& scan, PointCloud2 points, bool enoug
   out.T_world = guess;
   if (enough) {
     MatchCounts counts;
-    IcpResult r = TrackFrom(points, guess, by_odometry, map, time, observer, counts);
+    // The scan's nearest neighbours in the local map, searched again only where they can
+    // change: shared by every match of this scan.
+    CorrespondenceSearch search(points, map.tree());
+    IcpResult r = TrackFrom(points, guess, by_odometry, map, search, time, observer, counts);
     // Moved points are told where a good match placed the scan: odometry's guess is too rough
     // for it on a turn, and a poor match can be as wrong.
     if (dynamic_.enabled && UsableMatch(r) && r.rmse <= recovery_.max_rmse) {
       auto split = SplitMovedPoints(points, r.T_target_source, map);
-      if (split && observer != nullptr) observer->OnMovedPoints(scan.timestamp, split->second);
-      if (split && split->first.size() >= icp_.min_points) {
-        counts_.moved_points += split->second.size();
-        points = std::move(split->first);
-        out.moved_points = std::move(split->second);
+      if (split && observer != nullptr) observer->OnMovedPoints(scan.timestamp, split->moved);
+      if (split && split->kept.size() >= icp_.min_points) {
+        counts_.moved_points += split->moved.size();
+        points = std::move(split->kept);
+        search.KeepOnly(points, split->flags);
+        out.moved_points = std::move(split->moved);
         counts = {};
-        r = TrackFrom(points, guess, by_odometry, map, time, observer, counts);
+        r = TrackFrom(points, guess, by_odometry, map, search, time, observer, counts);
       }
     }
     counts_.researched += counts.researched;
@@ -154,9 +159,8 @@ Pose2 Tracker::Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,
 }
 
 IcpResult Tracker::TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map,
-                               double time, PipelineObserver* observer, MatchCounts& counts) const {
-  // The scan's nearest neighbours in the local map, searched again only where they can change.
-  CorrespondenceSearch search(points, map.tree());
+                               CorrespondenceSearch& search, double time,
+                               PipelineObserver* observer, MatchCounts& counts) const {
   const IcpResult r = MatchOrSearch(points, guess, map, search, time, observer, counts);
   const double w = polish_.good_match_point_to_point_weight;
   if (w < 0.0 || r.status != IcpStatus::kConverged || r.rmse > recovery_.max_rmse) return r;
@@ -193,15 +197,17 @@ IcpResult Tracker::MatchOrSearch(const PointCloud2& points, const Pose2& guess, 
   return r;
 }
 
-std::optional<std::pair<PointCloud2, PointCloud2>> Tracker::SplitMovedPoints(
-    const PointCloud2& points, const Pose2& T_world, const LocalMap& map) const {
-  const std::vector<std::uint8_t> moved =
-      MovedPoints(points, T_world, map.views(), dynamic_.points);
-  if (std::find(moved.begin(), moved.end(), 1) == moved.end()) return std::nullopt;
-  std::pair<PointCloud2, PointCloud2> split;  // kept, moved
-  split.first.reserve(points.size());
+std::optional<Tracker::MovedSplit> Tracker::SplitMovedPoints(const PointCloud2& points,
+                                                             const Pose2& T_world,
+                                                             const LocalMap& map) const {
+  MovedSplit split;
+  split.flags = MovedPoints(points, T_world, map.views(), dynamic_.points);
+  if (std::find(split.flags.begin(), split.flags.end(), 1) == split.flags.end()) {
+    return std::nullopt;
+  }
+  split.kept.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    (moved[i] ? split.second : split.first).push_back(points[i]);
+    (split.flags[i] ? split.moved : split.kept).push_back(points[i]);
   }
   return split;
 }

@@ -69,22 +69,27 @@ class Tracker {
     std::size_t researched = 0, recovered = 0, polished_again = 0;
   };
   /// TrackPoints from `guess`; without odometry from the last pose too, the better kept.
+  /// `search` serves `points` against the local map.
   IcpResult TrackFrom(const PointCloud2& points, const Pose2& guess, bool by_odometry,
-                      LocalMap& map, double time, PipelineObserver* observer,
-                      MatchCounts& counts) const;
+                      LocalMap& map, CorrespondenceSearch& search, double time,
+                      PipelineObserver* observer, MatchCounts& counts) const;
   /// MatchOrSearch, then a good match polished again (TrackingPolishOptions).
-  IcpResult TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map, double time,
-                        PipelineObserver* observer, MatchCounts& counts) const;
+  IcpResult TrackPoints(const PointCloud2& points, const Pose2& guess, LocalMap& map,
+                        CorrespondenceSearch& search, double time, PipelineObserver* observer,
+                        MatchCounts& counts) const;
   /// ICP against the local map from `guess`, re-searched by the correlative matcher when
   /// poor (TrackingRecoveryOptions).
   IcpResult MatchOrSearch(const PointCloud2& points, const Pose2& guess, LocalMap& map,
                           CorrespondenceSearch& search, double time, PipelineObserver* observer,
                           MatchCounts& counts) const;
-  /// `points` split into those the local map's keyframes saw through and the rest (kept,
-  /// moved); nullopt when none were.
-  std::optional<std::pair<PointCloud2, PointCloud2>> SplitMovedPoints(const PointCloud2& points,
-                                                                      const Pose2& T_world,
-                                                                      const LocalMap& map) const;
+  /// `points` split into those the local map's keyframes saw through and the rest.
+  struct MovedSplit {
+    PointCloud2 kept, moved;
+    std::vector<std::uint8_t> flags;  ///< per point of `points`: 1 = moved
+  };
+  /// nullopt when no point moved.
+  std::optional<MovedSplit> SplitMovedPoints(const PointCloud2& points, const Pose2& T_world,
+                                             const LocalMap& map) const;
   /// The pose of a scan from its match (or the prediction `guess`), counted; `noise` is the
   /// prediction's.
   Pose2 Place(const IcpResult& r, const Pose2& guess, const Pose2& delta,

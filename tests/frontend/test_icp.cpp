@@ -7,6 +7,7 @@
 #include <random>
 
 #include "room_world.h"
+#include "slam2d/core/error.h"
 #include "slam2d/frontend/icp.h"
 #include "slam2d/frontend/preprocess.h"
 
@@ -141,6 +142,39 @@ TEST(IcpSteps, CachedSearchOnWallsEqualsBruteForceOverSmallMoves) {
     EXPECT_EQ(n, got.size()) << "step " << k;
   }
   EXPECT_LT(search.searches(), steps * source.size() / 3);
+}
+
+TEST(IcpSteps, CachedSearchKeepsWhatItFoundForTheKeptPoints) {
+  // A scan's search, then some of its points dropped (as moved points are): the pairs of the
+  // kept points are FindCorrespondences', and the kept points are not searched again.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  PointCloud2 target, source;
+  for (int i = 0; i < 400; ++i) target.emplace_back(u(rng), u(rng));
+  for (int i = 0; i < 120; ++i) source.emplace_back(u(rng), u(rng));
+  const KdTree2 tree(target);
+  CorrespondenceSearch search(source, tree);
+  const Pose2 T(0.05, -0.02, 0.01);
+  search.Find(T, 0.5);
+  const std::size_t searched = search.searches();
+  std::vector<std::uint8_t> dropped(source.size(), 0);
+  PointCloud2 kept;
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    dropped[i] = i % 3 == 1;
+    if (!dropped[i]) kept.push_back(source[i]);
+  }
+  EXPECT_THROW(search.KeepOnly(kept, std::vector<std::uint8_t>(5, 0)), Error);
+  search.KeepOnly(kept, dropped);
+  EXPECT_TRUE(search.Serves(kept, tree));
+  const auto expected = FindCorrespondences(kept, tree, T, 0.5);
+  const auto got = search.Find(T, 0.5);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].source, expected[i].source);
+    EXPECT_EQ(got[i].target, expected[i].target);
+    EXPECT_EQ(got[i].distance_sq, expected[i].distance_sq);
+  }
+  EXPECT_EQ(search.searches(), searched);  // all answered from what was found before
 }
 
 TEST(IcpSteps, EstimateNormalOfALineAndNoneForABlob) {

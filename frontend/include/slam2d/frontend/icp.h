@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -144,6 +145,9 @@ class CorrespondenceSearch {
   std::size_t searches() const { return searches_; }  ///< KD-tree queries made so far
   /// Whether this search is over `source` and `target` (the same objects).
   bool Serves(const PointCloud2& source, const KdTree2& target) const;
+  /// Serves `kept` from now on: the source points whose `dropped` flag is 0, in order (what
+  /// was found for them stays known). `dropped` has one flag per point of the old source.
+  void KeepOnly(const PointCloud2& kept, std::span<const std::uint8_t> dropped);
   /// `shared` when it serves `source` and `target`, else a fresh search made in `own`.
   static CorrespondenceSearch& SharedOrOwn(CorrespondenceSearch* shared,
                                            std::optional<CorrespondenceSearch>& own,
@@ -157,8 +161,8 @@ class CorrespondenceSearch {
     std::uint32_t count = 0;
     std::array<std::uint32_t, kKept> kept{};  ///< nearest first
   };
-  const PointCloud2& source_;
-  const KdTree2& target_;
+  const PointCloud2* source_;
+  const KdTree2* target_;
   std::vector<Entry> cache_;
   std::size_t searches_ = 0;
 };
