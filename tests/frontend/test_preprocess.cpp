@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "room_world.h"
 #include "slam2d/core/error.h"
@@ -43,6 +48,37 @@ TEST(VoxelDownsample, CentroidPerVoxelMatchesBruteForce) {
   std::sort(got.begin(), got.end(), Less);
   std::sort(expected.begin(), expected.end(), Less);
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_LT((got[i] - expected[i]).norm(), 1e-12);
+}
+
+TEST(VoxelDownsample, SameCentroidsInTheSameOrderAsAnOrderedMapAtEverySize) {
+  // The centroids, bit for bit and in (column, row) order, of an ordered map that sums each
+  // voxel's points in their input order: small sets, local-map-sized ones, and sets spread
+  // over kilometres (many voxels between the points).
+  std::mt19937 rng(12);
+  for (const auto& [count, extent] : std::vector<std::pair<int, double>>{
+           {40, 3.0}, {255, 3.0}, {256, 3.0}, {3000, 25.0}, {3000, 4000.0}, {20000, 60.0}}) {
+    std::uniform_real_distribution<double> u(-extent, extent);
+    PointCloud2 pts;
+    for (int k = 0; k < count; ++k) pts.emplace_back(u(rng) - 0.3 * extent, u(rng));
+    for (int k = 0; k < count / 10; ++k) pts.push_back(pts[static_cast<std::size_t>(k * 7)]);
+    std::map<std::pair<std::int64_t, std::int64_t>, std::pair<Eigen::Vector2d, int>> voxels;
+    for (const Eigen::Vector2d& p : pts) {
+      auto& [sum, n] = voxels[{static_cast<std::int64_t>(std::floor(p.x() * (1.0 / 0.05))),
+                               static_cast<std::int64_t>(std::floor(p.y() * (1.0 / 0.05)))}];
+      if (n == 0) sum = Eigen::Vector2d::Zero();
+      sum += p;
+      ++n;
+    }
+    const PointCloud2 got = VoxelDownsample(pts, 0.05);
+    ASSERT_EQ(got.size(), voxels.size()) << count << " points over " << extent << " m";
+    std::size_t i = 0;
+    for (const auto& [key, voxel] : voxels) {
+      const Eigen::Vector2d want = voxel.first / static_cast<double>(voxel.second);
+      ASSERT_EQ(got[i].x(), want.x()) << count << " points, voxel " << i;
+      ASSERT_EQ(got[i].y(), want.y()) << count << " points, voxel " << i;
+      ++i;
+    }
+  }
 }
 
 #ifdef SLAM2D_TEST_WITH_PCL
