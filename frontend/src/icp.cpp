@@ -60,7 +60,8 @@ bool CorrespondenceSearch::Serves(const PointCloud2& source, const KdTree2& targ
   return source_ == &source && target_ == &target;
 }
 
-void CorrespondenceSearch::KeepOnly(const PointCloud2& kept, std::span<const std::uint8_t> dropped) {
+void CorrespondenceSearch::KeepOnly(const PointCloud2& kept,
+                                    std::span<const std::uint8_t> dropped) {
   if (dropped.size() != cache_.size()) {
     throw Error("CorrespondenceSearch::KeepOnly: one flag per point of the old source");
   }

@@ -45,7 +45,8 @@ constexpr int kRadixBits = 11;
 void RadixSortByKey(std::vector<KeyedPoint>& keyed) {
   std::uint32_t i_min = UINT32_MAX, i_max = 0, j_min = UINT32_MAX, j_max = 0;
   for (const KeyedPoint& k : keyed) {
-    const auto i = static_cast<std::uint32_t>(k.first >> 32), j = static_cast<std::uint32_t>(k.first);
+    const auto i = static_cast<std::uint32_t>(k.first >> 32),
+               j = static_cast<std::uint32_t>(k.first);
     i_min = std::min(i_min, i);
     i_max = std::max(i_max, i);
     j_min = std::min(j_min, j);

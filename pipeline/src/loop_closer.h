@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "keyframe_graph.h"
-#include "submap_cache.h"
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/pipeline/pipeline_observer.h"
+#include "submap_cache.h"
 
 namespace slam2d::pipeline {
 

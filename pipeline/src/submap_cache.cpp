@@ -12,8 +12,7 @@ const LikelihoodGrid& CandidateTarget::grid() {
   return *grid_;
 }
 
-SubmapCache::SubmapCache(const LoopClosureOptions& options, double voxel_size,
-                         std::size_t capacity)
+SubmapCache::SubmapCache(const LoopClosureOptions& options, double voxel_size, std::size_t capacity)
     : options_(options), voxel_size_(voxel_size), capacity_(std::max<std::size_t>(capacity, 1)) {}
 
 CandidateTarget& SubmapCache::Get(const KeyframeGraph& graph, std::size_t center) {

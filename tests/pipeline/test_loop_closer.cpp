@@ -9,8 +9,8 @@
 #include "loop_closer.h"
 #include "loop_match.h"
 #include "refiner.h"
-#include "submap_cache.h"
 #include "stage_world.h"
+#include "submap_cache.h"
 
 namespace slam2d::pipeline {
 namespace {
