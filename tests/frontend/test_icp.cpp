@@ -63,14 +63,33 @@ TEST(IcpSteps, CorrespondencesEqualBruteForceWithinGate) {
   EXPECT_EQ(trimmed.size(), (pairs.size() + 1) / 2);
 }
 
+/// `n` points drawn uniformly from the 8 m square around the origin, x then y.
+PointCloud2 UniformCloud(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  PointCloud2 cloud;
+  for (int i = 0; i < n; ++i) {
+    const double x = u(rng);
+    cloud.emplace_back(x, u(rng));
+  }
+  return cloud;
+}
+
+/// The same pairs, in the same order, with the same distances.
+void ExpectSamePairs(const std::vector<Correspondence>& got,
+                     const std::vector<Correspondence>& expected) {
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].source, expected[i].source) << "pair " << i;
+    EXPECT_EQ(got[i].target, expected[i].target) << "pair " << i;
+    EXPECT_EQ(got[i].distance_sq, expected[i].distance_sq) << "pair " << i;
+  }
+}
+
 TEST(IcpSteps, CachedCorrespondenceSearchEqualsFindCorrespondences) {
   // A sequence of poses converging on the truth with a shrinking gate, as in Align, plus a
   // jump back out and a wider gate: the cached search must give exactly the same pairs.
   std::mt19937 rng(8);
-  std::uniform_real_distribution<double> u(-4.0, 4.0);
-  PointCloud2 target, source;
-  for (int i = 0; i < 300; ++i) target.emplace_back(u(rng), u(rng));
-  for (int i = 0; i < 200; ++i) source.emplace_back(u(rng), u(rng));
+  const PointCloud2 target = UniformCloud(rng, 300), source = UniformCloud(rng, 200);
   const KdTree2 tree(target);
   CorrespondenceSearch search(source, tree);
   std::vector<std::pair<Pose2, double>> steps;
@@ -82,14 +101,7 @@ TEST(IcpSteps, CachedCorrespondenceSearchEqualsFindCorrespondences) {
   steps.emplace_back(Pose2(0.3, 0.3, 0.1), 0.8);
   steps.emplace_back(Pose2(0.3001, 0.3, 0.1), 0.8);
   for (const auto& [T, gate] : steps) {
-    const auto expected = FindCorrespondences(source, tree, T, gate);
-    const auto got = search.Find(T, gate);
-    ASSERT_EQ(got.size(), expected.size()) << T << " gate " << gate;
-    for (std::size_t i = 0; i < got.size(); ++i) {
-      EXPECT_EQ(got[i].source, expected[i].source);
-      EXPECT_EQ(got[i].target, expected[i].target);
-      EXPECT_EQ(got[i].distance_sq, expected[i].distance_sq);
-    }
+    ExpectSamePairs(search.Find(T, gate), FindCorrespondences(source, tree, T, gate));
   }
   // The point of it: later iterations barely move the points, and most are not searched again.
   EXPECT_LT(search.searches(), steps.size() * source.size() / 2);
@@ -148,10 +160,7 @@ TEST(IcpSteps, CachedSearchKeepsWhatItFoundForTheKeptPoints) {
   // A scan's search, then some of its points dropped (as moved points are): the pairs of the
   // kept points are FindCorrespondences', and the kept points are not searched again.
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-4.0, 4.0);
-  PointCloud2 target, source;
-  for (int i = 0; i < 400; ++i) target.emplace_back(u(rng), u(rng));
-  for (int i = 0; i < 120; ++i) source.emplace_back(u(rng), u(rng));
+  const PointCloud2 target = UniformCloud(rng, 400), source = UniformCloud(rng, 120);
   const KdTree2 tree(target);
   CorrespondenceSearch search(source, tree);
   const Pose2 T(0.05, -0.02, 0.01);
@@ -166,14 +175,7 @@ TEST(IcpSteps, CachedSearchKeepsWhatItFoundForTheKeptPoints) {
   EXPECT_THROW(search.KeepOnly(kept, std::vector<std::uint8_t>(5, 0)), Error);
   search.KeepOnly(kept, dropped);
   EXPECT_TRUE(search.Serves(kept, tree));
-  const auto expected = FindCorrespondences(kept, tree, T, 0.5);
-  const auto got = search.Find(T, 0.5);
-  ASSERT_EQ(got.size(), expected.size());
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    EXPECT_EQ(got[i].source, expected[i].source);
-    EXPECT_EQ(got[i].target, expected[i].target);
-    EXPECT_EQ(got[i].distance_sq, expected[i].distance_sq);
-  }
+  ExpectSamePairs(search.Find(T, 0.5), FindCorrespondences(kept, tree, T, 0.5));
   EXPECT_EQ(search.searches(), searched);  // all answered from what was found before
 }
 
