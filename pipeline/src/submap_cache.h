@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The online loop search's candidate submaps, kept between keyframes: consecutive keyframes
-// search largely the same candidates (about 40 % of the searches on Intel and ACES).
+// search largely the same candidates (35-40 % of the candidates repeat on Intel and ACES).
 #pragma once
 
 #include <cstdint>
