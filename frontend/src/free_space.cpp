@@ -30,26 +30,19 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
 /// The bearing's position among the beams: 0 at the first beam, 1 at the second, in the
-/// direction the beams go, from a bearing turned into [0, 2 pi) from the first beam (a
+/// direction the beams go, from the bearing turned into [0, 2 pi) from the first beam (a
 /// scanner's beams may start anywhere, 0 to 2 pi or -pi/2 to pi/2, and run either way).
-struct BeamPosition {
-  double from_first = 0.0;  ///< rad, in [0, 2 pi)
-  double index = 0.0;
-};
-
-BeamPosition PositionOf(double bearing, const RangeView& view) {
-  BeamPosition b;
-  b.from_first = bearing - view.angle_min;
-  if (view.angle_increment < 0.0) b.from_first = -b.from_first;
-  b.from_first -= kTwoPi * std::floor(b.from_first / kTwoPi);
-  b.index = b.from_first / std::abs(view.angle_increment);
-  return b;
+double PositionOf(double bearing, const RangeView& view) {
+  double from_first = bearing - view.angle_min;
+  if (view.angle_increment < 0.0) from_first = -from_first;
+  from_first -= kTwoPi * std::floor(from_first / kTwoPi);
+  return from_first / std::abs(view.angle_increment);
 }
 
-/// The beam position of p, as std::atan2's bearing gives it: FastAtan2's when no beam and no
-/// turn of the circle lies within its error of it (the integer part is then the same), else
-/// std::atan2's. The fast value is turned into [0, 2 pi) by adding or taking off turns, which
-/// rounds differently from PositionOf's floor by far less than that error.
+/// PositionOf p's std::atan2 bearing. FastAtan2's bearing gives the same integer part unless a
+/// beam or a turn of the circle lies within its error of it: only then is std::atan2 asked.
+/// The fast bearing is turned into [0, 2 pi) by adding or taking off turns, which rounds
+/// differently from PositionOf's floor by far less than that error.
 double BeamIndex(const RangeView& view, const Eigen::Vector2d& p) {
   double from_first = FastAtan2(p.y(), p.x()) - view.angle_min;
   if (view.angle_increment < 0.0) from_first = -from_first;
@@ -59,15 +52,15 @@ double BeamIndex(const RangeView& view, const Eigen::Vector2d& p) {
     if (from_first >= kTwoPi) from_first -= kTwoPi;
   }
   const double doubt_angle = 2.0 * kFastAtan2MaxError + 1e-12;
-  if (from_first > doubt_angle && from_first < kTwoPi - doubt_angle) {  // false for NaN
-    const double step = std::abs(view.angle_increment);
-    const double index = from_first / step;
-    if (!(index < 1e9)) return PositionOf(std::atan2(p.y(), p.x()), view).index;
+  const double step = std::abs(view.angle_increment);
+  const double index = from_first / step;
+  // False for NaN, and for indices too large to truncate (far beyond any scan's beams).
+  if (from_first > doubt_angle && from_first < kTwoPi - doubt_angle && index < 1e9) {
     const double frac = index - static_cast<double>(static_cast<std::int64_t>(index));
     const double doubt = doubt_angle / step;
     if (frac > doubt && frac < 1.0 - doubt) return index;
   }
-  return PositionOf(std::atan2(p.y(), p.x()), view).index;
+  return PositionOf(std::atan2(p.y(), p.x()), view);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "slam2d/frontend/preprocess.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -54,8 +55,7 @@ void RadixSortByKey(std::vector<KeyedPoint>& keyed) {
   }
   const std::uint64_t span_j = std::uint64_t{j_max} - j_min + 1;
   const std::uint64_t cells = (std::uint64_t{i_max} - i_min + 1) * span_j;  // <= 2^64 / 4
-  int bits = 1;
-  while (bits < 62 && (std::uint64_t{1} << bits) < cells) ++bits;
+  const int bits = std::max(1, static_cast<int>(std::bit_width(cells - 1)));
   std::vector<std::uint64_t> packed(keyed.size()), packed_tmp(keyed.size());
   for (std::size_t n = 0; n < keyed.size(); ++n) {
     const auto i = static_cast<std::uint32_t>(keyed[n].first >> 32),
