@@ -13,6 +13,7 @@ slam2d_add_library(pipeline
   src/refiner.cpp
   src/session_merge.cpp
   src/slam_pipeline.cpp
+  src/search_region.cpp
   src/submap_cache.cpp
   src/tracker.cpp
 )

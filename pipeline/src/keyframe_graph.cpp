@@ -50,9 +50,9 @@ void KeyframeGraph::Add(KeyframeInput input) {
     e.kind = matched ? EdgeKind::kScanMatch : EdgeKind::kOdometry;
     optimizer_.AddEdge(e);
     kf.edge_cov = SafeInverse(e.information);
+    kf.search_edge_cov = kf.edge_cov + DriftCovariance(e.measurement, loop_);
     newest_cov_ = PropagateCovariance(newest_cov_, T_prev, e.measurement, kf.edge_cov);
-    search_cov_ = PropagateCovariance(search_cov_, T_prev, e.measurement,
-                                      kf.edge_cov + DriftCovariance(e.measurement, loop_));
+    search_cov_ = PropagateCovariance(search_cov_, T_prev, e.measurement, kf.search_edge_cov);
   }
   keyframes_.push_back(std::move(kf));
 }
@@ -73,6 +73,12 @@ void KeyframeGraph::Resume(Session session, const Eigen::Matrix3d& start_cov) {
     kf.view = std::move(s.view);
     kf.path_distance = s.path_distance;
     kf.edge_cov = s.edge_cov;
+    // A session keyframe without a chain edge into it (the first of each of its runs) has
+    // none; the drift model's part from the poses (the edge's measurement is not stored).
+    if (!keyframes_.empty() && !s.edge_cov.isZero()) {
+      const Pose2 delta = optimizer_.pose(keyframes_.back().id).between(s.pose);
+      kf.search_edge_cov = s.edge_cov + DriftCovariance(delta, loop_);
+    }
     optimizer_.AddNode(kf.id, s.pose, s.timestamp);
     keyframes_.push_back(std::move(kf));
   }
@@ -102,6 +108,7 @@ void KeyframeGraph::TieToSession(const Keyframe& kf, const Pose2& T_world) {
   e.information = 0.5 * (e.information + e.information.transpose());
   e.kind = EdgeKind::kLoopClosure;
   optimizer_.AddEdge(e);
+  links_.push_back({nearest, keyframes_.size(), start_cov_});
   // The search starts from the localisation's uncertainty, in the world frame.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   R.topLeftCorner<2, 2>() = T_world.rotation();
@@ -112,6 +119,13 @@ void KeyframeGraph::TieToSession(const Keyframe& kf, const Pose2& T_world) {
 void KeyframeGraph::AddLoopClosure(const Edge& edge, const LoopClosure& closure) {
   optimizer_.AddEdge(edge);
   closures_.push_back(closure);
+  links_.push_back({static_cast<std::size_t>(edge.from.value),
+                    static_cast<std::size_t>(edge.to.value), SafeInverse(edge.information)});
+}
+
+ChainView KeyframeGraph::chain_view() const {
+  return {[this](std::size_t k) { return pose(k); },
+          [this](std::size_t k) { return keyframes_[k].search_edge_cov; }};
 }
 
 void KeyframeGraph::Reoptimize() {

@@ -15,6 +15,7 @@
 #include "slam2d/frontend/point_cloud.h"
 #include "slam2d/pipeline/pipeline_config.h"
 #include "slam2d/pipeline/slam_pipeline.h"
+#include "search_region.h"
 
 namespace slam2d::pipeline {
 
@@ -30,6 +31,10 @@ struct Keyframe {
   double path_distance = 0.0;  ///< m travelled up to this keyframe
   /// Covariance of the chain edge into this keyframe (its frame; zero for the first).
   Eigen::Matrix3d edge_cov = Eigen::Matrix3d::Zero();
+  /// What that edge adds to the loop search's region: edge_cov plus the drift model's
+  /// (DriftCovariance); huge where no chain edge leads in (a run's first keyframe).
+  Eigen::Matrix3d search_edge_cov = kNoChainEdge;
+  static inline const Eigen::Matrix3d kNoChainEdge = Eigen::Matrix3d::Identity() * 1e12;
 };
 
 /// What a new keyframe is made of (KeyframeGraph::Add).
@@ -93,6 +98,11 @@ class KeyframeGraph {
   const Eigen::Matrix3d& search_covariance() const { return search_cov_; }
   const PoseGraph& graph() const { return optimizer_.graph(); }
   const std::vector<LoopClosure>& closures() const { return closures_; }
+  /// This run's edges besides the chain (its loop closures, a resumed run's tie), in the
+  /// order added: what the loop search's regions may be bounded along (PathRegions).
+  const std::vector<GraphLink>& links() const { return links_; }
+  /// The keyframes' poses and search_edge_cov, for PathRegions.
+  ChainView chain_view() const;
 
   /// The points of keyframes [first, last] in the frame `T_frame_world`, those within
   /// `radius` of that frame's origin, voxel-filtered (`voxel_size` > 0); with_moved adds their
@@ -114,6 +124,7 @@ class KeyframeGraph {
   Eigen::Matrix3d newest_cov_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d search_cov_ = Eigen::Matrix3d::Zero();
   std::vector<LoopClosure> closures_;
+  std::vector<GraphLink> links_;
   std::uint64_t pose_version_ = 0;
   std::size_t first_of_run_ = 0;
   double path_offset_ = 0.0;  ///< m, added to this run's path distances

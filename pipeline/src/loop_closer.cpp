@@ -84,16 +84,26 @@ LoopCloser::LoopCloser(const PipelineConfig& config)
 bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver* observer) {
   const LoopClosureOptions& lc = options_;
   if (!lc.enabled || graph.size() < 2) return false;
+  // The region around the newest keyframe, and with path_regions within it each keyframe's
+  // own: smaller where a path of the graph ties the two more closely (PathRegions).
   const Eigen::Matrix3d& region = graph.search_covariance();
-  const double sigma = ScaledPositionSigma(region, 1.0);
-  const double sigma_theta = std::sqrt(std::max(0.0, region(2, 2)));
-  const double radius = std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
-  const std::vector<std::size_t> chosen = Candidates(graph, radius);
-  if (!chosen.empty()) counts_.radii.push_back(static_cast<float>(radius));
+  if (lc.path_regions) regions_.Compute(graph.newest(), graph.chain_view(), graph.links(), region);
+  const auto reach = [&](double sigma) {
+    return std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
+  };
+  const double radius = reach(ScaledPositionSigma(region, 1.0));
+  const std::vector<std::size_t> chosen = Candidates(graph, radius, [&](std::size_t k) {
+    return lc.path_regions ? reach(regions_.SigmaOf(k)) : radius;
+  });
+  if (!lc.path_regions && !chosen.empty()) counts_.radii.push_back(static_cast<float>(radius));
   const std::vector<Eigen::Matrix3d> gate_covs = GateCovariances(graph, chosen);
   bool accepted = false;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     if (gate_covs[i] != graph.newest_covariance()) ++counts_.chain_gated;
+    const Eigen::Matrix3d& own = lc.path_regions ? regions_.Of(chosen[i]) : region;
+    const double sigma = ScaledPositionSigma(own, 1.0);
+    const double sigma_theta = std::sqrt(std::max(0.0, own(2, 2)));
+    if (lc.path_regions) counts_.radii.push_back(static_cast<float>(reach(sigma)));
     LoopCandidateEvent event;
     event.time = graph[graph.newest()].timestamp - log_start;
     event.candidate_time = graph[chosen[i]].timestamp - log_start;
@@ -104,13 +114,15 @@ bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver
   return accepted;
 }
 
-std::vector<std::size_t> LoopCloser::Candidates(const KeyframeGraph& graph, double radius) const {
+std::vector<std::size_t> LoopCloser::Candidates(
+    const KeyframeGraph& graph, double radius,
+    const std::function<double(std::size_t)>& reach) const {
   const LoopClosureOptions& lc = options_;
   const std::size_t cur = graph.newest();
   // One candidate per earlier traversal of this place, nearest first, skipping traversals a
   // closure tied to the graph within the last few keyframes.
   const std::size_t gap = TraversalGap(lc);
-  const auto runs = NearestPerTraversal(graph, cur, radius, lc);
+  const auto runs = NearestPerTraversal(graph, cur, radius, reach, lc);
   const std::vector<LoopClosure>& closures = graph.closures();
   std::vector<std::size_t> chosen;
   for (const auto& [d, k] : runs) {

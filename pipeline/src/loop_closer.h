@@ -3,11 +3,13 @@
 // search and ICP against its submap, checked against the graph, added as an edge.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "keyframe_graph.h"
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/pipeline/pipeline_observer.h"
+#include "search_region.h"
 #include "submap_cache.h"
 
 namespace slam2d::pipeline {
@@ -22,7 +24,8 @@ struct LoopClosureCounts {
   /// Accepted closures whose candidate lay farther than 8 m from the estimate or whose
   /// correction exceeded 3 m: out of reach of a fixed 8 m radius and 3 m window.
   std::size_t beyond_fixed_caps = 0;
-  std::vector<float> radii;           ///< m, the candidate radius of each search with candidates
+  /// m, the search radius of each search with candidates (path_regions: of each candidate)
+  std::vector<float> radii;
   std::vector<float> linear_windows;  ///< m, the correlative window of each candidate searched
 };
 
@@ -39,8 +42,10 @@ class LoopCloser {
 
  private:
   /// The earlier keyframes to verify against the newest: the nearest of each earlier traversal
-  /// within `radius`, at most max_candidates, skipping traversals a recent closure tied.
-  std::vector<std::size_t> Candidates(const KeyframeGraph& graph, double radius) const;
+  /// within `radius` and its own `reach(k)`, at most max_candidates, skipping traversals a
+  /// recent closure tied.
+  std::vector<std::size_t> Candidates(const KeyframeGraph& graph, double radius,
+                                      const std::function<double(std::size_t)>& reach) const;
   /// The uncertainty each candidate is gated with: the newest keyframe's marginal, or where
   /// smaller (loop_closure.chain_gate) the covariance accumulated along the keyframe chain.
   std::vector<Eigen::Matrix3d> GateCovariances(const KeyframeGraph& graph,
@@ -66,6 +71,7 @@ class LoopCloser {
   MatchNoiseFloor match_noise_;
   double voxel_size_;
   SubmapCache submaps_;
+  PathRegions regions_;
   LoopClosureCounts counts_;
 };
 

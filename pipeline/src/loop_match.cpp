@@ -28,11 +28,17 @@ PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
 std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
     std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
     double radius) {
+  return NearestOfEachRun(count, gap, distance, radius, [radius](std::size_t) { return radius; });
+}
+
+std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
+    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
+    double radius, const std::function<double(std::size_t)>& reach) {
   std::vector<std::pair<double, std::size_t>> runs;
   std::size_t last = SIZE_MAX;
   for (std::size_t k = 0; k < count; ++k) {
     const double d = distance(k);
-    if (d > radius) continue;
+    if (d > radius || d > reach(k)) continue;
     if (last == SIZE_MAX || k - last > gap) {
       runs.emplace_back(d, k);
     } else if (d < runs.back().first) {
@@ -47,6 +53,12 @@ std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
 std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
                                                                 std::size_t cur, double radius,
                                                                 const LoopClosureOptions& options) {
+  return NearestPerTraversal(graph, cur, radius, [radius](std::size_t) { return radius; }, options);
+}
+
+std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
+    const KeyframeGraph& graph, std::size_t cur, double radius,
+    const std::function<double(std::size_t)>& reach, const LoopClosureOptions& options) {
   // The keyframes at least min_path_distance back along the path: those before `end`.
   std::size_t end = 0;
   while (end < cur &&
@@ -56,7 +68,7 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGr
   const Eigen::Vector2d t_cur = graph.pose(cur).translation();
   return NearestOfEachRun(
       end, TraversalGap(options),
-      [&](std::size_t k) { return (graph.pose(k).translation() - t_cur).norm(); }, radius);
+      [&](std::size_t k) { return (graph.pose(k).translation() - t_cur).norm(); }, radius, reach);
 }
 
 namespace {

@@ -36,6 +36,10 @@ inline std::size_t TraversalGap(const LoopClosureOptions& options) {
 std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
     std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
     double radius);
+/// The same with each place's own radius, `reach(k)` (asked only where distance(k) <= radius).
+std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
+    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
+    double radius, const std::function<double(std::size_t)>& reach);
 
 /// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur` and at least
 /// min_path_distance back along the path, as (distance, keyframe), nearest first (a traversal:
@@ -43,6 +47,11 @@ std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
 std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
                                                                 std::size_t cur, double radius,
                                                                 const LoopClosureOptions& options);
+/// The same with each keyframe's own radius, `reach(k)` (asked only where its distance is
+/// within `radius`).
+std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
+    const KeyframeGraph& graph, std::size_t cur, double radius,
+    const std::function<double(std::size_t)>& reach, const LoopClosureOptions& options);
 
 /// What free space says of a closure: the larger of the fractions of keyframe `to`'s points,
 /// placed by `T_from_to` in `from`'s frame, that `from` and its submap neighbours saw through

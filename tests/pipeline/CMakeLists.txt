@@ -4,6 +4,7 @@ slam2d_add_tests(slam2d_pipeline_tests
   test_keyframe_graph.cpp
   test_loop_closer.cpp
   test_motion_model.cpp
+  test_search_region.cpp
   test_pipeline_sim.cpp
   test_pipeline_degraded.cpp
   test_tracker.cpp

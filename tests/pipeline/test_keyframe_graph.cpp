@@ -57,6 +57,37 @@ TEST(KeyframeGraph, ChainEdgesAddMatchAndOdometryInformation) {
   EXPECT_TRUE(g.pose(1).isApprox(p1, 1e-12));
 }
 
+TEST(KeyframeGraph, ChainEdgesAndLoopClosuresAreWhatTheSearchRegionsSumAlong) {
+  const PipelineConfig config;
+  KeyframeGraph g(config);
+  const Pose2 p0(1.0, 2.0, 0.3), p1(1.5, 2.2, 0.4), p2(1.9, 2.9, 0.1);
+  g.Add(Input(0, p0, std::nullopt));
+  g.Add(Input(3, p1, SomeInformation(1e4)));
+  g.Add(Input(7, p2, SomeInformation(1e3)));
+  // The first keyframe has no chain edge into it; the others add their edge's covariance and
+  // the drift model's, from the edge's measurement.
+  EXPECT_EQ(g[0].search_edge_cov, Keyframe::kNoChainEdge);
+  for (std::size_t k = 1; k < 3; ++k) {
+    const Eigen::Matrix3d want =
+        g[k].edge_cov + DriftCovariance(g.pose(k - 1).between(g.pose(k)), config.loop_closure);
+    EXPECT_TRUE(g[k].search_edge_cov.isApprox(want, 1e-12)) << k;
+    EXPECT_TRUE(g.chain_view().edge_cov(k).isApprox(want, 1e-12));
+    EXPECT_TRUE(g.chain_view().pose(k).isApprox(g.pose(k), 1e-15));
+  }
+  EXPECT_TRUE(g.links().empty());
+  Edge closure;
+  closure.from = g[0].id;
+  closure.to = g[2].id;
+  closure.measurement = p0.between(p2);
+  closure.information = SomeInformation(50.0);
+  closure.kind = EdgeKind::kLoopClosure;
+  g.AddLoopClosure(closure, {closure.from, closure.to, 1.0, 0.01, 0.0});
+  ASSERT_EQ(g.links().size(), 1u);
+  EXPECT_EQ(g.links()[0].from, 0u);
+  EXPECT_EQ(g.links()[0].to, 2u);
+  EXPECT_TRUE((g.links()[0].cov * closure.information).isIdentity(1e-9));
+}
+
 TEST(KeyframeGraph, PropagatedCovarianceIsTheBackEndsMarginalOnAChain) {
   // On a chain whose measurements agree with the poses, the back end's marginal of the newest
   // keyframe (a sparse Cholesky inverse) and the covariance propagated edge by edge are the

@@ -98,6 +98,7 @@ struct LoopClosureOptions {
   double uncertainty_scale = 4.0;
   bool accept_degenerate = true;
   bool chain_gate = true;
+  bool path_regions = false;
   double sigma_scale = 3.0;
   /// The search region's drift model (a sigma per chain edge; the table says how it is used).
   double drift_translation_floor = 0.002;  ///< m per keyframe

@@ -41,7 +41,8 @@ struct PipelineStats {
   std::size_t refined_rejected_free_space = 0;
   std::size_t loop_chain_gated = 0;
   std::size_t loop_beyond_fixed_caps = 0;  ///< out of reach of a fixed 8 m radius, 3 m window
-  std::vector<float> loop_search_radii;    ///< m, of each keyframe's search with candidates
+  /// m, of each keyframe's search with candidates (loop_closure.path_regions: of each candidate)
+  std::vector<float> loop_search_radii;
   std::vector<float> loop_linear_windows;  ///< m, of each correlative search of a candidate
   std::size_t refined_closures = 0;
   std::size_t refined_degenerate_partial = 0;
