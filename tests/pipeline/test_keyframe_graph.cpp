@@ -31,13 +31,20 @@ Eigen::Matrix3d SomeInformation(double scale) {
   return scale * a * a.transpose();
 }
 
+/// Keyframes at p0, p1, p2: the second placed by a match, the third by a match of `third`'s
+/// information or, without, by odometry alone.
+void AddThree(KeyframeGraph& g, const Pose2& p0, const Pose2& p1, const Pose2& p2,
+              std::optional<Eigen::Matrix3d> third) {
+  g.Add(Input(0, p0, std::nullopt));
+  g.Add(Input(3, p1, SomeInformation(1e4)));
+  g.Add(Input(7, p2, third));
+}
+
 TEST(KeyframeGraph, ChainEdgesAddMatchAndOdometryInformation) {
   const PipelineConfig config;
   KeyframeGraph g(config);
   const Pose2 p0(1.0, 2.0, 0.3), p1(1.5, 2.2, 0.4), p2(1.9, 2.9, 0.1);
-  g.Add(Input(0, p0, std::nullopt));
-  g.Add(Input(3, p1, SomeInformation(1e4)));
-  g.Add(Input(7, p2, std::nullopt));
+  AddThree(g, p0, p1, p2, std::nullopt);
   ASSERT_EQ(g.size(), 3u);
   ASSERT_EQ(g.graph().edges().size(), 2u);
   const Edge& matched = g.graph().edges()[0];
@@ -61,9 +68,7 @@ TEST(KeyframeGraph, ChainEdgesAndLoopClosuresAreWhatTheSearchRegionsSumAlong) {
   const PipelineConfig config;
   KeyframeGraph g(config);
   const Pose2 p0(1.0, 2.0, 0.3), p1(1.5, 2.2, 0.4), p2(1.9, 2.9, 0.1);
-  g.Add(Input(0, p0, std::nullopt));
-  g.Add(Input(3, p1, SomeInformation(1e4)));
-  g.Add(Input(7, p2, SomeInformation(1e3)));
+  AddThree(g, p0, p1, p2, SomeInformation(1e3));
   // The first keyframe has no chain edge into it; the others add their edge's covariance and
   // the drift model's, from the edge's measurement.
   EXPECT_EQ(g[0].search_edge_cov, Keyframe::kNoChainEdge);
