@@ -49,11 +49,10 @@ void AddSearchRows(ParameterRows& rows) {
      "the current keyframe (an upper bound on their relative uncertainty) where that is smaller "
      "than the current pose's marginal; the search radius and window keep the marginal"},
     {"loop_closure", "path_regions", At<kLc, &Lc::path_regions>, "",
-     "give each candidate its own search radius and window: the current keyframe's covariance "
-     "relative to it along the graph's paths (the chain, or the chain back to a recent loop "
-     "closure and on from its other end, with the drift model) where smaller than the region "
-     "above; 2x faster on large buildings, but off: it admits more look-alike closures there "
-     "(bench/RESULTS.md, section 5b)"},
+     "give each candidate its own search radius and window where smaller than the region "
+     "above: the current keyframe's covariance relative to it along the graph's least "
+     "uncertain path (chain edges with the drift model, and loop closures); faster on large "
+     "buildings, but off: there it admits look-alike closures (bench/RESULTS.md, section 5b)"},
     {"loop_closure", "sigma_scale", At<kLc, &Lc::sigma_scale>, "",
      "the search radius grows by this many position stds (see base_radius)", 0, 100},
     {"loop_closure", "max_radius", At<kLc, &Lc::max_radius>, "m",

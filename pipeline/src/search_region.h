@@ -29,17 +29,18 @@ struct ChainView {
 };
 
 /// For the newest keyframe `cur`, the covariance of its pose with keyframe k held fixed, summed
-/// (ChainStepCovariance, world frame) along a path of the graph from k to `cur`: the chain
-/// between them, or the chain back from `cur` to a link's `to`, the link, and the chain between
-/// its `from` and k. Any path bounds the uncertainty the whole graph leaves (every other edge
-/// only shrinks it), so the smallest of them (by largest position sigma) is the region: a
-/// place the graph closed a moment ago is a few centimetres away, not the back end's marginal
-/// relative to the map's origin. Links are tried newest first, and each walk along the chain
-/// stops where its sigma reaches `bound`'s or a region already found is smaller, so the work
-/// is bounded by the keyframes within reach. Regions no smaller than `bound` are not kept.
+/// (ChainStepCovariance, world frame) along a path of the graph from k to `cur` over chain
+/// edges and links. Any path bounds the uncertainty the whole graph leaves (every other edge
+/// only shrinks it), so the smallest found is the region: a place the graph closed a moment ago
+/// is a few centimetres away, and a traversal tied to it by older closures little more, not
+/// the back end's marginal relative to the map's origin. The paths are those of least position
+/// variance (the trace, which adds up along a path: Dijkstra from `cur`); the search stops
+/// where a path's largest position sigma reaches `bound`'s, so it costs what lies within reach.
+/// Regions no smaller than `bound` are not kept.
 class PathRegions {
  public:
-  /// Recomputes the regions for `cur` (keyframes 0 .. cur; links with from, to <= cur).
+  /// Recomputes the regions for `cur` (keyframes 0 .. cur). `links` only grows between calls
+  /// (the graph's, in the order added); those with an end beyond `cur` are not used.
   void Compute(std::size_t cur, const ChainView& chain, const std::vector<GraphLink>& links,
                const Eigen::Matrix3d& bound);
   /// Keyframe k's region: the smallest path's, or `bound` where none is smaller.
@@ -48,17 +49,19 @@ class PathRegions {
   double SigmaOf(std::size_t k) const;
 
  private:
-  /// Records `cov` (position sigma `sigma`) as k's region where it is smaller than what k has.
-  bool Offer(std::size_t k, const Eigen::Matrix3d& cov, double sigma);
   bool Has(std::size_t k) const { return k < stamp_.size() && stamp_[k] == epoch_; }
+  /// Makes room for keyframes 0 .. cur and indexes the links added since the last call.
+  void Grow(std::size_t cur, const std::vector<GraphLink>& links);
 
   Eigen::Matrix3d bound_ = Eigen::Matrix3d::Zero();
   double bound_sigma_ = 0.0;
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint32_t> stamp_;  ///< == epoch_: region_[k] holds this computation's
+  std::vector<std::uint32_t> stamp_;  ///< == epoch_: region_[k] is this computation's
+  std::vector<std::uint8_t> done_;    ///< region_[k] is final (popped)
   std::vector<Eigen::Matrix3d> region_;
-  std::vector<double> sigma_;
-  std::vector<Eigen::Matrix3d> back_;  ///< back_[i]: cur's covariance with keyframe cur - i fixed
+  std::vector<double> trace_, sigma_;
+  std::vector<std::vector<std::uint32_t>> links_at_;  ///< indices into links, by keyframe
+  std::size_t links_seen_ = 0;
 };
 
 }  // namespace slam2d::pipeline

@@ -131,13 +131,23 @@ TEST(PathRegions, NoRegionExceedsTheBoundAndWithoutLinksTheChainIsTheRegion) {
   }
   EXPECT_GT(chained, 0);
   EXPECT_GT(bounded, 0);
-  // A link whose `to` the chain back does not reach within the bound is not used.
+  // A link to a keyframe out of the chain's reach brings it in, at what the link adds to its
+  // other end's region; a second link on from it, the keyframe at its other end.
   std::size_t unreached = c.last() - 1;
   while (regions.Of(unreached) != bound) --unreached;
-  const Eigen::Matrix3d before = regions.Of(c.last() - 1);
-  regions.Compute(c.last(), c.view(), {GraphLink{c.last() - 1, unreached, Eigen::Matrix3d::Zero()}},
+  const std::size_t near = c.last() - 1, far = unreached / 2;
+  const Eigen::Matrix3d link_cov = Eigen::Vector3d(1e-6, 2e-6, 1e-8).asDiagonal();
+  regions.Compute(c.last(), c.view(), {{near, unreached, link_cov}, {unreached, far, link_cov}},
                   bound);
-  EXPECT_EQ(regions.Of(c.last() - 1), before);
+  const Pose2& T_last = c.poses[c.last()];
+  const Eigen::Matrix3d one =
+      regions.Of(near) + ChainStepCovariance(c.poses[unreached], T_last, link_cov);
+  EXPECT_LT((regions.Of(unreached) - one).cwiseAbs().maxCoeff(), 1e-15);
+  const Eigen::Matrix3d two = one + ChainStepCovariance(c.poses[far], T_last, link_cov);
+  EXPECT_LT((regions.Of(far) - two).cwiseAbs().maxCoeff(), 1e-15);
+  // And the chain on from there, a little larger at each step.
+  EXPECT_GT(regions.SigmaOf(far - 1), regions.SigmaOf(far));
+  EXPECT_LT(regions.SigmaOf(far - 1), 0.1);
 }
 
 TEST(PathRegions, TheChainIsNotCrossedWhereNoEdgeLeadsIn) {
