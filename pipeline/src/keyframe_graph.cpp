@@ -123,6 +123,17 @@ void KeyframeGraph::AddLoopClosure(const Edge& edge, const LoopClosure& closure)
                     static_cast<std::size_t>(edge.to.value), SafeInverse(edge.information)});
 }
 
+const std::vector<Eigen::Vector2d>& KeyframeGraph::positions() const {
+  if (positions_version_ != pose_version_) {
+    positions_.clear();
+    positions_version_ = pose_version_;
+  }
+  for (std::size_t k = positions_.size(); k < keyframes_.size(); ++k) {
+    positions_.push_back(pose(k).translation());
+  }
+  return positions_;
+}
+
 ChainView KeyframeGraph::chain_view() const {
   return {[this](std::size_t k) { return pose(k); },
           [this](std::size_t k) { return keyframes_[k].search_edge_cov; }};

@@ -85,6 +85,8 @@ class KeyframeGraph {
   const Keyframe& operator[](std::size_t k) const { return keyframes_[k]; }
   std::size_t newest() const { return keyframes_.size() - 1; }
   Pose2 pose(std::size_t k) const { return optimizer_.pose(keyframes_[k].id); }
+  /// The keyframes' positions, pose(k).translation(), kept until they may have moved.
+  const std::vector<Eigen::Vector2d>& positions() const;
   /// Changes whenever keyframes already made may have moved (an optimisation, a resume):
   /// what was computed from their poses under another version is out of date.
   std::uint64_t pose_version() const { return pose_version_; }
@@ -126,6 +128,8 @@ class KeyframeGraph {
   std::vector<LoopClosure> closures_;
   std::vector<GraphLink> links_;
   std::uint64_t pose_version_ = 0;
+  mutable std::vector<Eigen::Vector2d> positions_;  ///< positions(), of positions_version_
+  mutable std::uint64_t positions_version_ = 0;
   std::size_t first_of_run_ = 0;
   double path_offset_ = 0.0;  ///< m, added to this run's path distances
   Eigen::Matrix3d start_cov_ = Eigen::Matrix3d::Zero();

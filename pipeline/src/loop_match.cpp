@@ -31,25 +31,6 @@ std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
   return NearestOfEachRun(count, gap, distance, radius, [radius](std::size_t) { return radius; });
 }
 
-std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
-    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
-    double radius, const std::function<double(std::size_t)>& reach) {
-  std::vector<std::pair<double, std::size_t>> runs;
-  std::size_t last = SIZE_MAX;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double d = distance(k);
-    if (d > radius || d > reach(k)) continue;
-    if (last == SIZE_MAX || k - last > gap) {
-      runs.emplace_back(d, k);
-    } else if (d < runs.back().first) {
-      runs.back() = {d, k};
-    }
-    last = k;
-  }
-  std::sort(runs.begin(), runs.end());
-  return runs;
-}
-
 std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
                                                                 std::size_t cur, double radius,
                                                                 const LoopClosureOptions& options) {
@@ -65,10 +46,11 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
          graph[cur].path_distance - graph[end].path_distance >= options.min_path_distance) {
     ++end;
   }
-  const Eigen::Vector2d t_cur = graph.pose(cur).translation();
+  const std::vector<Eigen::Vector2d>& positions = graph.positions();
+  const Eigen::Vector2d t_cur = positions[cur];
   return NearestOfEachRun(
-      end, TraversalGap(options),
-      [&](std::size_t k) { return (graph.pose(k).translation() - t_cur).norm(); }, radius, reach);
+      end, TraversalGap(options), [&](std::size_t k) { return (positions[k] - t_cur).norm(); },
+      radius, reach);
 }
 
 namespace {

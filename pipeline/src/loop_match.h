@@ -3,6 +3,8 @@
 // the edge an accepted match becomes.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -37,9 +39,25 @@ std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
     std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
     double radius);
 /// The same with each place's own radius, `reach(k)` (asked only where distance(k) <= radius).
-std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
-    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
-    double radius, const std::function<double(std::size_t)>& reach);
+template <typename Distance, typename Reach>
+std::vector<std::pair<double, std::size_t>> NearestOfEachRun(std::size_t count, std::size_t gap,
+                                                             Distance&& distance, double radius,
+                                                             Reach&& reach) {
+  std::vector<std::pair<double, std::size_t>> runs;
+  std::size_t last = SIZE_MAX;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double d = distance(k);
+    if (d > radius || d > reach(k)) continue;
+    if (last == SIZE_MAX || k - last > gap) {
+      runs.emplace_back(d, k);
+    } else if (d < runs.back().first) {
+      runs.back() = {d, k};
+    }
+    last = k;
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
 
 /// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur` and at least
 /// min_path_distance back along the path, as (distance, keyframe), nearest first (a traversal:
