@@ -80,10 +80,12 @@ TEST(KeyframeGraph, ChainEdgesAndLoopClosuresAreWhatTheSearchRegionsSumAlong) {
     EXPECT_TRUE(g.chain_view().pose(k).isApprox(g.pose(k), 1e-15));
   }
   EXPECT_TRUE(g.links().empty());
+  ASSERT_EQ(g.positions().size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(g.positions()[k], g.pose(k).translation());
   Edge closure;
   closure.from = g[0].id;
   closure.to = g[2].id;
-  closure.measurement = p0.between(p2);
+  closure.measurement = p0.between(p2) * Pose2(0.3, 0.0, 0.0);  // pulls keyframe 2 on
   closure.information = SomeInformation(50.0);
   closure.kind = EdgeKind::kLoopClosure;
   g.AddLoopClosure(closure, {closure.from, closure.to, 1.0, 0.01, 0.0});
@@ -91,6 +93,11 @@ TEST(KeyframeGraph, ChainEdgesAndLoopClosuresAreWhatTheSearchRegionsSumAlong) {
   EXPECT_EQ(g.links()[0].from, 0u);
   EXPECT_EQ(g.links()[0].to, 2u);
   EXPECT_TRUE((g.links()[0].cov * closure.information).isIdentity(1e-9));
+  // The positions follow the poses the optimisation moves.
+  const Eigen::Vector2d before = g.positions()[2];
+  g.Reoptimize();
+  EXPECT_GT((g.pose(2).translation() - before).norm(), 0.01);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(g.positions()[k], g.pose(k).translation());
 }
 
 TEST(KeyframeGraph, PropagatedCovarianceIsTheBackEndsMarginalOnAChain) {
