@@ -92,9 +92,11 @@ bool LoopCloser::Search(KeyframeGraph& graph, double log_start, PipelineObserver
     return std::min(lc.max_radius, lc.base_radius + lc.sigma_scale * sigma);
   };
   const double radius = reach(ScaledPositionSigma(region, 1.0));
-  const std::vector<std::size_t> chosen = Candidates(graph, radius, [&](std::size_t k) {
-    return lc.path_regions ? reach(regions_.SigmaOf(k)) : radius;
-  });
+  const std::function<double(std::size_t)> own_reach = [&](std::size_t k) {
+    return reach(regions_.SigmaOf(k));
+  };
+  const std::vector<std::size_t> chosen =
+      Candidates(graph, radius, lc.path_regions ? own_reach : nullptr);
   if (!lc.path_regions && !chosen.empty()) counts_.radii.push_back(static_cast<float>(radius));
   const std::vector<Eigen::Matrix3d> gate_covs = GateCovariances(graph, chosen);
   bool accepted = false;
@@ -122,7 +124,7 @@ std::vector<std::size_t> LoopCloser::Candidates(
   // One candidate per earlier traversal of this place, nearest first, skipping traversals a
   // closure tied to the graph within the last few keyframes.
   const std::size_t gap = TraversalGap(lc);
-  const auto runs = NearestPerTraversal(graph, cur, radius, reach, lc);
+  const auto runs = NearestPerTraversal(graph, cur, radius, lc, reach);
   const std::vector<LoopClosure>& closures = graph.closures();
   std::vector<std::size_t> chosen;
   for (const auto& [d, k] : runs) {

@@ -42,8 +42,8 @@ class LoopCloser {
 
  private:
   /// The earlier keyframes to verify against the newest: the nearest of each earlier traversal
-  /// within `radius` and its own `reach(k)`, at most max_candidates, skipping traversals a
-  /// recent closure tied.
+  /// within `radius` (and, given `reach`, its own reach(k)), at most max_candidates, skipping
+  /// traversals a recent closure tied.
   std::vector<std::size_t> Candidates(const KeyframeGraph& graph, double radius,
                                       const std::function<double(std::size_t)>& reach) const;
   /// The uncertainty each candidate is gated with: the newest keyframe's marginal, or where

@@ -25,21 +25,9 @@ PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
   return graph.Merge(lo, hi, graph.pose(center).inverse(), options.submap_radius, voxel_size);
 }
 
-std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
-    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
-    double radius) {
-  return NearestOfEachRun(count, gap, distance, radius, [radius](std::size_t) { return radius; });
-}
-
-std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
-                                                                std::size_t cur, double radius,
-                                                                const LoopClosureOptions& options) {
-  return NearestPerTraversal(graph, cur, radius, [radius](std::size_t) { return radius; }, options);
-}
-
 std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
-    const KeyframeGraph& graph, std::size_t cur, double radius,
-    const std::function<double(std::size_t)>& reach, const LoopClosureOptions& options) {
+    const KeyframeGraph& graph, std::size_t cur, double radius, const LoopClosureOptions& options,
+    const std::function<double(std::size_t)>& reach) {
   // The keyframes at least min_path_distance back along the path: those before `end`.
   std::size_t end = 0;
   while (end < cur &&
@@ -48,9 +36,9 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
   }
   const std::vector<Eigen::Vector2d>& positions = graph.positions();
   const Eigen::Vector2d t_cur = positions[cur];
-  return NearestOfEachRun(
-      end, TraversalGap(options), [&](std::size_t k) { return (positions[k] - t_cur).norm(); },
-      radius, reach);
+  const auto distance = [&](std::size_t k) { return (positions[k] - t_cur).norm(); };
+  if (!reach) return NearestOfEachRun(end, TraversalGap(options), distance, radius);
+  return NearestOfEachRun(end, TraversalGap(options), distance, radius, reach);
 }
 
 namespace {

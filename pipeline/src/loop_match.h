@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -33,16 +34,19 @@ inline std::size_t TraversalGap(const LoopClosureOptions& options) {
   return 2 * static_cast<std::size_t>(options.submap_half_width) + 1;
 }
 
+/// No place's own radius (NearestOfEachRun).
+struct NoReach {
+  double operator()(std::size_t) const { return std::numeric_limits<double>::infinity(); }
+};
+
 /// Of places 0 .. count - 1 (keyframes in the order made) within `radius` by `distance`, the
 /// nearest of each run of them no more than `gap` apart, as (distance, index), nearest first.
-std::vector<std::pair<double, std::size_t>> NearestOfEachRun(
-    std::size_t count, std::size_t gap, const std::function<double(std::size_t)>& distance,
-    double radius);
-/// The same with each place's own radius, `reach(k)` (asked only where distance(k) <= radius).
-template <typename Distance, typename Reach>
+/// With `reach`, each place k also within its own radius reach(k) (asked only where
+/// distance(k) <= radius).
+template <typename Distance, typename Reach = NoReach>
 std::vector<std::pair<double, std::size_t>> NearestOfEachRun(std::size_t count, std::size_t gap,
                                                              Distance&& distance, double radius,
-                                                             Reach&& reach) {
+                                                             Reach&& reach = Reach{}) {
   std::vector<std::pair<double, std::size_t>> runs;
   std::size_t last = SIZE_MAX;
   for (std::size_t k = 0; k < count; ++k) {
@@ -61,15 +65,11 @@ std::vector<std::pair<double, std::size_t>> NearestOfEachRun(std::size_t count, 
 
 /// The nearest keyframe of each earlier traversal within `radius` of keyframe `cur` and at least
 /// min_path_distance back along the path, as (distance, keyframe), nearest first (a traversal:
-/// a run of such keyframes no more than TraversalGap apart).
-std::vector<std::pair<double, std::size_t>> NearestPerTraversal(const KeyframeGraph& graph,
-                                                                std::size_t cur, double radius,
-                                                                const LoopClosureOptions& options);
-/// The same with each keyframe's own radius, `reach(k)` (asked only where its distance is
-/// within `radius`).
+/// a run of such keyframes no more than TraversalGap apart). With `reach`, each keyframe k also
+/// within its own radius reach(k).
 std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
-    const KeyframeGraph& graph, std::size_t cur, double radius,
-    const std::function<double(std::size_t)>& reach, const LoopClosureOptions& options);
+    const KeyframeGraph& graph, std::size_t cur, double radius, const LoopClosureOptions& options,
+    const std::function<double(std::size_t)>& reach = nullptr);
 
 /// What free space says of a closure: the larger of the fractions of keyframe `to`'s points,
 /// placed by `T_from_to` in `from`'s frame, that `from` and its submap neighbours saw through

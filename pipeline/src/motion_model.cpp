@@ -74,9 +74,14 @@ Eigen::Matrix3d DriftCovariance(const Pose2& delta, const LoopClosureOptions& o)
   return Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
 }
 
+double LargestPositionVariance(const Eigen::Matrix3d& cov) {
+  // The larger eigenvalue of the symmetric 2x2 block, in closed form.
+  const double a = cov(0, 0), c = cov(1, 1), b = 0.5 * (cov(0, 1) + cov(1, 0));
+  return std::max(0.0, 0.5 * (a + c) + std::hypot(0.5 * (a - c), b));
+}
+
 double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov.topLeftCorner<2, 2>());
-  return std::sqrt(scale * std::max(0.0, es.eigenvalues().maxCoeff()));
+  return std::sqrt(scale * LargestPositionVariance(cov));
 }
 
 Eigen::Matrix3d ChainStepCovariance(const Pose2& T_world_to, const Pose2& T_world_last,

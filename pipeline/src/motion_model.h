@@ -51,6 +51,9 @@ Eigen::Matrix3d PropagateCovariance(const Eigen::Matrix3d& cov_a, const Pose2& T
 /// and drift_rotation_floor + drift_rotation_rate * |angle| on the heading.
 Eigen::Matrix3d DriftCovariance(const Pose2& delta, const LoopClosureOptions& options);
 
+/// The largest eigenvalue of cov's position block (non-negative): the largest position variance.
+double LargestPositionVariance(const Eigen::Matrix3d& cov);
+
 /// sqrt(scale * largest eigenvalue of cov's position block): the largest position sigma.
 double ScaledPositionSigma(const Eigen::Matrix3d& cov, double scale);
 

@@ -10,16 +10,6 @@
 #include "motion_model.h"
 
 namespace slam2d::pipeline {
-namespace {
-
-/// The largest eigenvalue of cov's position block, in closed form (a symmetric 2x2).
-double LargestPositionVariance(const Eigen::Matrix3d& cov) {
-  const double a = cov(0, 0), c = cov(1, 1), b = 0.5 * (cov(0, 1) + cov(1, 0));
-  return std::max(0.0, 0.5 * (a + c) + std::hypot(0.5 * (a - c), b));
-}
-
-}  // namespace
-
 void PathRegions::Grow(std::size_t cur, const std::vector<GraphLink>& links) {
   if (stamp_.size() <= cur) {
     stamp_.resize(cur + 1, 0U);
@@ -40,7 +30,7 @@ void PathRegions::Grow(std::size_t cur, const std::vector<GraphLink>& links) {
 void PathRegions::Compute(std::size_t cur, const ChainView& chain,
                           const std::vector<GraphLink>& links, const Eigen::Matrix3d& bound) {
   bound_ = bound;
-  bound_sigma_ = ScaledPositionSigma(bound, 1.0);
+  bound_sigma_ = std::sqrt(LargestPositionVariance(bound));
   if (links.size() < links_seen_) {  // another graph: start over
     links_at_.clear();
     links_seen_ = 0;
