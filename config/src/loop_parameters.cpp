@@ -105,6 +105,10 @@ void AddVerificationRows(ParameterRows& rows) {
      "again with the recent keyframes' points against the candidate's surroundings over the same "
      "window, and kept only when that match is unambiguous and agrees with it (0 = no check)",
      0, 1e3},
+    {"loop_closure", "context_correction", At<kLc, &Lc::context_correction>, "m",
+     "...and so is one from a narrower window that corrects the estimate by more than this in "
+     "the directions it observes (a scan slid a door's width along a corridor fits nearly as "
+     "well as the right one)", 0, 1e3},
     {"loop_closure", "context_path", At<kLc, &Lc::context_path>, "m",
      "the context: the keyframes of the last this many metres of path, and the candidate's "
      "keyframes within this many metres of path of it", 0, 1e4},

@@ -231,8 +231,13 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
     ++counts_.rejected_free_space;
     return LoopVerdict::kRejectedFreeSpace;
   }
-  // Last, as the dearest check: a wide search confirmed by the recent keyframes' context.
-  if (start.searched && lc.context_window > 0.0 && start.window.linear_window > lc.context_window &&
+  // Last, as the dearest check: a wide search, or a large correction, confirmed by the recent
+  // keyframes' context. On the random worlds of bench/pipeline/worlds.sh the few closures of a
+  // narrow search that correct the estimate by more than half a metre are mostly a scan slid
+  // a door's width along a corridor, fitting nearly as well as the right placement.
+  const bool wide = start.window.linear_window > lc.context_window;
+  const bool large = event.correction.head<2>().norm() > lc.context_correction;
+  if (start.searched && lc.context_window > 0.0 && (wide || large) &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
     ++counts_.rejected_context;
     return LoopVerdict::kRejectedContext;

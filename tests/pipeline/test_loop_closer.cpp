@@ -33,8 +33,10 @@ std::vector<Pose2> LoopPath() {
   return path;
 }
 
-/// The loop's keyframes placed with a drift that grows along it, up to (0.25 m, 0.12 m, 0.04 rad).
-KeyframeGraph DriftedLoop(const PipelineConfig& config, const std::vector<Pose2>& truth) {
+/// The loop's keyframes placed with a drift that grows along it, up to `scale` times (0.25 m,
+/// 0.12 m, 0.04 rad), chained with `information` per edge.
+KeyframeGraph DriftedLoop(const PipelineConfig& config, const std::vector<Pose2>& truth,
+                          double scale = 1.0, double information = 1e3) {
   KeyframeGraph graph(config);
   const testing::World world = testing::RoomWorld();
   const double n = static_cast<double>(truth.size() - 1);
@@ -42,9 +44,9 @@ KeyframeGraph DriftedLoop(const PipelineConfig& config, const std::vector<Pose2>
   for (std::size_t k = 0; k < truth.size(); ++k) {
     if (k > 0) path += (truth[k].translation() - truth[k - 1].translation()).norm();
     const double f = static_cast<double>(k) / n;
-    const Pose2 placed = Pose2(0.25 * f, 0.12 * f, 0.04 * f) * truth[k];
+    const Pose2 placed = Pose2(0.25 * scale * f, 0.12 * scale * f, 0.04 * scale * f) * truth[k];
     KeyframeInput in = RoomKeyframe(world, truth[k], placed, k, path, config);
-    in.match_information = Eigen::Matrix3d::Identity() * 1e3;  // a loose chain
+    in.match_information = Eigen::Matrix3d::Identity() * information;  // a loose chain
     graph.Add(std::move(in));
   }
   return graph;
@@ -93,6 +95,40 @@ TEST(LoopCloser, ClosesADriftedLoopAtTheTrueRelativePose) {
   EXPECT_EQ(seen.events.back().verdict, LoopVerdict::kAccepted);
   EXPECT_TRUE(seen.events.back().searched);  // the drift is beyond ICP-only verification
   EXPECT_GT(seen.events.back().linear_window, 0.25);
+}
+
+TEST(LoopCloser, ACorrectionBeyondContextCorrectionIsConfirmedByTheContextWhateverTheWindow) {
+  // A loop drifted 0.7 m by its end, its chain loose enough for a search window of 1-3 m:
+  // narrower than context_window, so only the correction calls the context check. The context
+  // is made to disagree with every closure (an agreement of 1 um), so a closure it checks is
+  // turned down and one it does not check is kept.
+  PipelineConfig config;
+  config.loop_closure.context_agreement = 1e-6;
+  const std::vector<Pose2> truth = LoopPath();
+  const auto search = [&](double context_correction) {
+    config.loop_closure.context_correction = context_correction;
+    KeyframeGraph graph = DriftedLoop(config, truth, 2.5, 1e2);
+    LoopCloser closer(config);
+    Verdicts seen;
+    closer.Search(graph, 0.0, &seen);
+    return std::make_pair(closer.counts(), seen.events);
+  };
+  const auto [unchecked, events] = search(100.0);
+  ASSERT_GE(unchecked.accepted, 1u);
+  std::size_t large = 0;
+  for (const LoopCandidateEvent& e : events) {
+    if (e.verdict != LoopVerdict::kAccepted) continue;
+    EXPECT_GT(e.linear_window, 0.5);
+    EXPECT_LT(e.linear_window, config.loop_closure.context_window);
+    large += e.correction.head<2>().norm() > 0.5;
+  }
+  ASSERT_GE(large, 1u);
+  EXPECT_EQ(unchecked.rejected_context, 0u);
+  // The same candidates (the graph is re-optimised after the search, not during it), now
+  // with the check: the closures that corrected the estimate by over 0.5 m are turned down.
+  const auto [checked, checked_events] = search(0.5);
+  EXPECT_EQ(checked.rejected_context, large);
+  EXPECT_EQ(checked.accepted, unchecked.accepted - large);
 }
 
 TEST(LoopCloser, DoesNothingWhenOff) {
