@@ -159,6 +159,86 @@ TEST(LoopCloser, RejectsACandidateThatIsNotThePlace) {
   EXPECT_TRUE(graph.closures().empty());
 }
 
+/// A corridor 2.4 m wide along x from -5 to 45 m, with 1 m door recesses at uneven spacing on
+/// both sides, seen by a 180-degree laser (what lies ahead of the robot only).
+testing::World DoorCorridor() {
+  testing::World w;
+  const std::vector<double> doors = {1.0, 4.5, 7.2, 11.0, 13.9, 17.6, 20.3, 24.1, 27.0, 30.8,
+                                     33.5, 37.4, 40.1};
+  for (const double side : {-1.0, 1.0}) {
+    double x = -5.0;
+    const double shift = side > 0.0 ? 1.3 : 0.0;  // the two sides' doors not opposite
+    for (const double d0 : doors) {
+      const double d = d0 + shift;
+      w.push_back({{x, 1.2 * side}, {d, 1.2 * side}});
+      w.push_back({{d, 1.2 * side}, {d, 1.6 * side}});
+      w.push_back({{d, 1.6 * side}, {d + 1.0, 1.6 * side}});
+      w.push_back({{d + 1.0, 1.6 * side}, {d + 1.0, 1.2 * side}});
+      x = d + 1.0;
+    }
+    w.push_back({{x, 1.2 * side}, {45.0, 1.2 * side}});
+  }
+  w.push_back({{-5.0, -1.2}, {-5.0, 1.2}});
+  w.push_back({{45.0, -1.2}, {45.0, 1.2}});
+  return w;
+}
+
+/// A keyframe of `world` seen from `truth` by a 181-beam, 180-degree laser, placed at `placed`.
+KeyframeInput ForwardKeyframe(const testing::World& world, const Pose2& truth, const Pose2& placed,
+                              std::size_t index, double path, const PipelineConfig& config) {
+  testing::ScanSpec spec;
+  spec.beams = 181;
+  spec.angle_min = -M_PI / 2;
+  spec.angle_increment = M_PI / 180.0;
+  LaserScan scan = testing::RayCastScan(world, truth, spec);
+  scan.timestamp = static_cast<double>(index);
+  scan.odometry = scan.pose = placed;
+  KeyframeInput in;
+  in.scan_index = index;
+  in.timestamp = scan.timestamp;
+  in.T_world = placed;
+  in.points = Preprocess(scan, config.preprocess);
+  in.view = MakeRangeView(scan, 1e9);
+  in.path_distance = path;
+  in.match_information = Eigen::Matrix3d::Identity() * 1e4;
+  return in;
+}
+
+TEST(CandidateSubmap, APlacePassedTheOtherWayRoundSharesTheEarlierPassesView) {
+  // Down the corridor from x = 0 to 36 m, keyframes 0.4 m apart, then back. Coming back, the
+  // laser sees
+  // what the first pass had behind it: a candidate's own keyframe and three neighbours saw
+  // only the 1.2 m of walls beside them (45 % of the scan's points: the near walls, sampled
+  // densest); ten neighbours, the 4 m the scan sees best (75 %).
+  const PipelineConfig config;
+  const testing::World world = DoorCorridor();
+  KeyframeGraph graph(config);
+  std::vector<Pose2> truth;
+  for (int i = 0; i <= 90; ++i) truth.emplace_back(0.4 * i, 0.0, 0.0);
+  for (int i = 0; i <= 40; ++i) truth.emplace_back(36.0 - 0.4 * i, 0.0, M_PI);
+  double path = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) path += (truth[k].translation() - truth[k - 1].translation()).norm();
+    graph.Add(ForwardKeyframe(world, truth[k], truth[k], k, path, config));
+  }
+  const std::size_t back = graph.newest(), candidate = 50;  // both at x = 20 m
+  ASSERT_NEAR((truth[back].translation() - truth[candidate].translation()).norm(), 0.0, 1e-9);
+  const Pose2 T_true = truth[candidate].between(truth[back]);
+  // The share of the newest scan's points within 5 cm of the candidate's submap at the truth.
+  const auto shared = [&](int half_width) {
+    LoopClosureOptions lc = config.loop_closure;
+    lc.submap_half_width = half_width;
+    const KdTree2 submap(CandidateSubmap(graph, candidate, lc, config.local_map.voxel_size));
+    std::size_t near = 0;
+    for (const Eigen::Vector2d& p : graph[back].points) near += submap.Nearest(T_true * p, 0.05).has_value();
+    return static_cast<double>(near) / static_cast<double>(graph[back].points.size());
+  };
+  const double few = shared(3), many = shared(config.loop_closure.submap_half_width);
+  EXPECT_LT(few, 0.5);
+  EXPECT_GT(many, 0.7);
+  EXPECT_GT(many, few + 0.25);
+}
+
 TEST(SubmapCache, KeepsATargetWhileItsKeyframesStayAndRebuildsItAfterTheyMove) {
   const PipelineConfig config;
   const std::vector<Pose2> truth = LoopPath();
