@@ -65,13 +65,8 @@ void AddSearchRows(ParameterRows& rows) {
      "candidates verified per keyframe: the nearest of each earlier traversal", 0, 1000},
     {"loop_closure", "skip_after_closure", At<kLc, &Lc::skip_after_closure>, "",
      "a traversal tied by a closure within this many keyframes is not verified again", 0, 1000},
-    {"loop_closure", "traversal_gap", At<kLc, &Lc::traversal_gap>, "",
-     "keyframes more than this many apart belong to different traversals of a place, each with "
-     "its own candidate (the nearest)", 1, 1000000},
     {"loop_closure", "submap_half_width", At<kLc, &Lc::submap_half_width>, "",
-     "a candidate's submap: its keyframe and this many neighbours on each side (a place passed "
-     "the other way round shares little of a few keyframes' view: a 180-degree laser sees what "
-     "lies ahead)", 0, 100},
+     "a candidate's submap: its keyframe and this many neighbours on each side", 0, 100},
     {"loop_closure", "submap_radius", At<kLc, &Lc::submap_radius>, "m",
      "submap points farther than this from the candidate are dropped", 0.5, 1e3},
   });
@@ -159,10 +154,6 @@ void AddRefinementRows(ParameterRows& rows) {
      0, 100},
     {"loop_closure", "refine_max_correction_theta", At<kLc, &Lc::refine_max_correction_theta>,
      "rad", "...and less than this in heading", 0, 3.2},
-    {"loop_closure", "refine_submap_half_width", At<kLc, &Lc::refine_submap_half_width>, "",
-     "the refinement matches against the candidate's keyframe and this many neighbours on each "
-     "side, narrower than the search's submap: its ICP starts from the closed-loop estimate, "
-     "which the online closures already tied across the passes", 0, 100},
     {"loop_closure", "kernel", At<kLc, &Lc::kernel>, "",
      "robust kernel on the loop-closure edges in the final optimisation, where a false closure "
      "is the one edge left with a large error"},

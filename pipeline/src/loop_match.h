@@ -28,9 +28,10 @@ std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std:
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
                             const LoopClosureOptions& options, double voxel_size);
 
-/// Keyframes more than this many indices apart belong to different traversals of a place.
+/// Keyframes more than this many indices apart belong to different traversals of a place
+/// (2 * submap_half_width + 1: their submaps do not overlap).
 inline std::size_t TraversalGap(const LoopClosureOptions& options) {
-  return static_cast<std::size_t>(std::max(options.traversal_gap, 1));
+  return 2 * static_cast<std::size_t>(options.submap_half_width) + 1;
 }
 
 /// No place's own radius (NearestOfEachRun).

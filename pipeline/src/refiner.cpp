@@ -27,8 +27,6 @@ Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& 
         PairKey(static_cast<std::size_t>(e.from.value), static_cast<std::size_t>(e.to.value)));
   }
   const std::size_t gap = TraversalGap(lc);
-  LoopClosureOptions local = lc;  // the refinement's submaps
-  local.submap_half_width = lc.refine_submap_half_width;
   Refinement found;
   // This run's keyframes (a resumed session's were refined when it was mapped), against all.
   for (std::size_t cur = std::max<std::size_t>(1, graph.first_of_run()); cur < graph.size();
@@ -43,7 +41,7 @@ Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& 
       }
       if (near_linked) continue;
       const Pose2 guess = graph.pose(c).between(T_cur);
-      const KdTree2 target(CandidateSubmap(graph, c, local, voxel_size));
+      const KdTree2 target(CandidateSubmap(graph, c, lc, voxel_size));
       const IcpResult r = Align(graph[cur].points, target, guess, icp);
       if (!UsableMatch(r) || r.inlier_ratio < lc.min_inlier_ratio || r.rmse > lc.max_rmse) continue;
       const Pose2 correction = guess.between(r.T_target_source);
@@ -58,7 +56,7 @@ Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& 
         KeepObserved(guess, r.degeneracy.weakest_translation.normalized(), measured, cov);
       }
       if (!r.degeneracy.degenerate &&
-          FreeSpaceConflict(graph, c, cur, measured, local) > lc.max_free_space_conflict) {
+          FreeSpaceConflict(graph, c, cur, measured, lc) > lc.max_free_space_conflict) {
         ++found.rejected_free_space;
         continue;
       }

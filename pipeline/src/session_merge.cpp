@@ -75,10 +75,10 @@ PointCloud2 Submap(const Session& a, std::size_t center, const SessionMergeOptio
 }
 
 /// The nearest keyframe of each traversal of A (a run of keyframes no more than
-/// traversal_gap apart) within closure_radius of `where`.
+/// 2 * submap_half_width + 1 apart) within closure_radius of `where`.
 std::vector<std::size_t> NearestOfA(const Session& a, const Eigen::Vector2d& where,
                                     const SessionMergeOptions& o) {
-  const auto gap = static_cast<std::size_t>(std::max(1, o.traversal_gap));
+  const std::size_t gap = 2 * static_cast<std::size_t>(std::max(0, o.submap_half_width)) + 1;
   std::vector<std::size_t> nearest;
   for (const auto& run : pipeline::NearestOfEachRun(
            a.keyframes.size(), gap,

@@ -73,8 +73,7 @@ TEST(SessionResume, ASecondLogContinuesTheMapInItsFrameWithRightClosuresToIt) {
   EXPECT_GE(to_session, 20u);
   EXPECT_GE(checked, to_session);
 
-  // The second log's trajectory, in the session's frame, against the truth unaligned: it stays
-  // within about the start's own error (3.6 cm and 0.5 degrees), not drifting off the map.
+  // The second log's trajectory, in the session's frame, against the truth unaligned.
   const Trajectory t = second.trajectory();
   ASSERT_EQ(t.size(), b.scans.size());
   double sq = 0.0;
@@ -82,7 +81,7 @@ TEST(SessionResume, ASecondLogContinuesTheMapInItsFrameWithRightClosuresToIt) {
     sq += ((T_world_map * t[i].pose).translation() - b.ground_truth[i].pose.translation())
               .squaredNorm();
   }
-  EXPECT_LT(std::sqrt(sq / static_cast<double>(t.size())), 1.1 * std::hypot(0.03, 0.02));
+  EXPECT_LT(std::sqrt(sq / static_cast<double>(t.size())), 0.03);
 }
 
 }  // namespace

@@ -109,8 +109,7 @@ struct LoopClosureOptions {
   double min_path_distance = 4.0;  ///< m
   int max_candidates = 5;
   int skip_after_closure = 4;   ///< keyframes
-  int traversal_gap = 7;        ///< keyframes
-  int submap_half_width = 10;   ///< keyframes
+  int submap_half_width = 3;    ///< keyframes
   double submap_radius = 12.0;  ///< m
   double min_inlier_ratio = 0.6;
   double max_rmse = 0.06;              ///< m
@@ -142,7 +141,6 @@ struct LoopClosureOptions {
   int refine_stride = 2;                              ///< keyframes
   double refine_max_correction = 0.3;                 ///< m
   double refine_max_correction_theta = 0.1;           ///< rad
-  int refine_submap_half_width = 3;                   ///< keyframes
   RobustKernel kernel{RobustKernelType::kDcs, 10.0};  ///< on loop closures, final optimisation
 };
 

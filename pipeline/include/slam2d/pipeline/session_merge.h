@@ -35,7 +35,6 @@ struct SessionMergeOptions {
   int closure_stride = 2;
   double max_correction = 0.3;        ///< m, of the aligned estimate by a closure's ICP
   double max_correction_theta = 0.1;  ///< rad
-  int traversal_gap = PipelineConfig{}.loop_closure.traversal_gap;
   int submap_half_width = PipelineConfig{}.loop_closure.submap_half_width;
   double submap_radius = PipelineConfig{}.loop_closure.submap_radius;
   double voxel_size = PipelineConfig{}.local_map.voxel_size;
