@@ -232,9 +232,9 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
     return LoopVerdict::kRejectedFreeSpace;
   }
   // Last, as the dearest check: a wide search, or a large correction, confirmed by the recent
-  // keyframes' context. On the random worlds of bench/pipeline/worlds.sh the few closures of a
-  // narrow search that correct the estimate by more than half a metre are mostly a scan slid
-  // a door's width along a corridor, fitting nearly as well as the right placement.
+  // keyframes' context. A narrow search seldom corrects the estimate by more than half a metre;
+  // when it does, a look-alike a metre off can score nearly as well as the right placement
+  // (world 19 of bench/pipeline/worlds.sh: its only wrong closure, a partial match 1.3 m off).
   const bool wide = start.window.linear_window > lc.context_window;
   const bool large = event.correction.head<2>().norm() > lc.context_correction;
   if (start.searched && lc.context_window > 0.0 && (wide || large) &&
