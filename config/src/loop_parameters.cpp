@@ -108,7 +108,7 @@ void AddVerificationRows(ParameterRows& rows) {
     {"loop_closure", "context_correction", At<kLc, &Lc::context_correction>, "m",
      "...and so is one from a narrower window that corrects the estimate by more than this in "
      "the directions it observes (a look-alike a metre off can score nearly as well as the "
-     "right placement)", 0, 1e3},
+     "right placement; 1000 = wide searches only)", 0, 1e3},
     {"loop_closure", "context_path", At<kLc, &Lc::context_path>, "m",
      "the context: the keyframes of the last this many metres of path, and the candidate's "
      "keyframes within this many metres of path of it", 0, 1e4},

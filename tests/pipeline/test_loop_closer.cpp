@@ -126,7 +126,7 @@ TEST(LoopCloser, ACorrectionBeyondContextCorrectionIsConfirmedByTheContextWhatev
   EXPECT_EQ(unchecked.rejected_context, 0u);
   // The same candidates (the graph is re-optimised after the search, not during it), now
   // with the check: the closures that corrected the estimate by over 0.5 m are turned down.
-  const auto [checked, checked_events] = search(0.5);
+  const LoopClosureCounts checked = search(0.5).first;
   EXPECT_EQ(checked.rejected_context, large);
   EXPECT_EQ(checked.accepted, unchecked.accepted - large);
 }

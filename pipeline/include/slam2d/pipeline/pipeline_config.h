@@ -122,8 +122,8 @@ struct LoopClosureOptions {
   double min_angular_window = 0.1;     ///< rad
   double max_angular_window = 3.14159265358979;  ///< rad, safety bound
   double min_correlative_score = 0.3;  ///< mean likelihood in [0, 1]
-  /// The context check of closures found by a wide search or correcting the estimate much
-  /// (the table says how it works).
+  /// The context check of closures found by a wide search or correcting the estimate by more
+  /// than context_correction (the table says how it works).
   double context_window = 3.0;            ///< m; 0 = no check
   double context_correction = 0.5;        ///< m
   double context_path = 10.0;             ///< m of path
