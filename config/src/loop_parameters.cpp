@@ -67,6 +67,10 @@ void AddSearchRows(ParameterRows& rows) {
      "a traversal tied by a closure within this many keyframes is not verified again", 0, 1000},
     {"loop_closure", "submap_half_width", At<kLc, &Lc::submap_half_width>, "",
      "a candidate's submap: its keyframe and this many neighbours on each side", 0, 100},
+    {"loop_closure", "reverse_submap_back", At<kLc, &Lc::reverse_submap_back>, "",
+     "a candidate passed the other way round (headings over 135 deg apart): its submap reaches "
+     "this many keyframes back along its pass, where the current scan looks, and a full "
+     "closure to it needs the context check; 0 = off", 0, 100},
     {"loop_closure", "submap_radius", At<kLc, &Lc::submap_radius>, "m",
      "submap points farther than this from the candidate are dropped", 0.5, 1e3},
   });

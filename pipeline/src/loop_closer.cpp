@@ -159,7 +159,10 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   const Pose2 T_cur = graph.pose(cur);
   const Pose2 guess = graph.pose(c).between(T_cur);
   const PointCloud2& points = graph[cur].points;
-  CandidateTarget& target = submaps_.Get(graph, c);
+  // A pass seen the other way round (reverse_submap_back): the current scan looks where the
+  // candidate's pass came from, and its submap reaches back there.
+  const bool reverse = lc.reverse_submap_back > 0 && ReversePass(guess);
+  CandidateTarget& target = submaps_.Get(graph, c, reverse);
   ++counts_.candidates;
   const IcpStart start = FindIcpStart(points, target, guess, sigma_xy, sigma_theta, lc);
   Describe(start, cur, c, sigma_xy, sigma_theta, event);
@@ -225,19 +228,24 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // the graph together are lost: 11 and 36 incorrect closures on bench/pipeline/worlds.sh's
   // 20 worlds instead of 1).
   if (unobserved.squaredNorm() == 0.0) {
-    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc);
+    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, reverse);
   }
   if (event.free_space_conflict > lc.max_free_space_conflict) {
     ++counts_.rejected_free_space;
     return LoopVerdict::kRejectedFreeSpace;
   }
-  // Last, as the dearest check: a wide search, or a large correction, confirmed by the recent
-  // keyframes' context. A narrow search seldom corrects the estimate by more than half a metre;
-  // when it does, a look-alike a metre off can score nearly as well as the right placement
-  // (world 19 of bench/pipeline/worlds.sh: its only wrong closure, a partial match 1.3 m off).
+  // Last, as the dearest check: a wide search, a large correction or a full closure to a pass
+  // seen the other way round, confirmed by the recent keyframes' context. A narrow search
+  // seldom corrects the estimate by more than half a metre; when it does, a look-alike a metre
+  // off can score nearly as well as the right placement (world 19 of bench/pipeline/worlds.sh:
+  // its only wrong closure, a partial match 1.3 m off). A reverse pass's longer submap lets a
+  // scan slide along a corridor to such a look-alike (world 16: 1.1 m off, a full match
+  // correcting the estimate by 0.49 m). A partial one keeps the estimate along the corridor,
+  // where a featureless corridor's context is ambiguous too (the shipped corridor world).
   const bool wide = start.window.linear_window > lc.context_window;
   const bool large = event.correction.head<2>().norm() > lc.context_correction;
-  if (start.searched && lc.context_window > 0.0 && (wide || large) &&
+  const bool reverse_full = reverse && unobserved.squaredNorm() == 0.0;
+  if (start.searched && lc.context_window > 0.0 && (wide || large || reverse_full) &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
     ++counts_.rejected_context;
     return LoopVerdict::kRejectedContext;

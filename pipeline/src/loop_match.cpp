@@ -10,9 +10,12 @@
 namespace slam2d::pipeline {
 
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
-                                                const LoopClosureOptions& options) {
+                                                const LoopClosureOptions& options, bool reverse) {
   const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
-  std::size_t lo = center > w ? center - w : 0, hi = std::min(graph.size() - 1, center + w);
+  // Seen the other way round, the current scan looks where the candidate's pass came from.
+  const std::size_t back =
+      reverse ? std::max(w, static_cast<std::size_t>(options.reverse_submap_back)) : w;
+  std::size_t lo = center > back ? center - back : 0, hi = std::min(graph.size() - 1, center + w);
   const std::size_t run = graph.first_of_run();
   if (run > 0 && center >= run) lo = std::max(lo, run);
   if (run > 0 && center < run) hi = std::min(hi, run - 1);
@@ -20,8 +23,8 @@ std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std:
 }
 
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
-                            const LoopClosureOptions& options, double voxel_size) {
-  const auto [lo, hi] = SubmapRange(graph, center, options);
+                            const LoopClosureOptions& options, double voxel_size, bool reverse) {
+  const auto [lo, hi] = SubmapRange(graph, center, options, reverse);
   return graph.Merge(lo, hi, graph.pose(center).inverse(), options.submap_radius, voxel_size);
 }
 
@@ -46,10 +49,10 @@ namespace {
 /// The fraction of keyframe `k`'s points, placed at `T_frame_k` in keyframe `center`'s frame,
 /// that `center` and its submap neighbours saw through.
 double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose2& T_frame_k,
-                           std::size_t center, const LoopClosureOptions& options) {
+                           std::size_t center, const LoopClosureOptions& options, bool reverse) {
   const PointCloud2& points = graph[k].points;
   if (points.empty()) return 0.0;
-  const auto [lo, hi] = SubmapRange(graph, center, options);
+  const auto [lo, hi] = SubmapRange(graph, center, options, reverse);
   const Pose2 T_frame_world = graph.pose(center).inverse();
   std::vector<PlacedView> views;
   for (std::size_t v = lo; v <= hi; ++v) {
@@ -63,9 +66,9 @@ double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose
 }  // namespace
 
 double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
-                         const Pose2& T_from_to, const LoopClosureOptions& options) {
-  return std::max(SeenThroughFraction(graph, to, T_from_to, from, options),
-                  SeenThroughFraction(graph, from, T_from_to.inverse(), to, options));
+                         const Pose2& T_from_to, const LoopClosureOptions& options, bool reverse) {
+  return std::max(SeenThroughFraction(graph, to, T_from_to, from, options, reverse),
+                  SeenThroughFraction(graph, from, T_from_to.inverse(), to, options, false));
 }
 
 Edge LoopEdge(const KeyframeGraph& graph, std::size_t from, std::size_t to, const Pose2& measured,

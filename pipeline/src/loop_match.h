@@ -4,9 +4,11 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -20,13 +22,23 @@ inline bool UsableMatch(const IcpResult& r) {
 
 /// The keyframes [first, last] of `center`'s submap: it and submap_half_width neighbours on
 /// each side, of the same run (a resumed session's keyframes and this run's are not neighbours).
+/// For a pass seen the other way round (`reverse`), at least reverse_submap_back keyframes back.
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
-                                                const LoopClosureOptions& options);
+                                                const LoopClosureOptions& options,
+                                                bool reverse = false);
 
-/// A loop-closure candidate's submap, in the candidate's frame: its keyframe and
-/// submap_half_width neighbours on each side, points within submap_radius, voxel-filtered.
+/// A loop-closure candidate's submap, in the candidate's frame: its keyframes (SubmapRange),
+/// points within submap_radius, voxel-filtered.
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
-                            const LoopClosureOptions& options, double voxel_size);
+                            const LoopClosureOptions& options, double voxel_size,
+                            bool reverse = false);
+
+/// Whether the current keyframe sees a candidate's pass the other way round: their headings,
+/// `T_candidate_current`'s, more than 135 degrees apart (a pass round a right-angle corner, 90
+/// degrees, is not one).
+inline bool ReversePass(const Pose2& T_candidate_current) {
+  return std::abs(NormalizeAngle(T_candidate_current.theta())) > 0.75 * std::numbers::pi;
+}
 
 /// Keyframes more than this many indices apart belong to different traversals of a place
 /// (2 * submap_half_width + 1: their submaps do not overlap).
@@ -76,8 +88,10 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
 /// (MovedPoints with options.free_space), and of `from`'s points against `to`'s neighbours. A
 /// right closure has few (a person, a door that moved); a scan placed a door period along a
 /// corridor ends where the other traversal looked through a doorway, and sees through walls.
+/// `reverse`: `from`'s submap is a pass seen the other way round's (SubmapRange).
 double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
-                         const Pose2& T_from_to, const LoopClosureOptions& options);
+                         const Pose2& T_from_to, const LoopClosureOptions& options,
+                         bool reverse = false);
 
 /// The loop-closure edge from keyframe `from` to `to` measuring `measured` (T_from_to) with
 /// covariance `cov` (in `to`'s frame).

@@ -37,8 +37,9 @@ class SubmapCache {
  public:
   SubmapCache(const LoopClosureOptions& options, double voxel_size, std::size_t capacity);
 
-  /// The target of candidate `center` in `graph`'s current state, kept or built.
-  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center);
+  /// The target of candidate `center` in `graph`'s current state, kept or built (`reverse`:
+  /// for a pass seen the other way round, SubmapRange).
+  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center, bool reverse = false);
 
  private:
   struct Slot {

@@ -159,6 +159,106 @@ TEST(LoopCloser, RejectsACandidateThatIsNotThePlace) {
   EXPECT_TRUE(graph.closures().empty());
 }
 
+/// A corridor 2.4 m wide along x from -5 to 45 m, with 1 m door recesses at uneven spacing on
+/// both sides (the two sides' doors not opposite).
+testing::World DoorCorridor() {
+  testing::World w;
+  const std::vector<double> doors = {1.0, 4.5, 7.2, 11.0, 13.9, 17.6, 20.3, 24.1, 27.0, 30.8,
+                                     33.5, 37.4, 40.1};
+  for (const double side : {-1.0, 1.0}) {
+    double x = -5.0;
+    const double shift = side > 0.0 ? 1.3 : 0.0;
+    for (const double d0 : doors) {
+      const double d = d0 + shift;
+      w.push_back({{x, 1.2 * side}, {d, 1.2 * side}});
+      w.push_back({{d, 1.2 * side}, {d, 1.6 * side}});
+      w.push_back({{d, 1.6 * side}, {d + 1.0, 1.6 * side}});
+      w.push_back({{d + 1.0, 1.6 * side}, {d + 1.0, 1.2 * side}});
+      x = d + 1.0;
+    }
+    w.push_back({{x, 1.2 * side}, {45.0, 1.2 * side}});
+  }
+  w.push_back({{-5.0, -1.2}, {-5.0, 1.2}});
+  w.push_back({{45.0, -1.2}, {45.0, 1.2}});
+  return w;
+}
+
+/// Down the door corridor from x = 0 to 36 m and back to 20 m, keyframes 0.4 m apart, each
+/// seen by a 181-beam, 180-degree laser (what lies ahead of the robot only).
+std::vector<Pose2> DownAndBack() {
+  std::vector<Pose2> truth;
+  for (int i = 0; i <= 90; ++i) truth.emplace_back(0.4 * i, 0.0, 0.0);
+  for (int i = 1; i <= 40; ++i) truth.emplace_back(36.0 - 0.4 * i, 0.0, M_PI);
+  return truth;
+}
+
+/// DownAndBack's keyframes, each placed at its true pose.
+KeyframeGraph CorridorGraph(const PipelineConfig& config) {
+  const testing::World world = DoorCorridor();
+  const std::vector<Pose2> truth = DownAndBack();
+  testing::ScanSpec spec;
+  spec.beams = 181;
+  spec.angle_min = -M_PI / 2;
+  spec.angle_increment = M_PI / 180.0;
+  KeyframeGraph graph(config);
+  double path = 0.0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) path += (truth[k].translation() - truth[k - 1].translation()).norm();
+    LaserScan scan = testing::RayCastScan(world, truth[k], spec);
+    scan.timestamp = static_cast<double>(k);
+    scan.odometry = scan.pose = truth[k];
+    KeyframeInput in;
+    in.scan_index = k;
+    in.timestamp = scan.timestamp;
+    in.T_world = truth[k];
+    in.points = Preprocess(scan, config.preprocess);
+    in.view = MakeRangeView(scan, 1e9);
+    in.path_distance = path;
+    in.match_information = Eigen::Matrix3d::Identity() * 1e4;
+    graph.Add(std::move(in));
+  }
+  return graph;
+}
+
+TEST(ReversePass, IsAPassOverThreeQuartersOfATurnAway) {
+  EXPECT_TRUE(ReversePass(Pose2(0.0, 0.0, M_PI)));
+  EXPECT_TRUE(ReversePass(Pose2(1.0, 2.0, -0.8 * M_PI)));
+  EXPECT_FALSE(ReversePass(Pose2(0.0, 0.0, 0.5 * M_PI + 0.01)));  // round a corner
+  EXPECT_FALSE(ReversePass(Pose2(0.0, 0.0, -0.7 * M_PI)));
+  EXPECT_FALSE(ReversePass(Pose2()));
+}
+
+TEST(CandidateSubmap, APassSeenTheOtherWayRoundReachesBackWhereTheScanLooks) {
+  // Coming back down the corridor, the laser sees what the first pass had behind it: the
+  // candidate's own keyframe and three neighbours saw only the walls beside them, the ten
+  // keyframes before it the 4 m the returning scan sees best.
+  PipelineConfig config;
+  config.loop_closure.reverse_submap_back = 10;
+  const LoopClosureOptions& lc = config.loop_closure;
+  const KeyframeGraph graph = CorridorGraph(config);
+  const std::vector<Pose2> truth = DownAndBack();
+  const std::size_t back = graph.newest(), candidate = 50;  // both at x = 20 m
+  ASSERT_NEAR((truth[back].translation() - truth[candidate].translation()).norm(), 0.0, 1e-9);
+  ASSERT_TRUE(ReversePass(truth[candidate].between(truth[back])));
+  using Range = std::pair<std::size_t, std::size_t>;
+  EXPECT_EQ(SubmapRange(graph, candidate, lc), Range(47, 53));
+  EXPECT_EQ(SubmapRange(graph, candidate, lc, true), Range(40, 53));
+  // The share of the returning scan's points within 5 cm of the candidate's submap at the truth.
+  const Pose2 T_true = truth[candidate].between(truth[back]);
+  const auto shared = [&](bool reverse) {
+    const KdTree2 submap(
+        CandidateSubmap(graph, candidate, lc, config.local_map.voxel_size, reverse));
+    std::size_t near = 0;
+    for (const Eigen::Vector2d& p : graph[back].points) {
+      near += submap.Nearest(T_true * p, 0.05).has_value();
+    }
+    return static_cast<double>(near) / static_cast<double>(graph[back].points.size());
+  };
+  const double beside = shared(false), behind = shared(true);
+  EXPECT_LT(beside, 0.5);
+  EXPECT_GT(behind, 0.7);
+}
+
 TEST(SubmapCache, KeepsATargetWhileItsKeyframesStayAndRebuildsItAfterTheyMove) {
   const PipelineConfig config;
   const std::vector<Pose2> truth = LoopPath();

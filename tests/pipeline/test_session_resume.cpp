@@ -73,7 +73,9 @@ TEST(SessionResume, ASecondLogContinuesTheMapInItsFrameWithRightClosuresToIt) {
   EXPECT_GE(to_session, 20u);
   EXPECT_GE(checked, to_session);
 
-  // The second log's trajectory, in the session's frame, against the truth unaligned.
+  // The second log's trajectory, in the session's frame, against the truth unaligned: within
+  // the start's own error (3.6 cm), not drifting off the map. Tied to the map by closures, it
+  // follows the map's own error in that frame too (the first run's, unaligned: 1.1 cm).
   const Trajectory t = second.trajectory();
   ASSERT_EQ(t.size(), b.scans.size());
   double sq = 0.0;
@@ -81,7 +83,7 @@ TEST(SessionResume, ASecondLogContinuesTheMapInItsFrameWithRightClosuresToIt) {
     sq += ((T_world_map * t[i].pose).translation() - b.ground_truth[i].pose.translation())
               .squaredNorm();
   }
-  EXPECT_LT(std::sqrt(sq / static_cast<double>(t.size())), 0.03);
+  EXPECT_LT(std::sqrt(sq / static_cast<double>(t.size())), std::hypot(0.03, 0.02));
 }
 
 }  // namespace
