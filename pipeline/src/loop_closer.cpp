@@ -227,7 +227,8 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // or at its least contradicted placement along that direction, partial closures that hold
   // the graph together are lost: 11 and 36 incorrect closures on bench/pipeline/worlds.sh's
   // 20 worlds instead of 1).
-  if (unobserved.squaredNorm() == 0.0) {
+  const bool full = unobserved.squaredNorm() == 0.0;
+  if (full) {
     event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, reverse);
   }
   if (event.free_space_conflict > lc.max_free_space_conflict) {
@@ -244,8 +245,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // where a featureless corridor's context is ambiguous too (the shipped corridor world).
   const bool wide = start.window.linear_window > lc.context_window;
   const bool large = event.correction.head<2>().norm() > lc.context_correction;
-  const bool reverse_full = reverse && unobserved.squaredNorm() == 0.0;
-  if (start.searched && lc.context_window > 0.0 && (wide || large || reverse_full) &&
+  if (start.searched && lc.context_window > 0.0 && (wide || large || (reverse && full)) &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
     ++counts_.rejected_context;
     return LoopVerdict::kRejectedContext;

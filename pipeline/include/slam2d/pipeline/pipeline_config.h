@@ -110,9 +110,7 @@ struct LoopClosureOptions {
   int max_candidates = 5;
   int skip_after_closure = 4;   ///< keyframes
   int submap_half_width = 3;    ///< keyframes
-  /// A candidate passed the other way round (headings over 135 deg apart): its submap reaches
-  /// this many keyframes back along its pass, where the current scan looks, and a full closure
-  /// to it needs the context check (the table says how it works). 0 = off.
+  /// The submap of a pass seen the other way round (the table says how it works); 0 = off.
   int reverse_submap_back = 10;  ///< keyframes
   double submap_radius = 12.0;  ///< m
   double min_inlier_ratio = 0.6;
