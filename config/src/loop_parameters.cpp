@@ -71,6 +71,13 @@ void AddSearchRows(ParameterRows& rows) {
      "a candidate passed the other way round (headings over 135 deg apart): its submap reaches "
      "this many keyframes back along its pass, where the current scan looks, and a full "
      "closure to it needs the context check; 0 = off", 0, 100},
+    {"loop_closure", "submap_window_reach", At<kLc, &Lc::submap_window_reach>, "",
+     "a candidate searched over a correlative window of half width w: its submap also holds the "
+     "keyframes within min(submap_window_reach * w, submap_radius) metres of path on each side, "
+     "along the candidate's pass as far as the window reaches (the estimate's nearest keyframe "
+     "of a traversal can lie that far from the place); off (0): at 1 it keeps Intel's large "
+     "loop in every draw and the random buildings' maps straighter, but loses ACES's in 3 of "
+     "35 draws (bench/RESULTS.md, section 5b)", 0, 100},
     {"loop_closure", "submap_radius", At<kLc, &Lc::submap_radius>, "m",
      "submap points farther than this from the candidate are dropped", 0.5, 1e3},
   });

@@ -22,15 +22,22 @@ struct IcpStart {
   CorrelativeOptions window;
 };
 
+/// m, the half width of the correlative search of a candidate with these stds; 0 when ICP
+/// from the estimate suffices.
+double LinearWindow(double sigma_xy, double sigma_theta, const LoopClosureOptions& lc) {
+  if (sigma_xy <= lc.icp_only_sigma && sigma_theta <= lc.icp_only_sigma_theta) return 0.0;
+  return std::clamp(lc.window_sigmas * sigma_xy, lc.min_linear_window, lc.max_linear_window);
+}
+
 IcpStart FindIcpStart(const PointCloud2& points, CandidateTarget& target, const Pose2& guess,
                       double sigma_xy, double sigma_theta, const LoopClosureOptions& lc) {
   IcpStart s;
   s.pose = guess;
-  s.searched = sigma_xy > lc.icp_only_sigma || sigma_theta > lc.icp_only_sigma_theta;
+  const double linear_window = LinearWindow(sigma_xy, sigma_theta, lc);
+  s.searched = linear_window > 0.0;
   if (!s.searched) return s;
   CorrelativeOptions& co = s.window;
-  co.linear_window =
-      std::clamp(lc.window_sigmas * sigma_xy, lc.min_linear_window, lc.max_linear_window);
+  co.linear_window = linear_window;
   co.angular_window =
       std::clamp(lc.window_sigmas * sigma_theta, lc.min_angular_window, lc.max_angular_window);
   co.min_score = lc.min_correlative_score;
@@ -162,7 +169,12 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // A pass seen the other way round (reverse_submap_back): the current scan looks where the
   // candidate's pass came from, and its submap reaches back there.
   const bool reverse = lc.reverse_submap_back > 0 && ReversePass(guess);
-  CandidateTarget& target = submaps_.Get(graph, c, reverse);
+  // The nearest keyframe of the candidate's traversal to the estimate can lie as far from the
+  // place as the window reaches: with submap_window_reach, the submap holds that stretch of
+  // its pass.
+  const double reach = std::min(lc.submap_window_reach * LinearWindow(sigma_xy, sigma_theta, lc),
+                                lc.submap_radius);
+  CandidateTarget& target = submaps_.Get(graph, c, reverse, reach);
   ++counts_.candidates;
   const IcpStart start = FindIcpStart(points, target, guess, sigma_xy, sigma_theta, lc);
   Describe(start, cur, c, sigma_xy, sigma_theta, event);
@@ -229,7 +241,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // 20 worlds instead of 1).
   const bool full = unobserved.squaredNorm() == 0.0;
   if (full) {
-    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, reverse);
+    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, reverse, reach);
   }
   if (event.free_space_conflict > lc.max_free_space_conflict) {
     ++counts_.rejected_free_space;

@@ -38,8 +38,9 @@ class SubmapCache {
   SubmapCache(const LoopClosureOptions& options, double voxel_size, std::size_t capacity);
 
   /// The target of candidate `center` in `graph`'s current state, kept or built (`reverse`:
-  /// for a pass seen the other way round, SubmapRange).
-  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center, bool reverse = false);
+  /// for a pass seen the other way round; `reach`: m of path on each side; SubmapRange).
+  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center, bool reverse = false,
+                       double reach = 0.0);
 
  private:
   struct Slot {

@@ -166,8 +166,10 @@ Discretised Discretise(const PointCloud2& source, const LikelihoodGrid& grid, co
 // Reference of the search's definition: the source discretised per heading, scores read
 // with bounds checks, the same depth-first branch and bound (children best first, ties in
 // generation order).
+// `top_ties`, if given: how many top-level candidates share the best bound.
 CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid& grid,
-                                 const Pose2& guess, const CorrelativeOptions& o) {
+                                 const Pose2& guess, const CorrelativeOptions& o,
+                                 int* top_ties = nullptr) {
   struct Cand {
     int a, x, y;
     double score;
@@ -218,6 +220,10 @@ CorrelativeResult ReferenceMatch(const PointCloud2& source, const LikelihoodGrid
       }
   // Top-level ties are broken as the matcher does (std::sort of the same sequence).
   std::sort(cands.begin(), cands.end(), by_score);
+  if (top_ties != nullptr) {
+    *top_ties = static_cast<int>(std::count_if(
+        cands.begin(), cands.end(), [&](const Cand& c) { return c.score == cands[0].score; }));
+  }
   const Cand best = branch(cands, top, Cand{-1, 0, 0, o.min_score});
   CorrelativeResult r;
   r.evaluated = evaluated;
@@ -259,6 +265,42 @@ TEST(CorrelativeMatcher, EqualsReferenceSearchExactly) {
     }
   }
   EXPECT_GT(found, 10);
+}
+
+// A corridor's two walls, the source a stretch of them: placements along the corridor score
+// the same, so the top level holds exact ties, and children the matcher stops scoring once they
+// cannot beat the best (the reference scores every one) must leave the same winner.
+TEST(CorrelativeMatcher, EqualsReferenceSearchAmongTies) {
+  PointCloud2 target, source;
+  for (int i = -200; i <= 200; ++i) {
+    for (const double y : {-1.0, 1.0}) {
+      target.emplace_back(0.05 * i, y);
+      if (std::abs(i) <= 40) source.emplace_back(0.05 * i, y);
+    }
+  }
+  const LikelihoodGrid grid = BuildLikelihoodGrid(target);
+  for (const double window : {1.0, 3.0}) {
+    for (const double dx : {-0.4, 0.0, 0.55}) {
+      const Pose2 guess(dx, 0.1, 0.0);
+      CorrelativeOptions o;
+      o.linear_window = window;
+      o.angular_window = 2 * kDeg;
+      o.min_score = 0.05;
+      const CorrelativeResult got = MatchCorrelative(source, grid, guess, o);
+      int ties = 0;
+      const CorrelativeResult want = ReferenceMatch(source, grid, guess, o, &ties);
+      EXPECT_GT(ties, 1) << window << " " << dx;
+      ASSERT_TRUE(got.found && want.found) << window << " " << dx;
+      EXPECT_EQ(got.evaluated, want.evaluated) << window << " " << dx;
+      EXPECT_EQ(got.score, want.score);
+      EXPECT_EQ(got.T_target_source.x(), want.T_target_source.x()) << window << " " << dx;
+      EXPECT_EQ(got.T_target_source.y(), want.T_target_source.y());
+      EXPECT_EQ(got.T_target_source.theta(), want.T_target_source.theta());
+      // The corridor fixes y (the walls) and the heading, and x only to the lattice: the
+      // placement lies on the walls.
+      EXPECT_NEAR(got.T_target_source.y(), 0.0, 0.051);  // a cell: the walls lie on cell edges
+    }
+  }
 }
 
 TEST(CorrelativeMatcher, BranchAndBoundEqualsExhaustiveSearch) {

@@ -259,6 +259,37 @@ TEST(CandidateSubmap, APassSeenTheOtherWayRoundReachesBackWhereTheScanLooks) {
   EXPECT_GT(behind, 0.7);
 }
 
+TEST(SubmapRange, AWideWindowReachesAsFarAlongTheCandidatesPass) {
+  // The keyframes within `reach` metres of path on each side (brute force over the path
+  // distances), and never fewer than submap_half_width, nor past the graph's ends.
+  PipelineConfig config;
+  const LoopClosureOptions& lc = config.loop_closure;
+  const KeyframeGraph graph = CorridorGraph(config);
+  using Range = std::pair<std::size_t, std::size_t>;
+  const auto within = [&](std::size_t center, double reach) {
+    const auto w = static_cast<std::size_t>(lc.submap_half_width);
+    Range r(center > w ? center - w : 0, std::min(graph.size() - 1, center + w));
+    for (std::size_t k = 0; k < graph.size(); ++k) {
+      if (std::abs(graph[k].path_distance - graph[center].path_distance) <= reach) {
+        r.first = std::min(r.first, k);
+        r.second = std::max(r.second, k);
+      }
+    }
+    return r;
+  };
+  EXPECT_EQ(SubmapRange(graph, 50, lc), Range(47, 53));
+  EXPECT_EQ(SubmapRange(graph, 50, lc, false, 1.0), Range(47, 53));  // 3 keyframes: 1.2 m
+  for (const std::size_t center : {2ul, 50ul, 128ul}) {
+    for (const double reach : {2.0, 4.1, 12.0}) {
+      EXPECT_EQ(SubmapRange(graph, center, lc, false, reach), within(center, reach))
+          << center << " " << reach;
+    }
+  }
+  EXPECT_EQ(SubmapRange(graph, 50, lc, false, 2.0), Range(45, 55));
+  // A pass seen the other way round: ten back, and the reach forward.
+  EXPECT_EQ(SubmapRange(graph, 50, lc, true, 2.0), Range(40, 55));
+}
+
 TEST(SubmapCache, KeepsATargetWhileItsKeyframesStayAndRebuildsItAfterTheyMove) {
   const PipelineConfig config;
   const std::vector<Pose2> truth = LoopPath();

@@ -112,6 +112,8 @@ struct LoopClosureOptions {
   int submap_half_width = 3;    ///< keyframes
   /// The submap of a pass seen the other way round (the table says how it works); 0 = off.
   int reverse_submap_back = 10;  ///< keyframes
+  /// The submap of a candidate searched over a wide window (the table says how it works).
+  double submap_window_reach = 0.0;  ///< of the window; 0 = off
   double submap_radius = 12.0;  ///< m
   double min_inlier_ratio = 0.6;
   double max_rmse = 0.06;              ///< m
