@@ -29,11 +29,11 @@ double LinearWindow(double sigma_xy, double sigma_theta, const LoopClosureOption
   return std::clamp(lc.window_sigmas * sigma_xy, lc.min_linear_window, lc.max_linear_window);
 }
 
+/// `linear_window`: LinearWindow's (0: ICP from the estimate).
 IcpStart FindIcpStart(const PointCloud2& points, CandidateTarget& target, const Pose2& guess,
-                      double sigma_xy, double sigma_theta, const LoopClosureOptions& lc) {
+                      double linear_window, double sigma_theta, const LoopClosureOptions& lc) {
   IcpStart s;
   s.pose = guess;
-  const double linear_window = LinearWindow(sigma_xy, sigma_theta, lc);
   s.searched = linear_window > 0.0;
   if (!s.searched) return s;
   CorrelativeOptions& co = s.window;
@@ -166,17 +166,16 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   const Pose2 T_cur = graph.pose(cur);
   const Pose2 guess = graph.pose(c).between(T_cur);
   const PointCloud2& points = graph[cur].points;
-  // A pass seen the other way round (reverse_submap_back): the current scan looks where the
-  // candidate's pass came from, and its submap reaches back there.
-  const bool reverse = lc.reverse_submap_back > 0 && ReversePass(guess);
-  // The nearest keyframe of the candidate's traversal to the estimate can lie as far from the
-  // place as the window reaches: with submap_window_reach, the submap holds that stretch of
-  // its pass.
-  const double reach = std::min(lc.submap_window_reach * LinearWindow(sigma_xy, sigma_theta, lc),
-                                lc.submap_radius);
-  CandidateTarget& target = submaps_.Get(graph, c, reverse, reach);
+  // The candidate's submap reaches further (SubmapExtent) for a pass seen the other way round
+  // (reverse_submap_back: the current scan looks where that pass came from) and, with
+  // submap_window_reach, as far along its pass as the window reaches (the traversal's keyframe
+  // nearest the estimate can lie that far from the place).
+  const double window = LinearWindow(sigma_xy, sigma_theta, lc);
+  const SubmapExtent extent{lc.reverse_submap_back > 0 && ReversePass(guess),
+                            std::min(lc.submap_window_reach * window, lc.submap_radius)};
+  CandidateTarget& target = submaps_.Get(graph, c, extent);
   ++counts_.candidates;
-  const IcpStart start = FindIcpStart(points, target, guess, sigma_xy, sigma_theta, lc);
+  const IcpStart start = FindIcpStart(points, target, guess, window, sigma_theta, lc);
   Describe(start, cur, c, sigma_xy, sigma_theta, event);
   if (start.searched) counts_.linear_windows.push_back(static_cast<float>(event.linear_window));
   if (!start.found) {
@@ -241,7 +240,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // 20 worlds instead of 1).
   const bool full = unobserved.squaredNorm() == 0.0;
   if (full) {
-    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, reverse, reach);
+    event.free_space_conflict = FreeSpaceConflict(graph, c, cur, measured, lc, extent);
   }
   if (event.free_space_conflict > lc.max_free_space_conflict) {
     ++counts_.rejected_free_space;
@@ -257,7 +256,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   // where a featureless corridor's context is ambiguous too (the shipped corridor world).
   const bool wide = start.window.linear_window > lc.context_window;
   const bool large = event.correction.head<2>().norm() > lc.context_correction;
-  if (start.searched && lc.context_window > 0.0 && (wide || large || (reverse && full)) &&
+  if (start.searched && lc.context_window > 0.0 && (wide || large || (extent.reverse && full)) &&
       !ContextAgrees(graph, c, guess, measured, unobserved, start.window)) {
     ++counts_.rejected_context;
     return LoopVerdict::kRejectedContext;

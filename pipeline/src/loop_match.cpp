@@ -10,12 +10,12 @@
 namespace slam2d::pipeline {
 
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
-                                                const LoopClosureOptions& options, bool reverse,
-                                                double reach) {
+                                                const LoopClosureOptions& options,
+                                                const SubmapExtent& extent) {
   const std::size_t w = static_cast<std::size_t>(options.submap_half_width);
   // Seen the other way round, the current scan looks where the candidate's pass came from.
   const std::size_t back =
-      reverse ? std::max(w, static_cast<std::size_t>(options.reverse_submap_back)) : w;
+      extent.reverse ? std::max(w, static_cast<std::size_t>(options.reverse_submap_back)) : w;
   std::size_t lo = center > back ? center - back : 0, hi = std::min(graph.size() - 1, center + w);
   const std::size_t run = graph.first_of_run();
   // The keyframes of center's run: [first, end).
@@ -23,18 +23,18 @@ std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std:
   const std::size_t end = run > 0 && center < run ? run : graph.size();
   lo = std::max(lo, first);
   hi = std::min(hi, end - 1);
-  if (reach > 0.0) {
+  if (extent.reach > 0.0) {
     const double at = graph[center].path_distance;
-    while (lo > first && at - graph[lo - 1].path_distance <= reach) --lo;
-    while (hi + 1 < end && graph[hi + 1].path_distance - at <= reach) ++hi;
+    while (lo > first && at - graph[lo - 1].path_distance <= extent.reach) --lo;
+    while (hi + 1 < end && graph[hi + 1].path_distance - at <= extent.reach) ++hi;
   }
   return {lo, hi};
 }
 
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
-                            const LoopClosureOptions& options, double voxel_size, bool reverse,
-                            double reach) {
-  const auto [lo, hi] = SubmapRange(graph, center, options, reverse, reach);
+                            const LoopClosureOptions& options, double voxel_size,
+                            const SubmapExtent& extent) {
+  const auto [lo, hi] = SubmapRange(graph, center, options, extent);
   return graph.Merge(lo, hi, graph.pose(center).inverse(), options.submap_radius, voxel_size);
 }
 
@@ -59,11 +59,11 @@ namespace {
 /// The fraction of keyframe `k`'s points, placed at `T_frame_k` in keyframe `center`'s frame,
 /// that `center` and its submap neighbours saw through.
 double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose2& T_frame_k,
-                           std::size_t center, const LoopClosureOptions& options, bool reverse,
-                           double reach) {
+                           std::size_t center, const LoopClosureOptions& options,
+                           const SubmapExtent& extent) {
   const PointCloud2& points = graph[k].points;
   if (points.empty()) return 0.0;
-  const auto [lo, hi] = SubmapRange(graph, center, options, reverse, reach);
+  const auto [lo, hi] = SubmapRange(graph, center, options, extent);
   const Pose2 T_frame_world = graph.pose(center).inverse();
   std::vector<PlacedView> views;
   for (std::size_t v = lo; v <= hi; ++v) {
@@ -77,10 +77,10 @@ double SeenThroughFraction(const KeyframeGraph& graph, std::size_t k, const Pose
 }  // namespace
 
 double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
-                         const Pose2& T_from_to, const LoopClosureOptions& options, bool reverse,
-                         double reach) {
-  return std::max(SeenThroughFraction(graph, to, T_from_to, from, options, reverse, reach),
-                  SeenThroughFraction(graph, from, T_from_to.inverse(), to, options, false, 0.0));
+                         const Pose2& T_from_to, const LoopClosureOptions& options,
+                         const SubmapExtent& extent) {
+  return std::max(SeenThroughFraction(graph, to, T_from_to, from, options, extent),
+                  SeenThroughFraction(graph, from, T_from_to.inverse(), to, options, {}));
 }
 
 Edge LoopEdge(const KeyframeGraph& graph, std::size_t from, std::size_t to, const Pose2& measured,

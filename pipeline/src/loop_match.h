@@ -20,19 +20,26 @@ inline bool UsableMatch(const IcpResult& r) {
   return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
 }
 
+/// How far a candidate's submap reaches beyond its usual keyframes.
+struct SubmapExtent {
+  /// A pass seen the other way round (ReversePass): at least reverse_submap_back keyframes back.
+  bool reverse = false;
+  /// m of path: on each side at least the keyframes within it (submap_window_reach).
+  double reach = 0.0;
+};
+
 /// The keyframes [first, last] of `center`'s submap: it and submap_half_width neighbours on
-/// each side, of the same run (a resumed session's keyframes and this run's are not neighbours).
-/// For a pass seen the other way round (`reverse`), at least reverse_submap_back keyframes back;
-/// and on each side at least the keyframes within `reach` metres of path.
+/// each side, of the same run (a resumed session's keyframes and this run's are not neighbours),
+/// and as far as `extent` says.
 std::pair<std::size_t, std::size_t> SubmapRange(const KeyframeGraph& graph, std::size_t center,
                                                 const LoopClosureOptions& options,
-                                                bool reverse = false, double reach = 0.0);
+                                                const SubmapExtent& extent = {});
 
 /// A loop-closure candidate's submap, in the candidate's frame: its keyframes (SubmapRange),
 /// points within submap_radius, voxel-filtered.
 PointCloud2 CandidateSubmap(const KeyframeGraph& graph, std::size_t center,
                             const LoopClosureOptions& options, double voxel_size,
-                            bool reverse = false, double reach = 0.0);
+                            const SubmapExtent& extent = {});
 
 /// Whether the current keyframe sees a candidate's pass the other way round: their headings,
 /// `T_candidate_current`'s, more than 135 degrees apart (a pass round a right-angle corner, 90
@@ -89,10 +96,10 @@ std::vector<std::pair<double, std::size_t>> NearestPerTraversal(
 /// (MovedPoints with options.free_space), and of `from`'s points against `to`'s neighbours. A
 /// right closure has few (a person, a door that moved); a scan placed a door period along a
 /// corridor ends where the other traversal looked through a doorway, and sees through walls.
-/// `reverse`, `reach`: those of `from`'s submap (SubmapRange).
+/// `extent`: that of `from`'s submap (SubmapRange).
 double FreeSpaceConflict(const KeyframeGraph& graph, std::size_t from, std::size_t to,
                          const Pose2& T_from_to, const LoopClosureOptions& options,
-                         bool reverse = false, double reach = 0.0);
+                         const SubmapExtent& extent = {});
 
 /// The loop-closure edge from keyframe `from` to `to` measuring `measured` (T_from_to) with
 /// covariance `cov` (in `to`'s frame).

@@ -15,9 +15,9 @@ const LikelihoodGrid& CandidateTarget::grid() {
 SubmapCache::SubmapCache(const LoopClosureOptions& options, double voxel_size, std::size_t capacity)
     : options_(options), voxel_size_(voxel_size), capacity_(std::max<std::size_t>(capacity, 1)) {}
 
-CandidateTarget& SubmapCache::Get(const KeyframeGraph& graph, std::size_t center, bool reverse,
-                                  double reach) {
-  const auto [first, last] = SubmapRange(graph, center, options_, reverse, reach);
+CandidateTarget& SubmapCache::Get(const KeyframeGraph& graph, std::size_t center,
+                                  const SubmapExtent& extent) {
+  const auto [first, last] = SubmapRange(graph, center, options_, extent);
   const std::uint64_t version = graph.pose_version();
   ++clock_;
   for (Slot& s : slots_) {
@@ -35,7 +35,7 @@ CandidateTarget& SubmapCache::Get(const KeyframeGraph& graph, std::size_t center
   }
   slot->target.reset();  // the old target's memory goes before the new one is built
   slot->target = std::make_unique<CandidateTarget>(
-      CandidateSubmap(graph, center, options_, voxel_size_, reverse, reach), options_.grid);
+      CandidateSubmap(graph, center, options_, voxel_size_, extent), options_.grid);
   slot->center = center;
   slot->first = first;
   slot->last = last;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "keyframe_graph.h"
+#include "loop_match.h"
 #include "slam2d/frontend/kd_tree.h"
 #include "slam2d/frontend/likelihood_grid.h"
 
@@ -37,10 +38,10 @@ class SubmapCache {
  public:
   SubmapCache(const LoopClosureOptions& options, double voxel_size, std::size_t capacity);
 
-  /// The target of candidate `center` in `graph`'s current state, kept or built (`reverse`:
-  /// for a pass seen the other way round; `reach`: m of path on each side; SubmapRange).
-  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center, bool reverse = false,
-                       double reach = 0.0);
+  /// The target of candidate `center` in `graph`'s current state, kept or built (`extent`:
+  /// SubmapRange's).
+  CandidateTarget& Get(const KeyframeGraph& graph, std::size_t center,
+                       const SubmapExtent& extent = {});
 
  private:
   struct Slot {

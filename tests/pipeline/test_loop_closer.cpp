@@ -242,12 +242,12 @@ TEST(CandidateSubmap, APassSeenTheOtherWayRoundReachesBackWhereTheScanLooks) {
   ASSERT_TRUE(ReversePass(truth[candidate].between(truth[back])));
   using Range = std::pair<std::size_t, std::size_t>;
   EXPECT_EQ(SubmapRange(graph, candidate, lc), Range(47, 53));
-  EXPECT_EQ(SubmapRange(graph, candidate, lc, true), Range(40, 53));
+  EXPECT_EQ(SubmapRange(graph, candidate, lc, {.reverse = true}), Range(40, 53));
   // The share of the returning scan's points within 5 cm of the candidate's submap at the truth.
   const Pose2 T_true = truth[candidate].between(truth[back]);
   const auto shared = [&](bool reverse) {
     const KdTree2 submap(
-        CandidateSubmap(graph, candidate, lc, config.local_map.voxel_size, reverse));
+        CandidateSubmap(graph, candidate, lc, config.local_map.voxel_size, {.reverse = reverse}));
     std::size_t near = 0;
     for (const Eigen::Vector2d& p : graph[back].points) {
       near += submap.Nearest(T_true * p, 0.05).has_value();
@@ -278,16 +278,16 @@ TEST(SubmapRange, AWideWindowReachesAsFarAlongTheCandidatesPass) {
     return r;
   };
   EXPECT_EQ(SubmapRange(graph, 50, lc), Range(47, 53));
-  EXPECT_EQ(SubmapRange(graph, 50, lc, false, 1.0), Range(47, 53));  // 3 keyframes: 1.2 m
+  EXPECT_EQ(SubmapRange(graph, 50, lc, {.reach = 1.0}), Range(47, 53));  // 3 keyframes: 1.2 m
   for (const std::size_t center : {2ul, 50ul, 128ul}) {
     for (const double reach : {2.0, 4.1, 12.0}) {
-      EXPECT_EQ(SubmapRange(graph, center, lc, false, reach), within(center, reach))
+      EXPECT_EQ(SubmapRange(graph, center, lc, {.reach = reach}), within(center, reach))
           << center << " " << reach;
     }
   }
-  EXPECT_EQ(SubmapRange(graph, 50, lc, false, 2.0), Range(45, 55));
+  EXPECT_EQ(SubmapRange(graph, 50, lc, {.reach = 2.0}), Range(45, 55));
   // A pass seen the other way round: ten back, and the reach forward.
-  EXPECT_EQ(SubmapRange(graph, 50, lc, true, 2.0), Range(40, 55));
+  EXPECT_EQ(SubmapRange(graph, 50, lc, {.reverse = true, .reach = 2.0}), Range(40, 55));
 }
 
 TEST(SubmapCache, KeepsATargetWhileItsKeyframesStayAndRebuildsItAfterTheyMove) {
