@@ -8,6 +8,7 @@ slam2d_add_library(pipeline
   src/localizer.cpp
   src/loop_closer.cpp
   src/loop_match.cpp
+  src/loop_repair.cpp
   src/map_consistency.cpp
   src/motion_model.cpp
   src/refiner.cpp

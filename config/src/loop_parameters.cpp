@@ -165,6 +165,22 @@ void AddRefinementRows(ParameterRows& rows) {
      0, 100},
     {"loop_closure", "refine_max_correction_theta", At<kLc, &Lc::refine_max_correction_theta>,
      "rad", "...and less than this in heading", 0, 3.2},
+    {"loop_closure", "repair", At<kLc, &Lc::repair>, "",
+     "when the map check finds a region one traversal hits where another saw through (a missed "
+     "loop), the later traversal's keyframes (every repair_stride-th) are searched against the "
+     "other's nearest keyframe over repair_window and repair_angular_window, with loop "
+     "closure's checks (no ambiguity, no degeneracy, free space); the closures found are kept "
+     "when at least repair_min_closures pass and, optimised in, they halve the map check's "
+     "contradicted endpoints and lower its region count; then the map is refined and checked "
+     "again"},
+    {"loop_closure", "repair_window", At<kLc, &Lc::repair_window>, "m",
+     "see repair: the search's half width in x and y", 0, 100},
+    {"loop_closure", "repair_angular_window", At<kLc, &Lc::repair_angular_window>, "rad",
+     "see repair: the search's half width in heading", 0, 3.2},
+    {"loop_closure", "repair_stride", At<kLc, &Lc::repair_stride>, "",
+     "see repair: every this-many-th keyframe of the later traversal is searched", 1, 1000},
+    {"loop_closure", "repair_min_closures", At<kLc, &Lc::repair_min_closures>, "",
+     "see repair: closures a region's repair needs", 1, 1000},
     {"loop_closure", "kernel", At<kLc, &Lc::kernel>, "",
      "robust kernel on the loop-closure edges in the final optimisation, where a false closure "
      "is the one edge left with a large error"},

@@ -14,6 +14,7 @@
 #include "keyframe_graph.h"
 #include "local_map.h"
 #include "loop_closer.h"
+#include "loop_repair.h"
 #include "refiner.h"
 #include "slam2d/core/error.h"
 #include "slam2d/frontend/preprocess.h"
@@ -80,6 +81,7 @@ struct SlamPipeline::Impl {
   bool chain_by_odometry = true;  ///< every scan since the newest keyframe predicted by odometry
   StageTimes times;
   std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
+  std::size_t repaired = 0, repair_searched = 0, repair_rejected = 0;
   MapConsistency consistency;
   mutable PipelineStats stats;
 
@@ -91,10 +93,20 @@ struct SlamPipeline::Impl {
   void Reoptimize();
   void WarnAbout(pipeline::TrackingOutcome outcome);
   void Finish();
+  /// The dense refinement (pipeline::RefineClosures), then an optimisation with `o` if it
+  /// added closures.
+  void Refine(const OptimizerOptions& o);
   /// The check of the final map against its keyframes' scans (MapConsistencyOptions).
   void CheckMap();
+  /// Closes the loops the map check found missed (pipeline::RepairMissedLoops), then refines,
+  /// optimises with `o` and checks again.
+  /// False when it found nothing to add.
+  bool RepairMissedLoops(const OptimizerOptions& o);
   const PipelineStats& Stats() const;
 };
+
+/// Rounds of RepairMissedLoops at most: each may reveal another missed loop's contradiction.
+constexpr int kRepairRounds = 3;
 
 void SlamPipeline::Impl::AddScan(const LaserScan& scan) {
   const std::size_t index = scans.size();
@@ -207,36 +219,61 @@ void SlamPipeline::Impl::Finish() {
   o.step_tolerance = 1e-9;
   graph.Optimize(o);
   times.final_optimize = Seconds(t0);
-  if (lc.enabled && lc.refine_radius > 0.0) {
-    t0 = Clock::now();
-    const pipeline::Refinement found = pipeline::RefineClosures(
-        graph, lc, config.loop_icp, config.match_noise, config.local_map.voxel_size);
-    for (const pipeline::RefinedClosure& r : found.closures) {
-      graph.AddLoopClosure(r.edge, r.closure);
-      refined_degenerate += r.degenerate;
-    }
-    refined = found.closures.size();
-    refined_rejected_free_space = found.rejected_free_space;
-    times.final_refinement = Seconds(t0);
-    if (!found.closures.empty()) {
-      t0 = Clock::now();
-      graph.Optimize(o);
-      times.final_optimize += Seconds(t0);
-    }
-  }
+  if (lc.enabled && lc.refine_radius > 0.0) Refine(o);
   CheckMap();
+  // A repaired loop can bring another place's passes close enough to show their contradiction.
+  for (int round = 0; round < kRepairRounds && lc.enabled && lc.repair &&
+                      config.map_consistency.enabled && !consistency.regions.empty();
+       ++round) {
+    if (!RepairMissedLoops(o)) break;
+  }
+}
+
+bool SlamPipeline::Impl::RepairMissedLoops(const OptimizerOptions& o) {
+  const LoopClosureOptions& lc = config.loop_closure;
+  auto t0 = Clock::now();
+  const pipeline::LoopRepair repair = pipeline::RepairMissedLoops(graph, consistency, config, o);
+  repair_searched += repair.searched;
+  repair_rejected += repair.rejected_by_map_check;
+  repaired += repair.closures.size();
+  for (const pipeline::RefinedClosure& r : repair.closures) graph.AddLoopClosure(r.edge, r.closure);
+  times.final_refinement += Seconds(t0);
+  if (repair.closures.empty()) return false;
+  t0 = Clock::now();
+  graph.Optimize(config.optimizer);  // as online first (RepairMissedLoops says why)
+  graph.Optimize(o);
+  times.final_optimize += Seconds(t0);
+  // The passes now lie together: the refinement finds their closures by ICP alone.
+  if (lc.refine_radius > 0.0) Refine(o);
+  CheckMap();
+  return true;
+}
+
+void SlamPipeline::Impl::Refine(const OptimizerOptions& o) {
+  auto t0 = Clock::now();
+  const pipeline::Refinement found = pipeline::RefineClosures(
+      graph, config.loop_closure, config.loop_icp, config.match_noise, config.local_map.voxel_size);
+  for (const pipeline::RefinedClosure& r : found.closures) {
+    graph.AddLoopClosure(r.edge, r.closure);
+    refined_degenerate += r.degenerate;
+  }
+  refined += found.closures.size();
+  refined_rejected_free_space += found.rejected_free_space;
+  times.final_refinement += Seconds(t0);
+  if (found.closures.empty()) return;
+  t0 = Clock::now();
+  graph.Optimize(o);
+  times.final_optimize += Seconds(t0);
 }
 
 void SlamPipeline::Impl::CheckMap() {
   if (!config.map_consistency.enabled) return;
   const auto t0 = Clock::now();
-  std::vector<ConsistencyKeyframe> keyframes;
-  keyframes.reserve(graph.size());
-  for (std::size_t k = 0; k < graph.size(); ++k) {
-    keyframes.push_back({graph[k].timestamp, graph.pose(k), &graph[k].view});
-  }
-  consistency = CheckMapConsistency(keyframes, config.map_consistency);
-  times.map_check = Seconds(t0);
+  std::vector<Pose2> poses;
+  poses.reserve(graph.size());
+  for (std::size_t k = 0; k < graph.size(); ++k) poses.push_back(graph.pose(k));
+  consistency = pipeline::CheckKeyframes(graph, poses, config.map_consistency);
+  times.map_check += Seconds(t0);
 }
 
 const PipelineStats& SlamPipeline::Impl::Stats() const {
@@ -278,6 +315,9 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.refined_closures = refined;
   s.refined_degenerate_partial = refined_degenerate;
   s.refined_rejected_free_space = refined_rejected_free_space;
+  s.repair_closures = repaired;
+  s.repair_searched = repair_searched;
+  s.repair_rejected_by_map_check = repair_rejected;
   s.optimizations = times.optimization_ms.size();
   CopyGrown(times.optimization_ms, s.optimization_ms);
   s.preprocess_s = times.preprocess;

@@ -3,6 +3,7 @@ slam2d_add_tests(slam2d_pipeline_tests
   test_input_monitor.cpp
   test_keyframe_graph.cpp
   test_loop_closer.cpp
+  test_loop_repair.cpp
   test_motion_model.cpp
   test_search_region.cpp
   test_pipeline_sim.cpp

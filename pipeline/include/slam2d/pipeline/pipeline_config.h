@@ -145,6 +145,13 @@ struct LoopClosureOptions {
   int refine_stride = 2;                              ///< keyframes
   double refine_max_correction = 0.3;                 ///< m
   double refine_max_correction_theta = 0.1;           ///< rad
+  /// Loops the map check finds missed, searched again after the final optimisation (the
+  /// table says how it works).
+  bool repair = true;
+  double repair_window = 5.0;           ///< m
+  double repair_angular_window = 0.35;  ///< rad
+  int repair_stride = 3;                ///< keyframes
+  int repair_min_closures = 2;
   RobustKernel kernel{RobustKernelType::kDcs, 10.0};  ///< on loop closures, final optimisation
 };
 

@@ -46,6 +46,11 @@ struct PipelineStats {
   std::vector<float> loop_linear_windows;  ///< m, of each correlative search of a candidate
   std::size_t refined_closures = 0;
   std::size_t refined_degenerate_partial = 0;
+  /// LoopClosureOptions::repair: closures added, keyframe pairs searched, matched closures the
+  /// map check turned down.
+  std::size_t repair_closures = 0;
+  std::size_t repair_searched = 0;
+  std::size_t repair_rejected_by_map_check = 0;
   std::size_t optimizations = 0;
   std::vector<double> optimization_ms;  ///< ms, latency of each re-optimisation
   double preprocess_s = 0.0, tracking_s = 0.0, loop_search_s = 0.0, optimize_s = 0.0;  ///< s

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "loop_repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+
+#include "loop_match.h"
+#include "motion_model.h"
+#include "slam2d/frontend/correlative_matcher.h"
+#include "slam2d/frontend/kd_tree.h"
+
+namespace slam2d::pipeline {
+namespace {
+
+/// Sorted keyframe indices split into runs no more than `gap` apart: the traversals.
+std::vector<std::vector<std::size_t>> Traversals(const std::vector<std::size_t>& sorted,
+                                                 std::size_t gap) {
+  std::vector<std::vector<std::size_t>> runs;
+  for (const std::size_t k : sorted) {
+    if (runs.empty() || k - runs.back().back() > gap) runs.emplace_back();
+    runs.back().push_back(k);
+  }
+  return runs;
+}
+
+/// The keyframe of `run` nearest keyframe `k` in the current estimate.
+std::size_t NearestOf(const KeyframeGraph& graph, const std::vector<std::size_t>& run,
+                      std::size_t k) {
+  const Eigen::Vector2d p = graph.pose(k).translation();
+  std::size_t best = run.front();
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const std::size_t c : run) {
+    const double d = (graph.pose(c).translation() - p).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+/// The closure of keyframe `cur` to keyframe `c` over the repair window, if every check passes.
+std::optional<RefinedClosure> Search(const KeyframeGraph& graph, std::size_t c, std::size_t cur,
+                                     const PipelineConfig& config) {
+  const LoopClosureOptions& lc = config.loop_closure;
+  const Pose2 guess = graph.pose(c).between(graph.pose(cur));
+  const SubmapExtent extent{lc.reverse_submap_back > 0 && ReversePass(guess), 0.0};
+  const PointCloud2 submap = CandidateSubmap(graph, c, lc, config.local_map.voxel_size, extent);
+  if (submap.empty()) return std::nullopt;
+  CorrelativeOptions co;
+  co.linear_window = lc.repair_window;
+  co.angular_window = lc.repair_angular_window;
+  co.min_score = lc.min_correlative_score;
+  co.ambiguity_distance = lc.ambiguity_distance;
+  co.ambiguity_ratio = lc.ambiguity_ratio;
+  const PointCloud2& points = graph[cur].points;
+  const CorrelativeResult cr =
+      MatchCorrelative(points, BuildLikelihoodGrid(submap, lc.grid), guess, co);
+  // A wide window over a building's repeating structure: a placement that also fits elsewhere
+  // is not trusted.
+  if (!cr.found || cr.ambiguous) return std::nullopt;
+  const IcpResult r = Align(points, KdTree2(submap), cr.T_target_source, config.loop_icp);
+  if (!UsableMatch(r) || r.degeneracy.degenerate || r.inlier_ratio < lc.min_inlier_ratio ||
+      r.rmse > lc.max_rmse) {
+    return std::nullopt;
+  }
+  if (FreeSpaceConflict(graph, c, cur, r.T_target_source, lc, extent) >
+      lc.max_free_space_conflict) {
+    return std::nullopt;
+  }
+  const Eigen::Matrix3d cov = MatchCovariance(r.information, config.match_noise);
+  const Edge e = LoopEdge(graph, c, cur, r.T_target_source, cov);
+  return RefinedClosure{e, {e.from, e.to, r.inlier_ratio, r.rmse, 0.0}, false};
+}
+
+std::vector<Pose2> Poses(const PoseGraph& g) {
+  std::vector<Pose2> poses;
+  poses.reserve(g.numNodes());
+  for (const auto& n : g.nodes()) poses.push_back(n.pose);
+  return poses;
+}
+
+}  // namespace
+
+MapConsistency CheckKeyframes(const KeyframeGraph& graph, const std::vector<Pose2>& poses,
+                              const MapConsistencyOptions& options) {
+  std::vector<ConsistencyKeyframe> keyframes;
+  keyframes.reserve(graph.size());
+  for (std::size_t k = 0; k < graph.size(); ++k) {
+    keyframes.push_back({graph[k].timestamp, poses[k], &graph[k].view});
+  }
+  return CheckMapConsistency(keyframes, options);
+}
+
+LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& found,
+                             const PipelineConfig& config, const OptimizerOptions& final_options) {
+  const LoopClosureOptions& lc = config.loop_closure;
+  const std::size_t gap = TraversalGap(lc);
+  const std::size_t stride = static_cast<std::size_t>(std::max(1, lc.repair_stride));
+  LoopRepair out;
+  PoseGraph trial = graph.graph();
+  MapConsistency before = found;
+  for (const InconsistentRegion& region : found.regions) {
+    std::vector<RefinedClosure> closures;
+    for (const auto& hits : Traversals(region.keyframes, gap)) {
+      for (const auto& seen : Traversals(region.viewers, gap)) {
+        // The later traversal is matched against the earlier one, far enough back along the path.
+        const bool hits_later = hits.front() > seen.back();
+        const auto& later = hits_later ? hits : seen;
+        const auto& earlier = hits_later ? seen : hits;
+        if (later.front() <= earlier.back()) continue;  // interleaved: the same pass
+        if (graph[later.front()].path_distance - graph[earlier.back()].path_distance <
+            lc.min_path_distance) {
+          continue;
+        }
+        for (std::size_t i = 0; i < later.size(); i += stride) {
+          const std::size_t cur = later[i];
+          ++out.searched;
+          if (auto closure = Search(graph, NearestOf(graph, earlier, cur), cur, config)) {
+            ++out.matched;
+            closures.push_back(std::move(*closure));
+          }
+        }
+      }
+    }
+    if (static_cast<int>(closures.size()) < lc.repair_min_closures) continue;
+    // Kept only if the map, optimised with them, contradicts itself much less.
+    PoseGraph with = trial;
+    for (const RefinedClosure& r : closures) with.AddEdge(r.edge);
+    // As online, then as finally: the final kernel alone would turn the new closures down as
+    // the edges with the largest errors, at the estimate they correct.
+    Optimize(with, config.optimizer);
+    Optimize(with, final_options);
+    const MapConsistency after = CheckKeyframes(graph, Poses(with), config.map_consistency);
+    if (2 * after.contradicted > before.contradicted ||
+        after.regions.size() >= before.regions.size()) {
+      out.rejected_by_map_check += closures.size();
+      continue;
+    }
+    trial = std::move(with);
+    before = after;
+    for (RefinedClosure& r : closures) out.closures.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace slam2d::pipeline
