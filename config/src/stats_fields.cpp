@@ -21,6 +21,8 @@ constexpr StatsField kFields[] = {
      "closures added where the map check found a loop missed (loop_closure.repair)"},
     {"loop_closures", "repair_pairs_searched", &S::repair_searched, "",
      "keyframe pairs the repair searched"},
+    {"loop_closures", "repair_rejected_as_outliers", &S::repair_rejected_as_outliers, "",
+     "closures the repair matched and left out: optimised in, they disagreed with the others"},
     {"loop_closures", "repair_rejected_by_map_check", &S::repair_rejected_by_map_check, "",
      "closures the repair matched and left out: optimised in, the map still contradicted itself"},
     {"loop_closures", "gated_with_the_chain_covariance", &S::loop_chain_gated, "",

@@ -9,6 +9,7 @@
 
 #include "loop_match.h"
 #include "motion_model.h"
+#include "slam2d/backend/se2_error.h"
 #include "slam2d/frontend/correlative_matcher.h"
 #include "slam2d/frontend/kd_tree.h"
 
@@ -76,6 +77,18 @@ std::optional<RefinedClosure> Search(const KeyframeGraph& graph, std::size_t c, 
   return RefinedClosure{e, {e.from, e.to, r.inlier_ratio, r.rmse, 0.0}, false};
 }
 
+/// `graph` with `closures` added, optimised as online, then as finally: the final kernel
+/// alone would turn the new closures down as the edges with the largest errors, at the
+/// estimate they correct.
+PoseGraph WithClosures(const PoseGraph& graph, const std::vector<RefinedClosure>& closures,
+                       const OptimizerOptions& online, const OptimizerOptions& final_options) {
+  PoseGraph with = graph;
+  for (const RefinedClosure& r : closures) with.AddEdge(r.edge);
+  Optimize(with, online);
+  Optimize(with, final_options);
+  return with;
+}
+
 std::vector<Pose2> Poses(const PoseGraph& g) {
   std::vector<Pose2> poses;
   poses.reserve(g.numNodes());
@@ -127,13 +140,24 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
       }
     }
     if (static_cast<int>(closures.size()) < lc.repair_min_closures) continue;
+    PoseGraph with = WithClosures(trial, closures, config.optimizer, final_options);
+    // A closure that disagrees with the others once they are optimised in is a look-alike (a
+    // door period along a corridor): it is left out and the rest optimised in again.
+    const auto disagrees = [&](const RefinedClosure& r) {
+      const Edge& e = r.edge;
+      const Eigen::Vector3d err =
+          EdgeError(with.node(e.from).pose, with.node(e.to).pose, e.measurement);
+      return err.head<2>().norm() > lc.context_agreement ||
+             std::abs(NormalizeAngle(err.z())) > lc.context_agreement_theta;
+    };
+    const std::size_t matched = closures.size();
+    closures.erase(std::remove_if(closures.begin(), closures.end(), disagrees), closures.end());
+    out.rejected_as_outliers += matched - closures.size();
+    if (static_cast<int>(closures.size()) < lc.repair_min_closures) continue;
+    if (closures.size() < matched) {
+      with = WithClosures(trial, closures, config.optimizer, final_options);
+    }
     // Kept only if the map, optimised with them, contradicts itself much less.
-    PoseGraph with = trial;
-    for (const RefinedClosure& r : closures) with.AddEdge(r.edge);
-    // As online, then as finally: the final kernel alone would turn the new closures down as
-    // the edges with the largest errors, at the estimate they correct.
-    Optimize(with, config.optimizer);
-    Optimize(with, final_options);
     const MapConsistency after = CheckKeyframes(graph, Poses(with), config.map_consistency);
     if (2 * after.contradicted > before.contradicted ||
         after.regions.size() >= before.regions.size()) {

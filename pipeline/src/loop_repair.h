@@ -21,7 +21,8 @@ struct LoopRepair {
   std::vector<RefinedClosure> closures;   ///< accepted: to be added to the graph
   std::size_t searched = 0;               ///< keyframe pairs searched
   std::size_t matched = 0;                ///< of those, closures that passed the match's checks
-  std::size_t rejected_by_map_check = 0;  ///< matched closures the map check turned down
+  std::size_t rejected_as_outliers = 0;   ///< matched, then disagreeing with the others
+  std::size_t rejected_by_map_check = 0;  ///< left, but the map check turned them down
 };
 
 /// The map check of `graph`'s keyframes at `poses` (index = keyframe).
@@ -32,9 +33,11 @@ MapConsistency CheckKeyframes(const KeyframeGraph& graph, const std::vector<Pose
 /// estimate): the later traversal's keyframes (every repair_stride-th) against the other
 /// traversal's keyframe nearest each, by a correlative search over repair_window and
 /// repair_angular_window, then ICP with loop closure's checks (inliers, RMSE, no ambiguity, no
-/// degeneracy, free space). A region's closures are kept when at least repair_min_closures pass
-/// and, with them added to a copy of the graph optimised with `final_options`, the map check's
-/// contradicted endpoints fall by at least half and the region count falls.
+/// degeneracy, free space). Added to a copy of the graph and optimised (as online, then with
+/// `final_options`), a closure that then disagrees with the estimate by more than
+/// context_agreement (context_agreement_theta) is left out. A region's closures are kept when
+/// at least repair_min_closures remain and, optimised in, the map check's contradicted
+/// endpoints fall by at least half and the region count falls.
 LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& found,
                              const PipelineConfig& config, const OptimizerOptions& final_options);
 

@@ -81,7 +81,7 @@ struct SlamPipeline::Impl {
   bool chain_by_odometry = true;  ///< every scan since the newest keyframe predicted by odometry
   StageTimes times;
   std::size_t refined = 0, refined_degenerate = 0, refined_rejected_free_space = 0;
-  std::size_t repaired = 0, repair_searched = 0, repair_rejected = 0;
+  std::size_t repaired = 0, repair_searched = 0, repair_outliers = 0, repair_rejected = 0;
   MapConsistency consistency;
   mutable PipelineStats stats;
 
@@ -234,6 +234,7 @@ bool SlamPipeline::Impl::RepairMissedLoops(const OptimizerOptions& o) {
   auto t0 = Clock::now();
   const pipeline::LoopRepair repair = pipeline::RepairMissedLoops(graph, consistency, config, o);
   repair_searched += repair.searched;
+  repair_outliers += repair.rejected_as_outliers;
   repair_rejected += repair.rejected_by_map_check;
   repaired += repair.closures.size();
   for (const pipeline::RefinedClosure& r : repair.closures) graph.AddLoopClosure(r.edge, r.closure);
@@ -317,6 +318,7 @@ const PipelineStats& SlamPipeline::Impl::Stats() const {
   s.refined_rejected_free_space = refined_rejected_free_space;
   s.repair_closures = repaired;
   s.repair_searched = repair_searched;
+  s.repair_rejected_as_outliers = repair_outliers;
   s.repair_rejected_by_map_check = repair_rejected;
   s.optimizations = times.optimization_ms.size();
   CopyGrown(times.optimization_ms, s.optimization_ms);

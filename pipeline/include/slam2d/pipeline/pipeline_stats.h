@@ -46,10 +46,11 @@ struct PipelineStats {
   std::vector<float> loop_linear_windows;  ///< m, of each correlative search of a candidate
   std::size_t refined_closures = 0;
   std::size_t refined_degenerate_partial = 0;
-  /// LoopClosureOptions::repair: closures added, keyframe pairs searched, matched closures the
-  /// map check turned down.
+  /// LoopClosureOptions::repair: closures added, keyframe pairs searched, matched closures left
+  /// out as disagreeing with the others, and those the map check turned down.
   std::size_t repair_closures = 0;
   std::size_t repair_searched = 0;
+  std::size_t repair_rejected_as_outliers = 0;
   std::size_t repair_rejected_by_map_check = 0;
   std::size_t optimizations = 0;
   std::vector<double> optimization_ms;  ///< ms, latency of each re-optimisation
