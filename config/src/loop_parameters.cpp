@@ -169,10 +169,11 @@ void AddRefinementRows(ParameterRows& rows) {
      "when the map check finds a region one traversal hits where another saw through (a missed "
      "loop), the later traversal's keyframes (every repair_stride-th) are searched against the "
      "other's nearest keyframe over repair_window and repair_angular_window, with loop "
-     "closure's checks (no ambiguity, no degeneracy, free space); the closures found are kept "
-     "when at least repair_min_closures pass and, optimised in, they halve the map check's "
-     "contradicted endpoints and lower its region count; then the map is refined and checked "
-     "again"},
+     "closure's checks (no ambiguity, no degeneracy, free space); optimised in, those that "
+     "disagree with the others by more than context_agreement are left out, and the rest are "
+     "kept when at least repair_min_closures remain and they halve the map check's contradicted "
+     "endpoints and lower its region count; then the map is refined and checked again (up to "
+     "three rounds)"},
     {"loop_closure", "repair_window", At<kLc, &Lc::repair_window>, "m",
      "see repair: the search's half width in x and y", 0, 100},
     {"loop_closure", "repair_angular_window", At<kLc, &Lc::repair_angular_window>, "rad",

@@ -131,6 +131,8 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
         }
         for (std::size_t i = 0; i < later.size(); i += stride) {
           const std::size_t cur = later[i];
+          // As the refinement: a resumed session's keyframes were repaired when it was mapped.
+          if (cur < graph.first_of_run()) continue;
           ++out.searched;
           if (auto closure = Search(graph, NearestOf(graph, earlier, cur), cur, config)) {
             ++out.matched;
