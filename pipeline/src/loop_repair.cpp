@@ -11,10 +11,13 @@
 #include "motion_model.h"
 #include "slam2d/backend/se2_error.h"
 #include "slam2d/frontend/correlative_matcher.h"
-#include "slam2d/frontend/kd_tree.h"
+#include "submap_cache.h"
 
 namespace slam2d::pipeline {
 namespace {
+
+/// Candidate targets kept while a region is searched.
+constexpr std::size_t kCachedSubmaps = 8;
 
 /// Sorted keyframe indices split into runs no more than `gap` apart: the traversals.
 std::vector<std::vector<std::size_t>> Traversals(const std::vector<std::size_t>& sorted,
@@ -45,12 +48,12 @@ std::size_t NearestOf(const KeyframeGraph& graph, const std::vector<std::size_t>
 
 /// The closure of keyframe `cur` to keyframe `c` over the repair window, if every check passes.
 std::optional<RefinedClosure> Search(const KeyframeGraph& graph, std::size_t c, std::size_t cur,
-                                     const PipelineConfig& config) {
+                                     const PipelineConfig& config, SubmapCache& submaps) {
   const LoopClosureOptions& lc = config.loop_closure;
   const Pose2 guess = graph.pose(c).between(graph.pose(cur));
   const SubmapExtent extent{lc.reverse_submap_back > 0 && ReversePass(guess), 0.0};
-  const PointCloud2 submap = CandidateSubmap(graph, c, lc, config.local_map.voxel_size, extent);
-  if (submap.empty()) return std::nullopt;
+  CandidateTarget& target = submaps.Get(graph, c, extent);
+  if (target.points().empty()) return std::nullopt;
   CorrelativeOptions co;
   co.linear_window = lc.repair_window;
   co.angular_window = lc.repair_angular_window;
@@ -58,12 +61,11 @@ std::optional<RefinedClosure> Search(const KeyframeGraph& graph, std::size_t c, 
   co.ambiguity_distance = lc.ambiguity_distance;
   co.ambiguity_ratio = lc.ambiguity_ratio;
   const PointCloud2& points = graph[cur].points;
-  const CorrelativeResult cr =
-      MatchCorrelative(points, BuildLikelihoodGrid(submap, lc.grid), guess, co);
+  const CorrelativeResult cr = MatchCorrelative(points, target.grid(), guess, co);
   // A wide window over a building's repeating structure: a placement that also fits elsewhere
   // is not trusted.
   if (!cr.found || cr.ambiguous) return std::nullopt;
-  const IcpResult r = Align(points, KdTree2(submap), cr.T_target_source, config.loop_icp);
+  const IcpResult r = Align(points, target.tree(), cr.T_target_source, config.loop_icp);
   if (!UsableMatch(r) || r.degeneracy.degenerate || r.inlier_ratio < lc.min_inlier_ratio ||
       r.rmse > lc.max_rmse) {
     return std::nullopt;
@@ -114,6 +116,8 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
   const std::size_t gap = TraversalGap(lc);
   const std::size_t stride = static_cast<std::size_t>(std::max(1, lc.repair_stride));
   LoopRepair out;
+  // Consecutive keyframes of a pass search mostly the same few keyframes of the other.
+  SubmapCache submaps(lc, config.local_map.voxel_size, kCachedSubmaps);
   PoseGraph trial = graph.graph();
   MapConsistency before = found;
   for (const InconsistentRegion& region : found.regions) {
@@ -134,7 +138,7 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
           // As the refinement: a resumed session's keyframes were repaired when it was mapped.
           if (cur < graph.first_of_run()) continue;
           ++out.searched;
-          if (auto closure = Search(graph, NearestOf(graph, earlier, cur), cur, config)) {
+          if (auto closure = Search(graph, NearestOf(graph, earlier, cur), cur, config, submaps)) {
             ++out.matched;
             closures.push_back(std::move(*closure));
           }
