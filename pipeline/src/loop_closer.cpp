@@ -36,14 +36,10 @@ IcpStart FindIcpStart(const PointCloud2& points, CandidateTarget& target, const 
   s.pose = guess;
   s.searched = linear_window > 0.0;
   if (!s.searched) return s;
-  CorrelativeOptions& co = s.window;
-  co.linear_window = linear_window;
-  co.angular_window =
-      std::clamp(lc.window_sigmas * sigma_theta, lc.min_angular_window, lc.max_angular_window);
-  co.min_score = lc.min_correlative_score;
-  co.ambiguity_distance = lc.ambiguity_distance;
-  co.ambiguity_ratio = lc.ambiguity_ratio;
-  const CorrelativeResult cr = MatchCorrelative(points, target.grid(), guess, co);
+  s.window = LoopSearchWindow(
+      linear_window,
+      std::clamp(lc.window_sigmas * sigma_theta, lc.min_angular_window, lc.max_angular_window), lc);
+  const CorrelativeResult cr = MatchCorrelative(points, target.grid(), guess, s.window);
   s.found = cr.found;
   if (!cr.found) return s;
   s.pose = cr.T_target_source;
@@ -184,7 +180,7 @@ LoopVerdict LoopCloser::TryCandidate(KeyframeGraph& graph, std::size_t c, double
   }
   const IcpResult best = Align(points, target.tree(), start.pose, icp_);
   DescribeMatch(best, guess, event);
-  if (!UsableMatch(best) || best.inlier_ratio < lc.min_inlier_ratio || best.rmse > lc.max_rmse) {
+  if (!GoodLoopMatch(best, lc)) {
     ++counts_.rejected_icp;
     return LoopVerdict::kRejectedIcp;
   }

@@ -13,11 +13,31 @@
 #include <vector>
 
 #include "keyframe_graph.h"
+#include "slam2d/frontend/correlative_matcher.h"
 
 namespace slam2d::pipeline {
 
 inline bool UsableMatch(const IcpResult& r) {
   return r.status == IcpStatus::kConverged || r.status == IcpStatus::kMaxIterations;
+}
+
+/// A loop-closure match good enough to keep: usable, with min_inlier_ratio and max_rmse.
+inline bool GoodLoopMatch(const IcpResult& r, const LoopClosureOptions& options) {
+  return UsableMatch(r) && r.inlier_ratio >= options.min_inlier_ratio &&
+         r.rmse <= options.max_rmse;
+}
+
+/// The correlative search of a loop-closure candidate over these half widths, with loop
+/// closure's minimum score and ambiguity test.
+inline CorrelativeOptions LoopSearchWindow(double linear_window, double angular_window,
+                                           const LoopClosureOptions& options) {
+  CorrelativeOptions co;
+  co.linear_window = linear_window;
+  co.angular_window = angular_window;
+  co.min_score = options.min_correlative_score;
+  co.ambiguity_distance = options.ambiguity_distance;
+  co.ambiguity_ratio = options.ambiguity_ratio;
+  return co;
 }
 
 /// How far a candidate's submap reaches beyond its usual keyframes.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <utility>
 
@@ -54,22 +55,15 @@ std::optional<RefinedClosure> Search(const KeyframeGraph& graph, std::size_t c, 
   const SubmapExtent extent{lc.reverse_submap_back > 0 && ReversePass(guess), 0.0};
   CandidateTarget& target = submaps.Get(graph, c, extent);
   if (target.points().empty()) return std::nullopt;
-  CorrelativeOptions co;
-  co.linear_window = lc.repair_window;
-  co.angular_window = lc.repair_angular_window;
-  co.min_score = lc.min_correlative_score;
-  co.ambiguity_distance = lc.ambiguity_distance;
-  co.ambiguity_ratio = lc.ambiguity_ratio;
   const PointCloud2& points = graph[cur].points;
-  const CorrelativeResult cr = MatchCorrelative(points, target.grid(), guess, co);
+  const CorrelativeResult cr =
+      MatchCorrelative(points, target.grid(), guess,
+                       LoopSearchWindow(lc.repair_window, lc.repair_angular_window, lc));
   // A wide window over a building's repeating structure: a placement that also fits elsewhere
   // is not trusted.
   if (!cr.found || cr.ambiguous) return std::nullopt;
   const IcpResult r = Align(points, target.tree(), cr.T_target_source, config.loop_icp);
-  if (!UsableMatch(r) || r.degeneracy.degenerate || r.inlier_ratio < lc.min_inlier_ratio ||
-      r.rmse > lc.max_rmse) {
-    return std::nullopt;
-  }
+  if (!GoodLoopMatch(r, lc) || r.degeneracy.degenerate) return std::nullopt;
   if (FreeSpaceConflict(graph, c, cur, r.T_target_source, lc, extent) >
       lc.max_free_space_conflict) {
     return std::nullopt;
@@ -118,6 +112,7 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
   LoopRepair out;
   // Consecutive keyframes of a pass search mostly the same few keyframes of the other.
   SubmapCache submaps(lc, config.local_map.voxel_size, kCachedSubmaps);
+  std::map<std::pair<std::size_t, std::size_t>, std::optional<RefinedClosure>> searched;
   PoseGraph trial = graph.graph();
   MapConsistency before = found;
   for (const InconsistentRegion& region : found.regions) {
@@ -137,11 +132,14 @@ LoopRepair RepairMissedLoops(const KeyframeGraph& graph, const MapConsistency& f
           const std::size_t cur = later[i];
           // As the refinement: a resumed session's keyframes were repaired when it was mapped.
           if (cur < graph.first_of_run()) continue;
-          ++out.searched;
-          if (auto closure = Search(graph, NearestOf(graph, earlier, cur), cur, config, submaps)) {
-            ++out.matched;
-            closures.push_back(std::move(*closure));
+          // Regions of one place share keyframes: a pair is searched once.
+          const std::pair<std::size_t, std::size_t> pair{NearestOf(graph, earlier, cur), cur};
+          auto [it, is_new] = searched.try_emplace(pair);
+          if (is_new) {
+            ++out.searched;
+            it->second = Search(graph, pair.first, cur, config, submaps);
           }
+          if (it->second) closures.push_back(*it->second);
         }
       }
     }

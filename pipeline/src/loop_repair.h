@@ -20,7 +20,6 @@ namespace slam2d::pipeline {
 struct LoopRepair {
   std::vector<RefinedClosure> closures;   ///< accepted: to be added to the graph
   std::size_t searched = 0;               ///< keyframe pairs searched
-  std::size_t matched = 0;                ///< of those, closures that passed the match's checks
   std::size_t rejected_as_outliers = 0;   ///< matched, then disagreeing with the others
   std::size_t rejected_by_map_check = 0;  ///< left, but the map check turned them down
 };

@@ -43,7 +43,7 @@ Refinement RefineClosures(const KeyframeGraph& graph, const LoopClosureOptions& 
       const Pose2 guess = graph.pose(c).between(T_cur);
       const KdTree2 target(CandidateSubmap(graph, c, lc, voxel_size));
       const IcpResult r = Align(graph[cur].points, target, guess, icp);
-      if (!UsableMatch(r) || r.inlier_ratio < lc.min_inlier_ratio || r.rmse > lc.max_rmse) continue;
+      if (!GoodLoopMatch(r, lc)) continue;
       const Pose2 correction = guess.between(r.T_target_source);
       if (correction.translation().norm() > lc.refine_max_correction ||
           std::abs(correction.theta()) > lc.refine_max_correction_theta) {

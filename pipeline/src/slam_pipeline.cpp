@@ -99,8 +99,7 @@ struct SlamPipeline::Impl {
   /// The check of the final map against its keyframes' scans (MapConsistencyOptions).
   void CheckMap();
   /// Closes the loops the map check found missed (pipeline::RepairMissedLoops), then refines,
-  /// optimises with `o` and checks again.
-  /// False when it found nothing to add.
+  /// optimises with `o` and checks again; false when it found nothing to add.
   bool RepairMissedLoops(const OptimizerOptions& o);
   const PipelineStats& Stats() const;
 };
